@@ -1,0 +1,8 @@
+# aspect: computational geometry on plain data (no files, images or materials).
+add_library(penumbra_aspect
+  src/polyhedra.cpp
+  src/light_polygon.cpp
+  src/backprojection.cpp
+)
+target_include_directories(penumbra_aspect PUBLIC include)
+target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL)

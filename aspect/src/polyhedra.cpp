@@ -1,0 +1,230 @@
+#include "penumbra/aspect/polyhedra.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+namespace penumbra {
+namespace {
+
+// Welds points within `tol` of each other with a uniform grid: a point is compared only
+// with the welded vertices in its own and the 26 neighbouring cells.
+class Welder {
+ public:
+  explicit Welder(double tol) : tol_(tol), cell_(tol > 0 ? tol * 4 : 1) {}
+  int insert(Vec3 p, std::vector<Vec3>& out) {
+    const int64_t cx = key(p.x), cy = key(p.y), cz = key(p.z);
+    if (tol_ > 0) {
+      for (int64_t dx = -1; dx <= 1; ++dx)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+          for (int64_t dz = -1; dz <= 1; ++dz) {
+            auto it = grid_.find(hash(cx + dx, cy + dy, cz + dz));
+            if (it == grid_.end()) continue;
+            for (int v : it->second)
+              if (length(out[v] - p) <= tol_) return v;
+          }
+    } else {
+      auto it = grid_.find(hash(cx, cy, cz));
+      if (it != grid_.end())
+        for (int v : it->second)
+          if (out[v] == p) return v;
+    }
+    out.push_back(p);
+    grid_[hash(cx, cy, cz)].push_back(int(out.size() - 1));
+    return int(out.size() - 1);
+  }
+
+ private:
+  int64_t key(double x) const { return int64_t(std::floor(x / cell_)); }
+  static uint64_t hash(int64_t x, int64_t y, int64_t z) {
+    return uint64_t(x) * 73856093ULL ^ uint64_t(y) * 19349663ULL * 1000003ULL ^
+           uint64_t(z) * 83492791ULL * 998244353ULL;
+  }
+  double tol_, cell_;
+  std::unordered_map<uint64_t, std::vector<int>> grid_;
+};
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int a) { while (parent[a] != a) a = parent[a] = parent[parent[a]]; return a; }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
+}
+
+bool convex_loop(const std::vector<Vec3>& pts, Vec3 normal) {
+  const size_t m = pts.size();
+  for (size_t i = 0; i < m; ++i) {
+    Vec3 a = pts[i], b = pts[(i + 1) % m], c = pts[(i + 2) % m];
+    if (dot(cross(b - a, c - b), normal) < 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double signed_area(const std::vector<Vec3>& loop, Vec3 normal) {
+  Vec3 s;
+  for (size_t i = 0; i < loop.size(); ++i) s += cross(loop[i], loop[(i + 1) % loop.size()]);
+  return 0.5 * dot(s, normal);
+}
+
+Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& params) {
+  Polyhedra out;
+  const size_t nt = soup.triangles.size();
+  for (const auto& t : soup.triangles)
+    for (const Vec3& p : t) out.bounds.extend(p);
+  const double diag = out.bounds.empty() ? 0.0 : length(out.bounds.diagonal());
+  const double weld_tol = params.weld_tolerance * diag;
+
+  // 1. Weld corners; drop triangles that are degenerate before or after welding.
+  Welder welder(weld_tol);
+  std::vector<std::array<int, 3>> tri(nt);
+  std::vector<Vec3> tri_normal(nt);
+  std::vector<bool> alive(nt, true);
+  out.triangle_face.assign(nt, -1);
+  for (size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) tri[t][k] = welder.insert(soup.triangles[t][k], out.vertices);
+    out.welded_corners += 3;
+    const Vec3 c = cross(soup.triangles[t][1] - soup.triangles[t][0],
+                         soup.triangles[t][2] - soup.triangles[t][0]);
+    const bool repeated = tri[t][0] == tri[t][1] || tri[t][1] == tri[t][2] || tri[t][0] == tri[t][2];
+    if (repeated || 0.5 * length(c) <= params.degenerate_area * diag * diag) {
+      alive[t] = false;
+      out.dropped_triangles.push_back(int(t));
+      continue;
+    }
+    tri_normal[t] = normalize(c);
+  }
+
+  // 2. Directed-edge table: which live triangles use each undirected edge.
+  std::unordered_map<uint64_t, std::vector<int>> edge_tris;
+  for (size_t t = 0; t < nt; ++t)
+    if (alive[t])
+      for (int k = 0; k < 3; ++k) edge_tris[edge_key(tri[t][k], tri[t][(k + 1) % 3])].push_back(int(t));
+
+  // 3. Merge coplanar neighbours of one group (same orientation, same plane).
+  auto coplanar = [&](int a, int b) {
+    const Vec3 na = tri_normal[a], nb = tri_normal[b];
+    if (dot(na, nb) <= 0 || length(cross(na, nb)) > params.coplanar_tolerance) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(dot(na, out.vertices[tri[b][k]] - out.vertices[tri[a][0]])) > weld_tol) return false;
+      if (std::fabs(dot(nb, out.vertices[tri[a][k]] - out.vertices[tri[b][0]])) > weld_tol) return false;
+    }
+    return true;
+  };
+  UnionFind uf(nt);
+  for (const auto& [key, ts] : edge_tris) {
+    // Only a manifold edge (exactly two triangles) joins a face: at a non-manifold edge
+    // the triangles are distinct sheets even when coplanar.
+    if (ts.size() != 2) continue;
+    const int a = ts[0], b = ts[1];
+    if (soup.group[a] == soup.group[b] && coplanar(a, b)) uf.unite(a, b);
+  }
+
+  // 4. Faces: boundary loops of each merged group.
+  std::map<int, std::vector<int>> members;
+  for (size_t t = 0; t < nt; ++t)
+    if (alive[t]) members[uf.find(int(t))].push_back(int(t));
+  for (auto& [root, ts] : members) {
+    Face f;
+    f.group = soup.group[ts.front()];
+    Vec3 nsum;
+    for (int t : ts) {
+      f.triangles.push_back(tri[t]);
+      f.source_triangles.push_back(t);
+      nsum += cross(out.vertices[tri[t][1]] - out.vertices[tri[t][0]],
+                    out.vertices[tri[t][2]] - out.vertices[tri[t][0]]);
+    }
+    f.normal = normalize(nsum);
+    // Boundary = directed edges of the group whose reverse is not in the group.
+    std::unordered_map<uint64_t, int> directed;  // (a,b) -> count
+    auto dkey = [](int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); };
+    for (int t : ts)
+      for (int k = 0; k < 3; ++k) directed[dkey(tri[t][k], tri[t][(k + 1) % 3])]++;
+    std::unordered_map<int, std::vector<int>> next;  // boundary successor(s) of a vertex
+    for (int t : ts)
+      for (int k = 0; k < 3; ++k) {
+        const int a = tri[t][k], b = tri[t][(k + 1) % 3];
+        auto rev = directed.find(dkey(b, a));
+        if (rev != directed.end() && rev->second > 0) continue;
+        next[a].push_back(b);
+      }
+    // Chain the boundary edges into loops (at a pinch vertex any choice gives loops
+    // whose signed sum is the face).
+    std::vector<int> starts;
+    for (auto& [a, bs] : next) starts.push_back(a);
+    std::sort(starts.begin(), starts.end());
+    for (int s : starts) {
+      while (!next[s].empty()) {
+        std::vector<int> loop;
+        int a = s;
+        while (true) {
+          auto& bs = next[a];
+          if (bs.empty()) break;
+          const int b = bs.back();
+          bs.pop_back();
+          loop.push_back(a);
+          a = b;
+          if (a == s) break;
+        }
+        if (loop.size() >= 3) f.loops.push_back(std::move(loop));
+      }
+    }
+    double offset = 0;
+    int count = 0;
+    for (const auto& loop : f.loops)
+      for (int v : loop) {
+        offset += dot(f.normal, out.vertices[v]);
+        f.bounds.extend(out.vertices[v]);
+        ++count;
+      }
+    f.offset = count ? offset / count : 0;
+    for (const auto& loop : f.loops) {
+      std::vector<Vec3> pts;
+      for (int v : loop) pts.push_back(out.vertices[v]);
+      f.area += signed_area(pts, f.normal);
+    }
+    if (f.loops.size() == 1) {
+      std::vector<Vec3> pts;
+      for (int v : f.loops[0]) pts.push_back(out.vertices[v]);
+      f.convex = convex_loop(pts, f.normal);
+    }
+    const int id = int(out.faces.size());
+    for (int t : ts) out.triangle_face[t] = id;
+    out.faces.push_back(std::move(f));
+  }
+
+  // 5. Edges: each undirected boundary edge once, with its faces.
+  std::unordered_map<uint64_t, int> edge_id;
+  for (int fi = 0; fi < int(out.faces.size()); ++fi)
+    for (const auto& loop : out.faces[fi].loops)
+      for (size_t k = 0; k < loop.size(); ++k) {
+        const int a = loop[k], b = loop[(k + 1) % loop.size()];
+        auto [it, fresh] = edge_id.emplace(edge_key(a, b), int(out.edges.size()));
+        if (fresh) out.edges.push_back({std::min(a, b), std::max(a, b), {}, false});
+        auto& fs = out.edges[it->second].faces;
+        if (std::find(fs.begin(), fs.end(), fi) == fs.end()) fs.push_back(fi);
+      }
+  for (auto& e : out.edges) {
+    bool flat = e.faces.size() >= 2;
+    for (size_t k = 1; k < e.faces.size() && flat; ++k) {
+      const Face& f0 = out.faces[e.faces[0]];
+      const Face& fk = out.faces[e.faces[k]];
+      flat = dot(f0.normal, fk.normal) > 0 &&
+             length(cross(f0.normal, fk.normal)) <= params.coplanar_tolerance &&
+             std::fabs(f0.offset - fk.offset) <= weld_tol;
+    }
+    e.flat = flat;
+  }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,7 @@
+# radiosity: the light — exact point-to-polygon irradiance and the direct-light oracle.
+add_library(penumbra_radiosity
+  src/lambert.cpp
+  src/direct_irradiance.cpp
+)
+target_include_directories(penumbra_radiosity PUBLIC include)
+target_link_libraries(penumbra_radiosity PUBLIC penumbra_aspect)

@@ -1,0 +1,15 @@
+# renderer: the scene model (glTF), Embree rays, Monte Carlo, images.
+add_library(penumbra_renderer
+  src/gltf_loader.cpp
+  src/scene.cpp
+  src/ray_tracer.cpp
+  src/monte_carlo.cpp
+  src/camera.cpp
+  src/render.cpp
+  src/image_io.cpp
+  src/progress.cpp
+)
+target_include_directories(penumbra_renderer PUBLIC include)
+target_link_libraries(penumbra_renderer
+  PUBLIC penumbra_radiosity TBB::tbb
+  PRIVATE embree TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)

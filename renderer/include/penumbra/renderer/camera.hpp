@@ -1,0 +1,20 @@
+// Pinhole camera rays.
+#pragma once
+#include "penumbra/renderer/scene.hpp"
+
+namespace penumbra {
+
+class PinholeCamera {
+ public:
+  PinholeCamera(const Camera& camera, int width, int height);
+  /// Direction (unit) of the ray through image coordinates (x, y) in pixels, y down.
+  Vec3 direction(double x, double y) const;
+  Vec3 position() const { return position_; }
+
+ private:
+  Vec3 position_, forward_, right_, up_;
+  double tan_half_, aspect_;
+  int width_, height_;
+};
+
+}  // namespace penumbra

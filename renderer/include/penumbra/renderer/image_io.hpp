@@ -1,0 +1,28 @@
+// Images: linear float RGB, written as EXR (OpenEXR through OpenImageIO) and as an sRGB
+// PNG preview.
+#pragma once
+#include <string>
+#include <vector>
+#include "penumbra/aspect/vec3.hpp"
+
+namespace penumbra {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgb;   ///< row-major, top row first, 3 floats a pixel
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgb(size_t(w) * h * 3, 0.0f) {}
+  void set(int x, int y, Rgb c) {
+    float* p = &rgb[(size_t(y) * width + x) * 3];
+    p[0] = float(c.r); p[1] = float(c.g); p[2] = float(c.b);
+  }
+};
+
+/// Writes the image; the format follows the extension (.exr is float, others 8-bit sRGB).
+/// Throws std::runtime_error naming the file on failure.
+void write_image(const Image& image, const std::string& path);
+
+/// Reads an image written by write_image (any format OpenImageIO reads) as linear RGB.
+Image read_image(const std::string& path);
+
+}  // namespace penumbra

@@ -1,0 +1,22 @@
+#include "penumbra/renderer/camera.hpp"
+
+#include <cmath>
+
+namespace penumbra {
+
+PinholeCamera::PinholeCamera(const Camera& c, int width, int height)
+    : position_(c.position), tan_half_(std::tan(0.5 * c.yfov)),
+      aspect_(double(width) / double(height)), width_(width), height_(height) {
+  forward_ = normalize(c.forward);
+  right_ = normalize(cross(forward_, c.up));
+  if (!(length(right_) > 0.5)) right_ = normalize(cross(forward_, Vec3{0, 0, 1}));
+  up_ = cross(right_, forward_);
+}
+
+Vec3 PinholeCamera::direction(double x, double y) const {
+  const double sx = (2 * x / width_ - 1) * tan_half_ * aspect_;
+  const double sy = (1 - 2 * y / height_) * tan_half_;
+  return normalize(forward_ + sx * right_ + sy * up_);
+}
+
+}  // namespace penumbra

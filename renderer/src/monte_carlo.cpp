@@ -1,0 +1,94 @@
+#include "penumbra/renderer/monte_carlo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace penumbra {
+
+MonteCarloDirect::MonteCarloDirect(const Scene& scene, const RayTracer& tracer)
+    : scene_(scene), tracer_(tracer), offset_(1e-6 * scene.mesh.diagonal()) {
+  for (const AreaLight& light : scene.lights) {
+    LightSampler s;
+    s.triangles = light.polygon.triangles;
+    s.normal = light.polygon.normal;
+    s.face = light.polygon.face;
+    for (const auto& t : s.triangles) {
+      s.area += 0.5 * length(cross(t[1] - t[0], t[2] - t[0]));
+      s.cdf.push_back(s.area);
+    }
+    for (double& c : s.cdf) c /= s.area;
+    samplers_.push_back(std::move(s));
+  }
+}
+
+Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, int samples,
+                                       Pcg32& rng) const {
+  const LightSampler& s = samplers_[k];
+  if (receiver == s.face || samples <= 0) return {};
+  // Stratify the unit square (a jittered √N × √N grid, or N × 1 strata when N is not a
+  // square), pick the triangle by the first coordinate through the area CDF and reuse the
+  // remainder, then warp to the triangle.
+  const int side = int(std::lround(std::sqrt(double(samples))));
+  const bool square = side * side == samples;
+  const Vec3 origin = p + offset_ * n;
+  double sum = 0, sum2 = 0;
+  Vec3 targets[16];
+  double weights[16];
+  float visible[16];
+  int batch = 0;
+  auto flush = [&]() {
+    tracer_.visible16(origin, targets, batch, visible);
+    for (int i = 0; i < batch; ++i) {
+      const double w = weights[i] * visible[i];
+      sum += w;
+      sum2 += w * w;
+    }
+    batch = 0;
+  };
+  for (int i = 0; i < samples; ++i) {
+    double u1, u2;
+    if (square) {
+      u1 = ((i % side) + rng.uniform()) / side;
+      u2 = ((i / side) + rng.uniform()) / side;
+    } else {
+      u1 = (i + rng.uniform()) / samples;
+      u2 = rng.uniform();
+    }
+    const size_t t = std::min(size_t(std::lower_bound(s.cdf.begin(), s.cdf.end(), u1) - s.cdf.begin()),
+                              s.cdf.size() - 1);
+    const double lo = t == 0 ? 0 : s.cdf[t - 1];
+    const double u = std::clamp((u1 - lo) / std::max(s.cdf[t] - lo, 1e-300), 0.0, 1.0);
+    const double su = std::sqrt(u);
+    const auto& tri = s.triangles[t];
+    const Vec3 x = (1 - su) * tri[0] + (su * (1 - u2)) * tri[1] + (su * u2) * tri[2];
+    const Vec3 d = x - p;
+    const double d2 = dot(d, d);
+    const double cos_p = dot(n, d), cos_s = -dot(s.normal, d);
+    double w = 0;
+    if (cos_p > 0 && cos_s > 0 && d2 > 0) w = cos_p * cos_s / (std::numbers::pi * d2 * d2) * s.area;
+    if (w == 0) continue;  // below the horizon or behind σ: a zero sample, no ray needed
+    targets[batch] = x;
+    weights[batch] = w;
+    if (++batch == 16) flush();
+  }
+  if (batch) flush();
+  const double mean = sum / samples;
+  const double var = std::max(sum2 / samples - mean * mean, 0.0);
+  return {mean, std::sqrt(var / samples)};
+}
+
+RgbEstimate MonteCarloDirect::irradiance(Vec3 p, Vec3 n, int receiver, int samples, Pcg32& rng) const {
+  RgbEstimate e;
+  for (size_t k = 0; k < samplers_.size(); ++k) {
+    const Estimate f = form_factor(k, p, n, receiver, samples, rng);
+    const Rgb L = scene_.lights[k].radiance;
+    e.value += (std::numbers::pi * f.value) * L;
+    const double s = std::numbers::pi * f.sigma;
+    e.sigma = {std::hypot(e.sigma.r, s * L.r), std::hypot(e.sigma.g, s * L.g), std::hypot(e.sigma.b, s * L.b)};
+    e.rays += samples;
+  }
+  return e;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,1 @@
+# Unit and property tests (GoogleTest) and image regressions (idiff), run by ctest.

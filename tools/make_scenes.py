@@ -1,0 +1,1177 @@
+#!/usr/bin/env python3
+"""(Re)generate Penumbra's glTF 2.0 test scenes and check them.
+
+Usage (from the repository root):
+
+    python3 tools/make_scenes.py              # writes ./scenes/ and checks it
+    python3 tools/make_scenes.py --out DIR    # writes DIR/ instead
+    python3 tools/make_scenes.py --check-only # only re-checks existing files
+
+Only the Python 3 standard library is used, and the output is deterministic:
+running the script twice gives the same bytes.
+
+Conventions (what the renderer's tinygltf-based loader expects):
+
+* Metres, Y up.  Every primitive is mode 4 (TRIANGLES) with a float32 VEC3
+  POSITION accessor that has min/max, and UNSIGNED_INT or UNSIGNED_SHORT
+  indices (one primitive is deliberately non-indexed).  No normals: the
+  renderer computes flat normals from the winding.
+* Winding is counter-clockwise seen from the side the face's normal points to.
+  Faces are one-sided: closed solids (occluders) have outward normals, the
+  walls of a room point into the room, floors point up, lights point to the
+  side they light.  Every face is built with face(points, normal), which
+  orders the polygon's vertices to match the desired normal, and the checker
+  at the bottom of this file verifies the orientation again from the file.
+* Vertices are split per face (each quad has its own four vertices), as
+  exporters do; the renderer welds them.
+* Diffuse reflectance is pbrMetallicRoughness.baseColorFactor (metallic 0,
+  roughness 1).  A light is a material whose emissiveFactor is normalised to
+  a maximum component of 1 and whose KHR_materials_emissive_strength gives
+  the scale, so radiance = emissiveFactor * emissiveStrength.
+* The camera looks down its local -Z; it is placed by a node translation and
+  a rotation quaternion [x, y, z, w].  Scenes under hard/ have no camera.
+"""
+
+import argparse
+import base64
+import json
+import math
+import struct
+import sys
+from pathlib import Path
+
+GENERATOR = "penumbra tools/make_scenes.py"
+EMISSIVE_EXT = "KHR_materials_emissive_strength"
+
+# glTF enums
+BYTE_SIZE = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}
+FLOAT, USHORT, UINT = 5126, 5123, 5125
+ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
+TRIANGLES = 4
+NUM_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+
+# Reflectances
+CORNELL_WHITE = (0.725, 0.71, 0.68)
+CORNELL_RED = (0.63, 0.065, 0.05)
+CORNELL_GREEN = (0.14, 0.45, 0.091)
+WHITE = (0.8, 0.8, 0.8)
+GREY = (0.5, 0.5, 0.5)
+
+UP = (0.0, 1.0, 0.0)
+DOWN = (0.0, -1.0, 0.0)
+
+# Common perspective set-up for the non-Cornell scenes.
+YFOV = math.radians(50.0)
+ASPECT = 4.0 / 3.0
+ZNEAR = 0.01
+
+
+# ---------------------------------------------------------------------------
+# Small vector / quaternion helpers
+# ---------------------------------------------------------------------------
+
+def add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def mul(a, s):
+    return (a[0] * s, a[1] * s, a[2] * s)
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0])
+
+
+def length(a):
+    return math.sqrt(dot(a, a))
+
+
+def normalize(a):
+    n = length(a)
+    return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def mean(points):
+    n = len(points)
+    return (sum(p[0] for p in points) / n,
+            sum(p[1] for p in points) / n,
+            sum(p[2] for p in points) / n)
+
+
+def newell_normal(points):
+    """Area-weighted normal of a polygon (twice its vector area)."""
+    nx = ny = nz = 0.0
+    for i, p in enumerate(points):
+        q = points[(i + 1) % len(points)]
+        nx += (p[1] - q[1]) * (p[2] + q[2])
+        ny += (p[2] - q[2]) * (p[0] + q[0])
+        nz += (p[0] - q[0]) * (p[1] + q[1])
+    return (nx, ny, nz)
+
+
+def quat_axis_angle(axis, degrees):
+    """Unit quaternion [x, y, z, w] rotating by `degrees` about `axis`."""
+    ax = normalize(axis)
+    h = math.radians(degrees) / 2.0
+    s = math.sin(h)
+    return [ax[0] * s, ax[1] * s, ax[2] * s, math.cos(h)]
+
+
+def quat_mul(a, b):
+    """Hamilton product a*b (apply b first, then a)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return [aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz]
+
+
+def quat_from_basis(x, y, z):
+    """Quaternion of the rotation whose matrix has columns x, y, z."""
+    m00, m10, m20 = x
+    m01, m11, m21 = y
+    m02, m12, m22 = z
+    tr = m00 + m11 + m22
+    if tr > 0.0:
+        s = math.sqrt(tr + 1.0) * 2.0
+        q = [(m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s]
+    elif m00 > m11 and m00 > m22:
+        s = math.sqrt(1.0 + m00 - m11 - m22) * 2.0
+        q = [0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s]
+    elif m11 > m22:
+        s = math.sqrt(1.0 + m11 - m00 - m22) * 2.0
+        q = [(m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s]
+    else:
+        s = math.sqrt(1.0 + m22 - m00 - m11) * 2.0
+        q = [(m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s]
+    if q[3] < 0.0:
+        q = [-c for c in q]
+    return q
+
+
+def look_at(eye, target, up=UP):
+    """Rotation quaternion for a camera at `eye` looking at `target`
+    (the camera looks down its local -Z, local +Y is as close to `up` as
+    possible)."""
+    z = normalize(sub(eye, target))          # camera +Z points backwards
+    x = normalize(cross(up, z))
+    y = cross(z, x)
+    return quat_from_basis(x, y, z)
+
+
+def f32(x):
+    """Round a double to the nearest float32."""
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def f32_json(x):
+    """Shortest decimal that reads back as the same float32 as `x` (used for
+    accessor min/max, so they match the stored data exactly)."""
+    x = f32(x)
+    for digits in range(6, 10):
+        v = float("%.*g" % (digits, x))
+        if f32(v) == x:
+            return v
+    return x
+
+
+# ---------------------------------------------------------------------------
+# Geometry helpers: every face is an oriented planar convex polygon
+# ---------------------------------------------------------------------------
+
+def face(points, normal):
+    """Return the planar convex polygon `points` ordered counter-clockwise
+    seen from the side `normal` points to (so the right-hand-rule normal of
+    the result agrees with `normal`)."""
+    pts = [tuple(float(c) for c in p) for p in points]
+    assert len(pts) >= 3
+    n = newell_normal(pts)
+    assert length(n) > 0.0, "degenerate face %r" % (pts,)
+    nu = normalize(n)
+    extent = max(length(sub(p, pts[0])) for p in pts)
+    for p in pts:
+        assert abs(dot(nu, sub(p, pts[0]))) <= 1e-9 * (1.0 + extent), \
+            "non-planar face %r" % (pts,)
+    d = dot(nu, normalize(normal))
+    assert abs(d) > 1e-6, "desired normal lies in the plane of face %r" % (pts,)
+    if d < 0.0:
+        pts.reverse()
+    # Fan triangulation from vertex 0 must give consistently wound triangles
+    # (i.e. the polygon is convex, or at least star-shaped from vertex 0).
+    for i in range(1, len(pts) - 1):
+        c = cross(sub(pts[i], pts[0]), sub(pts[i + 1], pts[0]))
+        assert dot(c, normal) > 0.0, "face not convex: %r" % (pts,)
+    return pts
+
+
+def quad(p0, p1, p2, p3, normal):
+    return face([p0, p1, p2, p3], normal)
+
+
+def rect_y(x0, x1, z0, z1, y, normal):
+    """Horizontal rectangle [x0,x1] x [z0,z1] at height y (normal UP/DOWN)."""
+    return quad((x0, y, z0), (x1, y, z0), (x1, y, z1), (x0, y, z1), normal)
+
+
+def rect_x(x, y0, y1, z0, z1, normal):
+    """Rectangle in the plane X = x."""
+    return quad((x, y0, z0), (x, y1, z0), (x, y1, z1), (x, y0, z1), normal)
+
+
+def rect_z(z, x0, x1, y0, y1, normal):
+    """Rectangle in the plane Z = z."""
+    return quad((x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z), normal)
+
+
+def convex_solid(polygons):
+    """Orient the faces of a closed convex polyhedron outwards."""
+    verts = sorted({tuple(p) for poly in polygons for p in poly})
+    centre = mean(verts)
+    return [face(poly, sub(mean(poly), centre)) for poly in polygons]
+
+
+def box(x0, x1, y0, y1, z0, z1):
+    """Closed axis-aligned box, 6 quads, outward normals."""
+    return convex_solid([
+        rect_y(x0, x1, z0, z1, y0, DOWN), rect_y(x0, x1, z0, z1, y1, UP),
+        rect_x(x0, y0, y1, z0, z1, (-1, 0, 0)), rect_x(x1, y0, y1, z0, z1, (1, 0, 0)),
+        rect_z(z0, x0, x1, y0, y1, (0, 0, -1)), rect_z(z1, x0, x1, y0, y1, (0, 0, 1)),
+    ])
+
+
+def centred_box(sx, sy, sz):
+    """Closed box of size sx x sy x sz centred on the origin (for nodes with
+    TRS transforms)."""
+    return box(-sx / 2, sx / 2, -sy / 2, sy / 2, -sz / 2, sz / 2)
+
+
+def prism(base_xz, y0, y1):
+    """Closed vertical prism over the convex polygon `base_xz` [(x, z), ...]
+    from y0 to y1: bottom, top and one quad per side, outward normals."""
+    bottom = [(x, y0, z) for x, z in base_xz]
+    top = [(x, y1, z) for x, z in base_xz]
+    sides = []
+    n = len(base_xz)
+    for i in range(n):
+        j = (i + 1) % n
+        sides.append([bottom[i], bottom[j], top[j], top[i]])
+    return convex_solid([bottom, top] + sides)
+
+
+def tetrahedron(a, b, c, d):
+    """Closed tetrahedron, 4 triangles, outward normals."""
+    return convex_solid([[a, b, c], [a, b, d], [a, c, d], [b, c, d]])
+
+
+def floor_quad(half, y=0.0):
+    """Square floor [-half, half]^2 at height y facing up."""
+    return [rect_y(-half, half, -half, half, y, UP)]
+
+
+def ceiling_light(cx, cz, wx, wz, y):
+    """Rectangular light wx x wz centred on (cx, y, cz), facing down."""
+    return [rect_y(cx - wx / 2, cx + wx / 2, cz - wz / 2, cz + wz / 2, y, DOWN)]
+
+
+def count_triangles(faces):
+    return sum(len(f) - 2 for f in faces)
+
+
+# ---------------------------------------------------------------------------
+# Scene container and glTF writers
+# ---------------------------------------------------------------------------
+
+class Scene:
+    """Collects materials, meshes, nodes and a camera, then serialises them
+    into a glTF JSON document plus one binary buffer."""
+
+    def __init__(self, name):
+        self.name = name
+        self.materials = []
+        self._material_index = {}
+        self.meshes = []
+        self.nodes = []
+        self.roots = []
+        self.cameras = []
+        self.faces = 0
+        self.triangles = 0
+
+    # -- materials ---------------------------------------------------------
+    def material(self, name, color):
+        """Diffuse material with reflectance `color`."""
+        if name not in self._material_index:
+            self._material_index[name] = len(self.materials)
+            self.materials.append({
+                "name": name,
+                "pbrMetallicRoughness": {
+                    "baseColorFactor": [float(c) for c in color] + [1.0],
+                    "metallicFactor": 0.0,
+                    "roughnessFactor": 1.0,
+                },
+            })
+        return self._material_index[name]
+
+    def light_material(self, name, radiance):
+        """Emissive (black) material with the given radiance (r, g, b)."""
+        assert name not in self._material_index
+        strength = float(max(radiance))
+        assert strength > 0.0
+        self._material_index[name] = len(self.materials)
+        self.materials.append({
+            "name": name,
+            "pbrMetallicRoughness": {
+                "baseColorFactor": [0.0, 0.0, 0.0, 1.0],
+                "metallicFactor": 0.0,
+                "roughnessFactor": 1.0,
+            },
+            "emissiveFactor": [c / strength for c in radiance],
+            "extensions": {EMISSIVE_EXT: {"emissiveStrength": strength}},
+        })
+        return self._material_index[name]
+
+    # -- meshes and nodes --------------------------------------------------
+    def mesh(self, name, faces, material, indexed=True, index_type=UINT):
+        self.meshes.append({"name": name, "faces": faces, "material": material,
+                            "indexed": indexed, "index_type": index_type})
+        self.faces += len(faces)
+        self.triangles += count_triangles(faces)
+        return len(self.meshes) - 1
+
+    def node(self, name, mesh=None, camera=None, translation=None,
+             rotation=None, scale=None, matrix=None, children=None, root=True):
+        n = {"name": name}
+        if mesh is not None:
+            n["mesh"] = mesh
+        if camera is not None:
+            n["camera"] = camera
+        if matrix is not None:
+            assert translation is None and rotation is None and scale is None
+            n["matrix"] = [float(v) for v in matrix]
+        if translation is not None:
+            n["translation"] = [float(v) for v in translation]
+        if rotation is not None:
+            n["rotation"] = [float(v) for v in rotation]
+        if scale is not None:
+            n["scale"] = [float(v) for v in scale]
+        if children:
+            n["children"] = list(children)
+        self.nodes.append(n)
+        index = len(self.nodes) - 1
+        if root:
+            self.roots.append(index)
+        return index
+
+    def obj(self, name, faces, material, indexed=True, index_type=UINT,
+            root=True, **transform):
+        """One object = its own mesh + its own node."""
+        m = self.mesh(name, faces, material, indexed, index_type)
+        return self.node(name, mesh=m, root=root, **transform)
+
+    def camera(self, eye, target=None, rotation=None, yfov=YFOV,
+               aspect=ASPECT, znear=ZNEAR):
+        self.cameras.append({
+            "name": "camera",
+            "type": "perspective",
+            "perspective": {"yfov": yfov, "aspectRatio": aspect, "znear": znear},
+        })
+        if rotation is None:
+            rotation = look_at(eye, target)
+        return self.node("camera", camera=len(self.cameras) - 1,
+                         translation=eye, rotation=rotation)
+
+    # -- serialisation -----------------------------------------------------
+    def build(self):
+        """Return (glTF JSON dict without buffers[].uri, binary buffer)."""
+        blob = bytearray()
+        views, accessors, meshes = [], [], []
+
+        def add_view(data, target):
+            while len(blob) % 4:
+                blob.append(0)
+            views.append({"buffer": 0, "byteOffset": len(blob),
+                          "byteLength": len(data), "target": target})
+            blob.extend(data)
+            return len(views) - 1
+
+        for m in self.meshes:
+            positions, indices = [], []
+            for f in m["faces"]:
+                if m["indexed"]:
+                    base = len(positions)
+                    positions.extend(f)
+                    for i in range(1, len(f) - 1):
+                        indices.extend((base, base + i, base + i + 1))
+                else:
+                    for i in range(1, len(f) - 1):
+                        positions.extend((f[0], f[i], f[i + 1]))
+            flat = [c for p in positions for c in p]
+            pview = add_view(struct.pack("<%df" % len(flat), *flat), ARRAY_BUFFER)
+            lo = [f32_json(min(f32(p[k]) for p in positions)) for k in range(3)]
+            hi = [f32_json(max(f32(p[k]) for p in positions)) for k in range(3)]
+            accessors.append({"bufferView": pview, "byteOffset": 0,
+                              "componentType": FLOAT, "count": len(positions),
+                              "type": "VEC3", "min": lo, "max": hi})
+            prim = {"attributes": {"POSITION": len(accessors) - 1},
+                    "material": m["material"], "mode": TRIANGLES}
+            if m["indexed"]:
+                itype = m["index_type"]
+                assert itype in (USHORT, UINT)
+                assert itype == UINT or len(positions) <= 65535
+                fmt = "<%d%s" % (len(indices), "H" if itype == USHORT else "I")
+                iview = add_view(struct.pack(fmt, *indices), ELEMENT_ARRAY_BUFFER)
+                accessors.append({"bufferView": iview, "byteOffset": 0,
+                                  "componentType": itype, "count": len(indices),
+                                  "type": "SCALAR",
+                                  "min": [min(indices)], "max": [max(indices)]})
+                prim["indices"] = len(accessors) - 1
+            meshes.append({"name": m["name"], "primitives": [prim]})
+
+        doc = {"asset": {"version": "2.0", "generator": GENERATOR}}
+        if any(EMISSIVE_EXT in mat.get("extensions", {}) for mat in self.materials):
+            doc["extensionsUsed"] = [EMISSIVE_EXT]
+        doc["scene"] = 0
+        doc["scenes"] = [{"name": self.name, "nodes": list(self.roots)}]
+        doc["nodes"] = self.nodes
+        if self.cameras:
+            doc["cameras"] = self.cameras
+        doc["meshes"] = meshes
+        doc["materials"] = self.materials
+        doc["accessors"] = accessors
+        doc["bufferViews"] = views
+        doc["buffers"] = [{"byteLength": len(blob)}]
+        return doc, bytes(blob)
+
+
+def write_gltf(scene, path, external_bin=False):
+    """Write `scene` as .gltf, the buffer embedded as a base64 data URI or,
+    with external_bin, as a .bin file next to it.  Returns the files written."""
+    doc, blob = scene.build()
+    written = [path]
+    if external_bin:
+        bin_path = path.with_suffix(".bin")
+        doc["buffers"][0] = {"uri": bin_path.name, "byteLength": len(blob)}
+        bin_path.write_bytes(blob)
+        written.append(bin_path)
+    else:
+        doc["buffers"][0] = {
+            "uri": "data:application/octet-stream;base64,"
+                   + base64.b64encode(blob).decode("ascii"),
+            "byteLength": len(blob)}
+    path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    return written
+
+
+def write_glb(scene, path):
+    """Write `scene` as binary glTF: 12-byte header, JSON chunk padded with
+    spaces to 4 bytes, BIN chunk padded with zeros."""
+    doc, blob = scene.build()
+    json_bytes = json.dumps(doc, separators=(",", ":")).encode("utf-8")
+    json_bytes += b" " * (-len(json_bytes) % 4)
+    bin_bytes = blob + b"\0" * (-len(blob) % 4)
+    total = 12 + 8 + len(json_bytes) + 8 + len(bin_bytes)
+    out = struct.pack("<4sII", b"glTF", 2, total)
+    out += struct.pack("<I4s", len(json_bytes), b"JSON") + json_bytes
+    out += struct.pack("<I4s", len(bin_bytes), b"BIN\0") + bin_bytes
+    path.write_bytes(out)
+    return [path]
+
+
+def matrix_column_major(rows):
+    """Flatten a row-major 4x4 matrix into glTF's column-major 16 numbers."""
+    return [rows[r][c] for c in range(4) for r in range(4)]
+
+
+# ---------------------------------------------------------------------------
+# Scenes.  The first line of each docstring is the scene's README line.
+# ---------------------------------------------------------------------------
+
+def scene_cornell():
+    """The Cornell box (Cornell University Program of Computer Graphics data, mm scaled to metres): red/green walls, two white blocks resting on the floor, open front; the reference scene.
+
+    The room is an exact axis-aligned box x in [0, 0.556], y in [0, 0.5488],
+    z in [0, 0.5592].  NOTE: the published room walls are slightly skewed and
+    non-planar; they were snapped to this exact box.  Room faces point into
+    the room, there is no front wall (z = 0 is open).  The light is the
+    published light quad, placed 0.1 mm below the ceiling (y = 0.5487) so
+    that it does not coincide with the ceiling, facing down, radiance
+    (17, 12, 4).  The blocks are closed convex polyhedra including their
+    bottom quads, which rest on the floor (contacts).  Tests: colour bleeding,
+    contact shadows, the published camera.
+    """
+    s = Scene("cornell")
+    mm = 0.001
+    X, Y, Z = 556 * mm, 548.8 * mm, 559.2 * mm
+    white = s.material("cornell_white", CORNELL_WHITE)
+    red = s.material("cornell_red", CORNELL_RED)
+    green = s.material("cornell_green", CORNELL_GREEN)
+
+    s.obj("floor", [rect_y(0, X, 0, Z, 0.0, UP)], white)
+    s.obj("ceiling", [rect_y(0, X, 0, Z, Y, DOWN)], white)
+    s.obj("back_wall", [rect_z(Z, 0, X, 0, Y, (0, 0, -1))], white)
+    s.obj("left_wall", [rect_x(X, 0, Y, 0, Z, (-1, 0, 0))], red)     # x = 0.556
+    s.obj("right_wall", [rect_x(0.0, 0, Y, 0, Z, (1, 0, 0))], green)  # x = 0
+
+    light = s.light_material("cornell_light", (17.0, 12.0, 4.0))
+    # 0.1 mm below the ceiling (548.7 mm instead of 548.8 mm).
+    s.obj("light", [rect_y(213 * mm, 343 * mm, 227 * mm, 332 * mm, 548.7 * mm, DOWN)],
+          light)
+
+    short_xz = [(130, 65), (82, 225), (240, 272), (290, 114)]
+    tall_xz = [(423, 247), (265, 296), (314, 456), (472, 406)]
+    s.obj("short_block", prism([(x * mm, z * mm) for x, z in short_xz], 0.0, 165 * mm),
+          white)
+    s.obj("tall_block", prism([(x * mm, z * mm) for x, z in tall_xz], 0.0, 330 * mm),
+          white)
+
+    # Published camera: 35 mm lens, 25 mm x 25 mm film, looking along +Z.
+    s.camera(eye=(278 * mm, 273 * mm, -800 * mm), rotation=[0.0, 1.0, 0.0, 0.0],
+             yfov=2.0 * math.atan(0.0125 / 0.035), aspect=1.0)
+    return s
+
+
+def scene_single_occluder():
+    """A 0.6 x 0.02 x 0.6 m plate at height 0.8 m between a 0.5 m square light (y = 2, radiance 10) and a 4 x 4 m floor: the simplest umbra/penumbra case.
+
+    The plate is a thin closed box centred on the origin in its mesh and
+    placed by a node translation.  Tests: basic penumbra, node translation.
+    """
+    s = Scene("single_occluder")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    s.obj("plate", centred_box(0.6, 0.02, 0.6), white, translation=(0.0, 0.8, 0.0))
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 2.0), light)
+    s.camera(eye=(0.0, 1.7, 3.4), target=(0.0, 0.2, 0.0))
+    return s
+
+
+def scene_skew_bars():
+    """Six thin bars (1.6 x 0.04 x 0.04 m) at heights 0.6..1.6 m under a 0.8 m square light, each yawed and slightly tilted so no two bars have parallel edges: rich in EEE (edge-edge-edge) events.
+
+    The bars are children of a parent node rotated 10 degrees about Y; each
+    bar node has a TRS rotation (yaw about Y, pitch about Z which lifts one
+    end, roll about X, the bar's long axis) and a translation.  Tests: node
+    hierarchy, TRS rotations, skew-edge visibility events.
+    """
+    s = Scene("skew_bars")
+    white = s.material("white", WHITE)
+    grey = s.material("grey", GREY)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (12.0, 12.0, 12.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.8, 0.8, 2.5), light)
+
+    yaws = [0.0, 30.0, 60.0, 95.0, 125.0, 160.0]
+    pitches = [3.0, -2.0, 4.0, -3.5, 2.5, -4.0]   # about Z: lifts one end
+    rolls = [4.0, -3.0, 2.0, 5.0, -5.0, 3.0]      # about X: the bar's long axis
+    heights = [0.6, 0.8, 1.0, 1.2, 1.4, 1.6]
+    children = []
+    for i, (yaw, pitch, roll, h) in enumerate(zip(yaws, pitches, rolls, heights)):
+        q = quat_mul(quat_axis_angle(UP, yaw),
+                     quat_mul(quat_axis_angle((0, 0, 1), pitch),
+                              quat_axis_angle((1, 0, 0), roll)))
+        # Each bar is its own mesh (one object = one mesh + one node).
+        bar_mesh = s.mesh("bar%d" % i, centred_box(1.6, 0.04, 0.04), grey)
+        children.append(s.node("bar%d" % i, mesh=bar_mesh, translation=(0.0, h, 0.0),
+                               rotation=q, root=False))
+    s.node("bars", rotation=quat_axis_angle(UP, 10.0), children=children)
+    s.camera(eye=(2.4, 1.9, 2.9), target=(0.0, 0.7, 0.0))
+    return s
+
+
+def scene_boxes_on_floor():
+    """Binary .glb: five boxes of different sizes resting exactly on a 3 x 3 m floor (two touching face to face) under a 1.0 x 0.4 m light: contact shadows and box-box contact.
+
+    Two boxes are in world coordinates and share the plane x = -0.5 (the
+    smaller face lies inside the larger one); one box is a unit cube with a
+    node TRS (non-uniform scale + Y rotation); one is a child of a translated
+    parent node with its own Y rotation.  All coordinates that decide a
+    contact are dyadic (exact in float32 and under the node transforms).
+    Indices are UNSIGNED_SHORT.  Tests: GLB loading, 16-bit indices, scale,
+    hierarchy, contacts.
+    """
+    s = Scene("boxes_on_floor")
+    white = s.material("white", WHITE)
+    grey = s.material("grey", GREY)
+    us = {"index_type": USHORT}
+    s.obj("floor", floor_quad(1.5), white, **us)
+    s.obj("box_a", box(-1.0, -0.5, 0.0, 0.5, -0.75, -0.25), grey, **us)
+    s.obj("box_b", box(-0.5, -0.125, 0.0, 0.25, -0.625, -0.375), grey, **us)  # touches box_a
+    s.obj("box_c", centred_box(1.0, 1.0, 1.0), grey, translation=(0.625, 0.375, -0.375),
+          rotation=quat_axis_angle(UP, 30.0), scale=(0.25, 0.75, 0.375), **us)
+    child = s.obj("box_d", centred_box(0.375, 0.5, 0.375), grey, root=False,
+                  translation=(0.0, 0.25, 0.0), rotation=quat_axis_angle(UP, 45.0), **us)
+    s.node("box_d_group", translation=(0.5, 0.0, 0.5), children=[child])
+    s.obj("box_e", box(-0.25, 0.0, 0.0, 1.0, 0.5, 0.75), grey, **us)
+    light = s.light_material("light", (8.0, 8.0, 8.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 0.4, 2.0), light, **us)
+    s.camera(eye=(2.0, 1.7, 2.6), target=(0.0, 0.25, 0.0))
+    return s
+
+
+def scene_two_lights():
+    """External .bin buffer: a 0.5 m cube on a 4 x 4 m floor lit by a warm square light (x = -1, y = 2) and a cool triangular light (x = +1, y = 1.8) tilted 20 degrees toward the centre: two lights, coloured shadows.
+
+    The triangle light is a non-indexed primitive placed by a node `matrix`
+    (rotation of -20 degrees about Z, then translation).  Tests: external
+    buffers, matrix nodes, non-indexed primitives, triangle lights, several
+    lights.
+    """
+    s = Scene("two_lights")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    s.obj("cube", box(-0.25, 0.25, 0.0, 0.5, -0.25, 0.25), white)
+    warm = s.light_material("warm_light", (10.0, 8.0, 6.0))
+    s.obj("warm_light", ceiling_light(-1.0, 0.0, 0.4, 0.4, 2.0), warm)
+    cool = s.light_material("cool_light", (4.0, 6.0, 10.0))
+    tri = [face([(-0.25, 0.0, -0.2), (0.25, 0.0, -0.2), (0.0, 0.0, 0.3)], DOWN)]
+    a = math.radians(-20.0)           # turns the -Y normal toward -X (the centre)
+    c, sn = math.cos(a), math.sin(a)
+    rows = [[c, -sn, 0.0, 1.0],
+            [sn, c, 0.0, 1.8],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0]]
+    s.obj("cool_light", tri, cool, indexed=False, matrix=matrix_column_major(rows))
+    s.camera(eye=(0.0, 1.6, 3.6), target=(0.0, 0.3, 0.0))
+    return s
+
+
+def scene_edge_in_light_plane():
+    """Occluder box beside the light whose top face lies exactly in the light's plane (y = 1.5) and whose top edge z = 0.25 is collinear with a light edge.
+
+    Light: square x, z in [-0.25, 0.25] at y = 1.5 facing down.  Box: x in
+    [0.5, 1], y in [1, 1.5], z in [-0.25, 0.25]; it does not overlap the
+    light.  All coordinates dyadic.
+    """
+    s = Scene("edge_in_light_plane")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 1.5), light)
+    s.obj("box", box(0.5, 1.0, 1.0, 1.5, -0.25, 0.25), white)
+    return s
+
+
+def scene_vertex_on_ev_plane():
+    """Lower occluders with vertices exactly on the critical plane z = 0.25 spanned by the light edge (z = 0.25, y = 2) and the parallel top edge of an upper occluder.
+
+    Light corners (+-0.25, 2, +-0.25).  Occluder A: x in [-0.5, 0.5],
+    y in [0.9375, 1], z in [0, 0.25]; its top edge (-0.5..0.5, 1, 0.25) is
+    parallel to the light edge z = 0.25, so the EV/EE plane through them is
+    z = 0.25.  Occluder B (box, z in [0.25, 0.5625], lower) has a whole face
+    in that plane; occluder C (tetrahedron) touches it with a single vertex
+    (0.625, 0.5, 0.25).  All coordinates are multiples of 1/64.
+    """
+    s = Scene("vertex_on_ev_plane")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 2.0), light)
+    s.obj("occluder_a", box(-0.5, 0.5, 0.9375, 1.0, 0.0, 0.25), white)
+    s.obj("occluder_b", box(-0.375, 0.125, 0.25, 0.5, 0.25, 0.5625), white)
+    s.obj("occluder_c", tetrahedron((0.625, 0.5, 0.25), (0.5, 0.25, 0.5),
+                                    (0.75, 0.25, 0.5), (0.625, 0.25, 0.375)), white)
+    return s
+
+
+def scene_parallel_edges():
+    """Axis-aligned occluder boxes at four heights whose edges are exactly parallel to each other and to the light's edges, several sharing x/z coordinates with the light edges (degenerate D1 case).
+
+    Light: square x, z in [-0.25, 0.25] at y = 2.  All coordinates dyadic;
+    the lowest box rests on the floor.
+    """
+    s = Scene("parallel_edges")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 2.0), light)
+    s.obj("box1", box(-0.5, 0.5, 1.25, 1.3125, -0.125, 0.125), white)
+    s.obj("box2", box(-0.25, 0.75, 0.875, 0.9375, 0.0, 0.25), white)
+    s.obj("box3", box(-0.75, 0.25, 0.5, 0.5625, -0.25, 0.0), white)
+    s.obj("box4", box(-0.25, 0.25, 0.0, 0.25, 0.25, 0.5), white)
+    return s
+
+
+def scene_touching_light_plane():
+    """Occluder box whose top face is exactly in the light's plane (y = 1.5) and partly under the light, so the occluder touches the light and overlaps its outline.
+
+    Light: x, z in [-0.25, 0.25] at y = 1.5 facing down.  Box: x in
+    [0.125, 0.625], y in [1, 1.5], z in [-0.125, 0.375]; the overlap with the
+    light is x in [0.125, 0.25], z in [-0.125, 0.25].  All coordinates dyadic.
+    """
+    s = Scene("touching_light_plane")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 1.5), light)
+    s.obj("box", box(0.125, 0.625, 1.0, 1.5, -0.125, 0.375), white)
+    return s
+
+
+def scene_sliver():
+    """Sliver occluders: a closed 1.0 x 0.3 m box only 5e-5 m thick standing on edge on the floor, and a thin triangular plate whose top/bottom triangles have a ~0.002 rad angle.
+
+    The sliver box spans x in [-0.5, 0.5], y in [0, 0.3], z in
+    [-2.5e-5, 2.5e-5].  The triangle plate is a closed prism (1/64 m thick,
+    y in [1, 1.015625]) over the triangle (-0.5, 0.25), (0.5, 0.25),
+    (0.5, 0.25 + 1/512).  Light: x, z in [-0.25, 0.25] at y = 2.
+    """
+    s = Scene("sliver")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 2.0), light)
+    s.obj("sliver_box", box(-0.5, 0.5, 0.0, 0.3, -2.5e-5, 2.5e-5), white)
+    s.obj("sliver_triangle", prism([(-0.5, 0.25), (0.5, 0.25), (0.5, 0.25 + 1 / 512)],
+                                   1.0, 1.0 + 1 / 64), white)
+    return s
+
+
+def scene_offset_1e4():
+    """The single_occluder set-up translated by (1e4, 0, 1e4) in the vertex data; all coordinates are multiples of 1/64 so they stay exact in float32 (spacing ~1e-3 at 1e4): plate 38/64 m wide, y in [51/64, 52/64].
+
+    Tests: precision far from the origin.  Floor 4 x 4 m, light 0.5 m square
+    at y = 2, plate x, z in [-19/64, 19/64] (0.59375 m instead of 0.6 m) and
+    1/64 m thick (instead of 0.02 m) at height ~0.8 m, all offset by 10000 m
+    in x and z.
+    """
+    s = Scene("offset_1e4")
+    white = s.material("white", WHITE)
+    ox, oz = 10000.0, 10000.0
+    s.obj("floor", [rect_y(ox - 2, ox + 2, oz - 2, oz + 2, 0.0, UP)], white)
+    h = 19 / 64
+    s.obj("plate", box(ox - h, ox + h, 51 / 64, 52 / 64, oz - h, oz + h), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(ox, oz, 0.5, 0.5, 2.0), light)
+    return s
+
+
+def scene_receiver_coplanar_with_light():
+    """A light quad set into a hole in a large white ceiling (4 quads around the hole, coplanar with the light, facing down) over a floor and one occluder: a receiver coplanar with the light and sharing its edges.
+
+    Ceiling y = 2, x, z in [-2, 2], hole = light = x, z in [-0.25, 0.25].
+    The ceiling quads are arranged as a pinwheel around the hole.  The
+    occluder is a box x, z in [-0.375, 0.375], y in [1, 1.0625].
+    """
+    s = Scene("receiver_coplanar_with_light")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    y, h, H = 2.0, 0.25, 2.0
+    s.obj("ceiling", [rect_y(-H, h, h, H, y, DOWN),      # pinwheel around the hole
+                      rect_y(h, H, -h, H, y, DOWN),
+                      rect_y(-h, H, -H, -h, y, DOWN),
+                      rect_y(-H, -h, -H, h, y, DOWN)], white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 2 * h, 2 * h, y), light)
+    s.obj("occluder", box(-0.375, 0.375, 1.0, 1.0625, -0.375, 0.375), white)
+    return s
+
+
+def scene_t_junctions():
+    """T-junctions: the floor is one quad on the left half and two on the right (vertex (0, 0, 0) in the middle of the left quad's edge), and the occluder's bottom face is three triangles with a T-junction on its diagonal.
+
+    Floor: x in [-2, 0] one quad; x in [0, 2] split at z = 0.  Occluder: box
+    x, z in [-0.25, 0.25], y in [0.5, 1], floating over the floor's T-junction;
+    its bottom face ABCD is split into triangles (A, B, M), (B, C, M) and
+    (C, D, A) with M the midpoint of the diagonal AC, an edge of (C, D, A).
+    Light: x, z in [-0.25, 0.25] at y = 2.
+    """
+    s = Scene("t_junctions")
+    white = s.material("white", WHITE)
+    s.obj("floor", [rect_y(-2.0, 0.0, -2.0, 2.0, 0.0, UP),
+                    rect_y(0.0, 2.0, -2.0, 0.0, 0.0, UP),
+                    rect_y(0.0, 2.0, 0.0, 2.0, 0.0, UP)], white)
+    x0, x1, y0, y1, z0, z1 = -0.25, 0.25, 0.5, 1.0, -0.25, 0.25
+    a, b, c, d = (x0, y0, z0), (x1, y0, z0), (x1, y0, z1), (x0, y0, z1)
+    m = mean([a, c])
+    faces = [f for f in box(x0, x1, y0, y1, z0, z1) if newell_normal(f)[1] >= 0.0]
+    faces += [face([a, b, m], DOWN), face([b, c, m], DOWN), face([c, d, a], DOWN)]
+    s.obj("occluder", faces, white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.5, 0.5, 2.0), light)
+    return s
+
+
+# (relative path, builder, format); format is "gltf", "gltf+bin" or "glb".
+SCENES = [
+    ("cornell.gltf", scene_cornell, "gltf"),
+    ("single_occluder.gltf", scene_single_occluder, "gltf"),
+    ("skew_bars.gltf", scene_skew_bars, "gltf"),
+    ("boxes_on_floor.glb", scene_boxes_on_floor, "glb"),
+    ("two_lights.gltf", scene_two_lights, "gltf+bin"),
+    ("hard/edge_in_light_plane.gltf", scene_edge_in_light_plane, "gltf"),
+    ("hard/vertex_on_ev_plane.gltf", scene_vertex_on_ev_plane, "gltf"),
+    ("hard/parallel_edges.gltf", scene_parallel_edges, "gltf"),
+    ("hard/touching_light_plane.gltf", scene_touching_light_plane, "gltf"),
+    ("hard/sliver.gltf", scene_sliver, "gltf"),
+    ("hard/offset_1e4.gltf", scene_offset_1e4, "gltf"),
+    ("hard/receiver_coplanar_with_light.gltf", scene_receiver_coplanar_with_light, "gltf"),
+    ("hard/t_junctions.gltf", scene_t_junctions, "gltf"),
+]
+
+
+def write_readme(out_dir):
+    lines = [
+        "# Penumbra test scenes",
+        "",
+        "Generated by `tools/make_scenes.py` (run `python3 tools/make_scenes.py`",
+        "from the repository root); do not edit the scene files by hand, and edit",
+        "the scene docstrings in the script rather than this list.",
+        "",
+        "Conventions: metres, Y up, triangles only, float32 positions, one-sided",
+        "faces wound counter-clockwise around their normal (solids outward, room",
+        "walls inward, floors up, lights toward what they light), vertices split",
+        "per face, diffuse reflectance in `baseColorFactor`, lights as emissive",
+        "materials with `KHR_materials_emissive_strength` (radiance =",
+        "`emissiveFactor * emissiveStrength`).  Scenes under `hard/` are",
+        "degenerate configurations and have no camera (the renderer's default",
+        "camera is used).",
+        "",
+    ]
+    for rel, builder, _ in SCENES:
+        extra = " (+ `two_lights.bin`)" if rel == "two_lights.gltf" else ""
+        summary = builder.__doc__.strip().splitlines()[0]
+        lines.append("- `%s`%s — %s" % (rel, extra, summary))
+    lines.append("")
+    path = out_dir / "README.md"
+    path.write_text("\n".join(lines), encoding="utf-8")
+    return path
+
+
+# ---------------------------------------------------------------------------
+# Checker: re-reads the files independently of the writer
+# ---------------------------------------------------------------------------
+
+class CheckError(Exception):
+    pass
+
+
+def require(cond, msg):
+    if not cond:
+        raise CheckError(msg)
+
+
+def load_gltf(path):
+    """Return (doc, [buffer bytes]) for a .gltf or .glb file."""
+    raw = path.read_bytes()
+    glb_bin = None
+    if path.suffix == ".glb":
+        require(len(raw) >= 20, "GLB too short")
+        magic, version, total = struct.unpack_from("<4sII", raw, 0)
+        require(magic == b"glTF" and version == 2, "bad GLB header")
+        require(total == len(raw), "GLB length %d != file size %d" % (total, len(raw)))
+        jlen, jtype = struct.unpack_from("<I4s", raw, 12)
+        require(jtype == b"JSON" and jlen % 4 == 0, "bad GLB JSON chunk")
+        doc = json.loads(raw[20:20 + jlen].decode("utf-8"))
+        off = 20 + jlen
+        if off < len(raw):
+            blen, btype = struct.unpack_from("<I4s", raw, off)
+            require(btype == b"BIN\0" and blen % 4 == 0, "bad GLB BIN chunk")
+            require(off + 8 + blen == len(raw), "GLB BIN chunk length mismatch")
+            glb_bin = raw[off + 8:off + 8 + blen]
+    else:
+        doc = json.loads(raw.decode("utf-8"))
+    buffers = []
+    for i, b in enumerate(doc.get("buffers", [])):
+        uri = b.get("uri")
+        if uri is None:
+            require(i == 0 and glb_bin is not None, "buffer %d has no data" % i)
+            data = glb_bin
+            require(len(data) >= b["byteLength"] and len(data) - b["byteLength"] < 4,
+                    "GLB BIN chunk size %d vs byteLength %d" % (len(data), b["byteLength"]))
+            data = data[:b["byteLength"]]
+        elif uri.startswith("data:"):
+            head, _, payload = uri.partition(",")
+            require(head == "data:application/octet-stream;base64", "bad data URI")
+            data = base64.b64decode(payload, validate=True)
+        else:
+            data = (path.parent / uri).read_bytes()
+        require(len(data) == b["byteLength"],
+                "buffer %d: %d bytes, byteLength %d" % (i, len(data), b["byteLength"]))
+        buffers.append(data)
+    return doc, buffers
+
+
+def read_accessor(doc, buffers, index):
+    acc = doc["accessors"][index]
+    view = doc["bufferViews"][acc["bufferView"]]
+    data = buffers[view["buffer"]]
+    voff = view.get("byteOffset", 0)
+    require(voff % 4 == 0, "bufferView byteOffset %d not aligned to 4" % voff)
+    require(voff + view["byteLength"] <= len(data), "bufferView exceeds its buffer")
+    require("byteStride" not in view, "unexpected byteStride")
+    ncomp = NUM_COMPONENTS[acc["type"]]
+    csize = BYTE_SIZE[acc["componentType"]]
+    aoff = acc.get("byteOffset", 0)
+    require((voff + aoff) % 4 == 0, "accessor %d not aligned to 4" % index)
+    nbytes = acc["count"] * ncomp * csize
+    require(acc["count"] > 0, "accessor %d is empty" % index)
+    require(aoff + nbytes <= view["byteLength"], "accessor %d exceeds its view" % index)
+    fmt = {5120: "b", 5121: "B", 5122: "h", 5123: "H", 5125: "I", 5126: "f"}
+    flat = struct.unpack_from("<%d%s" % (acc["count"] * ncomp, fmt[acc["componentType"]]),
+                              data, voff + aoff)
+    if ncomp == 1:
+        return acc, list(flat)
+    return acc, [tuple(flat[i:i + ncomp]) for i in range(0, len(flat), ncomp)]
+
+
+def mat_mul(a, b):
+    return [[sum(a[r][k] * b[k][c] for k in range(4)) for c in range(4)] for r in range(4)]
+
+
+def node_matrix(node):
+    if "matrix" in node:
+        m = node["matrix"]
+        require(len(m) == 16, "matrix needs 16 numbers")
+        return [[m[c * 4 + r] for c in range(4)] for r in range(4)]
+    t = node.get("translation", [0.0, 0.0, 0.0])
+    x, y, z, w = node.get("rotation", [0.0, 0.0, 0.0, 1.0])
+    require(abs(x * x + y * y + z * z + w * w - 1.0) < 1e-6, "rotation not unit")
+    sx, sy, sz = node.get("scale", [1.0, 1.0, 1.0])
+    r = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    return [[r[0][0] * sx, r[0][1] * sy, r[0][2] * sz, t[0]],
+            [r[1][0] * sx, r[1][1] * sy, r[1][2] * sz, t[1]],
+            [r[2][0] * sx, r[2][1] * sy, r[2][2] * sz, t[2]],
+            [0.0, 0.0, 0.0, 1.0]]
+
+
+def transform_point(m, p):
+    return tuple(m[r][0] * p[0] + m[r][1] * p[1] + m[r][2] * p[2] + m[r][3] for r in range(3))
+
+
+def world_nodes(doc):
+    """Yield (node index, world matrix) for every node of the default scene,
+    checking that the node graph is a forest."""
+    identity = [[1.0 if r == c else 0.0 for c in range(4)] for r in range(4)]
+    seen = set()
+    stack = [(n, identity) for n in reversed(doc["scenes"][doc.get("scene", 0)]["nodes"])]
+    while stack:
+        index, parent = stack.pop()
+        require(index not in seen, "node %d reached twice" % index)
+        seen.add(index)
+        node = doc["nodes"][index]
+        m = mat_mul(parent, node_matrix(node))
+        yield index, m
+        for child in reversed(node.get("children", [])):
+            stack.append((child, m))
+    require(seen == set(range(len(doc["nodes"]))), "some nodes are not in the scene")
+
+
+def check_file(path, expect_camera):
+    """Validate one scene file; return a dict of statistics."""
+    doc, buffers = load_gltf(path)
+    require(doc["asset"]["version"] == "2.0", "asset.version must be 2.0")
+    require(doc["asset"].get("generator") == GENERATOR, "unexpected generator")
+    require(doc.get("scene") == 0 and len(doc.get("scenes", [])) >= 1, "scene/scenes")
+
+    # Materials.
+    emissive = set()
+    for i, mat in enumerate(doc.get("materials", [])):
+        pbr = mat["pbrMetallicRoughness"]
+        require(len(pbr["baseColorFactor"]) == 4 and pbr["baseColorFactor"][3] == 1.0,
+                "material %d baseColorFactor" % i)
+        require(pbr["metallicFactor"] == 0.0 and pbr["roughnessFactor"] == 1.0,
+                "material %d metallic/roughness" % i)
+        e = mat.get("emissiveFactor", [0.0, 0.0, 0.0])
+        if max(e) > 0.0:
+            require(abs(max(e) - 1.0) < 1e-12, "material %d emissiveFactor not normalised" % i)
+            strength = mat["extensions"][EMISSIVE_EXT]["emissiveStrength"]
+            require(strength > 0.0, "material %d emissiveStrength" % i)
+            require(EMISSIVE_EXT in doc.get("extensionsUsed", []), "extension not listed")
+            require(pbr["baseColorFactor"][:3] == [0.0, 0.0, 0.0], "lights must be black")
+            emissive.add(i)
+
+    # Meshes: accessors, index ranges, min/max; gather local triangles.
+    mesh_tris = []
+    for mi, mesh in enumerate(doc["meshes"]):
+        tris = []
+        for prim in mesh["primitives"]:
+            require(prim.get("mode", 4) == TRIANGLES and "mode" in prim,
+                    "mesh %d: mode must be 4" % mi)
+            acc, pos = read_accessor(doc, buffers, prim["attributes"]["POSITION"])
+            require(acc["componentType"] == FLOAT and acc["type"] == "VEC3",
+                    "mesh %d: POSITION must be float VEC3" % mi)
+            require("min" in acc and "max" in acc, "mesh %d: POSITION min/max missing" % mi)
+            for k in range(3):
+                require(f32(acc["min"][k]) == min(p[k] for p in pos) and
+                        f32(acc["max"][k]) == max(p[k] for p in pos),
+                        "mesh %d: POSITION min/max do not match the data" % mi)
+            if "indices" in prim:
+                iacc, idx = read_accessor(doc, buffers, prim["indices"])
+                require(iacc["componentType"] in (USHORT, UINT) and iacc["type"] == "SCALAR",
+                        "mesh %d: bad index type" % mi)
+                require(all(0 <= i < len(pos) for i in idx), "mesh %d: index out of range" % mi)
+                require(set(idx) == set(range(len(pos))), "mesh %d: unused vertices" % mi)
+            else:
+                idx = list(range(len(pos)))
+            require(len(idx) % 3 == 0, "mesh %d: not a triangle list" % mi)
+            mat = prim.get("material")
+            require(mat is not None, "mesh %d: no material" % mi)
+            tris.extend(((pos[idx[i]], pos[idx[i + 1]], pos[idx[i + 2]]), mat)
+                        for i in range(0, len(idx), 3))
+        mesh_tris.append(tris)
+
+    # World-space instances.
+    instances, cameras = [], []
+    for ni, m in world_nodes(doc):
+        node = doc["nodes"][ni]
+        if "mesh" in node:
+            tris = [(tuple(transform_point(m, p) for p in t), mat)
+                    for t, mat in mesh_tris[node["mesh"]]]
+            instances.append((node.get("name", str(ni)), tris))
+        if "camera" in node:
+            cameras.append((doc["cameras"][node["camera"]], m))
+    all_pts = [p for _, tris in instances for t, _ in tris for p in t]
+    lo = [min(p[k] for p in all_pts) for k in range(3)]
+    hi = [max(p[k] for p in all_pts) for k in range(3)]
+    interior = tuple((lo[k] + hi[k]) / 2 for k in range(3))
+    diag = length(sub(tuple(hi), tuple(lo)))
+
+    n_lights = n_closed = 0
+    for name, tris in instances:
+        normals = []
+        for t, _ in tris:
+            n = cross(sub(t[1], t[0]), sub(t[2], t[0]))
+            require(length(n) > 0.0, "%s: degenerate triangle" % name)
+            normals.append(n)
+        area = sum(length(n) for n in normals) / 2
+        vector_area = mul((sum(n[0] for n in normals), sum(n[1] for n in normals),
+                           sum(n[2] for n in normals)), 0.5)
+        closed = length(vector_area) <= 1e-6 * area
+        if closed:
+            # Closed convex solid: its vertex centroid is behind every face,
+            # and the signed volume is positive (outward normals).
+            n_closed += 1
+            verts = sorted({p for t, _ in tris for p in t})
+            c = mean(verts)
+            for (t, _), n in zip(tris, normals):
+                require(dot(normalize(n), sub(c, t[0])) < -1e-12 * diag,
+                        "%s: face not oriented outward (or solid not convex)" % name)
+            vol = sum(dot(t[0], cross(t[1], t[2])) for t, _ in tris) / 6
+            require(vol > 0.0, "%s: negative volume" % name)
+        else:
+            # Open planar surface (floor, wall, light): must face the interior.
+            nu = normalize(vector_area)
+            p0 = tris[0][0][0]
+            for t, _ in tris:
+                for p in t:
+                    require(abs(dot(nu, sub(p, p0))) <= 1e-6 * diag,
+                            "%s: neither a closed solid nor planar (a flipped face?)" % name)
+            for (t, _), n in zip(tris, normals):
+                require(dot(n, nu) > 0.0, "%s: inconsistent winding" % name)
+                require(dot(n, sub(interior, t[0])) > 0.0,
+                        "%s: faces away from the scene interior" % name)
+        mats = {mat for _, mat in tris}
+        if mats & emissive:
+            require(mats <= emissive and not closed and len(tris) <= 2,
+                    "%s: a light must be a planar triangle or quad" % name)
+            n_lights += 1
+    require(n_lights >= 1, "no emissive light")
+
+    if expect_camera:
+        require(len(cameras) == 1, "expected exactly one camera")
+        cam, m = cameras[0]
+        require(cam["type"] == "perspective", "camera must be perspective")
+        persp = cam["perspective"]
+        require(persp["yfov"] > 0 and persp["znear"] > 0 and persp["aspectRatio"] > 0,
+                "bad perspective parameters")
+        eye = (m[0][3], m[1][3], m[2][3])
+        axes = [normalize((m[0][k], m[1][k], m[2][k])) for k in range(3)]
+        rel = sub(interior, eye)
+        xc, yc, zc = dot(rel, axes[0]), dot(rel, axes[1]), dot(rel, axes[2])
+        t = math.tan(persp["yfov"] / 2)
+        require(zc < 0 and abs(yc / zc) < t and abs(xc / zc) < t * persp["aspectRatio"],
+                "the scene centre is not in the camera's view")
+    else:
+        require(not cameras, "hard/ scenes must not have a camera")
+
+    if path.stem == "skew_bars":
+        check_skew_bars(instances)
+
+    return {"nodes": len(doc["nodes"]), "meshes": len(doc["meshes"]),
+            "triangles": sum(len(t) for _, t in instances), "lights": n_lights,
+            "closed": n_closed, "open": len(instances) - n_closed}
+
+
+def check_skew_bars(instances):
+    """No two bars (nor a bar and the axis-aligned floor/light) have
+    parallel edges."""
+    dirs = {}
+    for name, tris in instances:
+        ds = []
+        for t, _ in tris:
+            for i in range(3):
+                d = normalize(sub(t[(i + 1) % 3], t[i]))
+                ds.append(d)
+        dirs[name] = ds
+    names = [n for n in dirs if n.startswith("bar")]
+    require(len(names) == 6, "skew_bars needs 6 bars")
+    for i, a in enumerate(names):
+        for b in names[i + 1:] + ["floor", "light"]:
+            for u in dirs[a]:
+                for v in dirs[b]:
+                    require(length(cross(u, v)) > math.sin(math.radians(0.5)),
+                            "skew_bars: %s and %s have parallel edges" % (a, b))
+
+
+# ---------------------------------------------------------------------------
+
+def main(argv=None):
+    default_out = Path(__file__).resolve().parent.parent / "scenes"
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=default_out,
+                    help="output directory (default: %(default)s)")
+    ap.add_argument("--check-only", action="store_true",
+                    help="do not write anything, only check existing files")
+    args = ap.parse_args(argv)
+    out = args.out
+
+    stats = {}
+    if not args.check_only:
+        for rel, builder, fmt in SCENES:
+            path = out / rel
+            path.parent.mkdir(parents=True, exist_ok=True)
+            scene = builder()
+            if fmt == "glb":
+                files = write_glb(scene, path)
+            else:
+                files = write_gltf(scene, path, external_bin=(fmt == "gltf+bin"))
+            stats[rel] = (scene.faces, scene.triangles, files)
+        write_readme(out)
+
+    failures = 0
+    print("%-40s %9s %6s %6s %7s" % ("scene", "bytes", "faces", "tris", "check"))
+    for rel, builder, fmt in SCENES:
+        path = out / rel
+        try:
+            info = check_file(path, expect_camera=not rel.startswith("hard/"))
+            status = "ok"
+        except (CheckError, OSError, KeyError, ValueError, struct.error) as e:
+            info, status = None, "FAIL: %s" % e
+            failures += 1
+        size = path.stat().st_size if path.exists() else 0
+        if fmt == "gltf+bin" and path.with_suffix(".bin").exists():
+            size += path.with_suffix(".bin").stat().st_size
+        faces = stats[rel][0] if rel in stats else "-"
+        tris = info["triangles"] if info else "-"
+        print("%-40s %9d %6s %6s  %s" % (rel, size, faces, tris, status))
+    if failures:
+        print("%d scene(s) failed the check" % failures, file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,362 @@
+// penumbra: the command-line front end. Subcommands: render, irradiance, info.
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "penumbra/radiosity/direct_irradiance.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/progress.hpp"
+#include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/render.hpp"
+
+using namespace penumbra;
+
+namespace {
+
+const char* kUsage = R"(penumbra — exact soft shadows from polygonal area lights
+
+usage: penumbra <command> [options]
+
+commands:
+  render SCENE -o OUT.exr     render the scene's direct light to a linear float EXR
+  irradiance SCENE --points IN.csv
+                              direct irradiance at points on the scene's faces
+  info SCENE                  faces, edges, vertices, lights, bounds after welding/merging
+
+Run 'penumbra <command> --help' for a command's options.
+)";
+
+const char* kRenderUsage = R"(usage: penumbra render SCENE -o OUT.exr [options]
+
+Renders SCENE (.gltf or .glb) through its camera (or a default one framing the scene):
+pixel = emitted radiance where a light is seen, else reflectance × E / π, where E is the
+direct irradiance from every area light. Writes linear float RGB OpenEXR.
+
+options:
+  -o, --output OUT.exr    output image (required)
+  --width W               image width in pixels (default 256)
+  --height H              image height (default: from the camera's aspect ratio, else W)
+  --spp S                 stratified camera samples per pixel, box filter (default 4)
+  --method M              bruteforce: exact visible light per shading point (default)
+                          mc: Monte Carlo, stratified light samples + Embree shadow rays
+  --light-samples N       samples per light per shading point for mc (default 64)
+  --seed N                random seed (default 1)
+  --png PREVIEW.png       also write an sRGB 8-bit preview (clamped, no tone mapping)
+  --quiet                 no progress bar or statistics
+)";
+
+const char* kIrradianceUsage = R"(usage: penumbra irradiance SCENE --points IN.csv [options]
+
+IN.csv has one point per line, 'x,y,z' (an optional header line); every point must lie on a
+face of the scene. Writes a header and 'x,y,z,face,E_r,E_g,E_b' per point (direct
+irradiance in W/m² per unit radiance, full double precision); with --method mc three more
+columns give each channel's standard error (sigma_r,sigma_g,sigma_b).
+
+options:
+  --points IN.csv         query points (required)
+  -o, --output OUT.csv    output (default: standard output)
+  --method M              bruteforce (default, exact) or mc
+  --light-samples N       samples per light per point for mc (default 4096)
+  --seed N                random seed (default 1)
+  --quiet                 no progress or statistics on stderr
+)";
+
+const char* kInfoUsage = R"(usage: penumbra info SCENE
+
+Prints the scene after welding split vertices and merging coplanar adjacent triangles of
+one material into polygonal faces: counts of input triangles, vertices, faces, edges, and
+each light's area, radiance and polygon, the bounding box and the camera.
+)";
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;
+  std::vector<std::string> flags;
+};
+
+[[noreturn]] void usage_error(const std::string& msg, const char* usage) {
+  std::fprintf(stderr, "penumbra: %s\n\n%s", msg.c_str(), usage);
+  std::exit(2);
+}
+
+// Parses "--name value" options from the table of known names; a flag takes no value.
+Args parse(int argc, char** argv, const std::map<std::string, bool>& known, const char* usage) {
+  Args a;
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "-h" || s == "--help") { std::fputs(usage, stdout); std::exit(0); }
+    if (s == "-o") s = "--output";
+    if (s.rfind("--", 0) == 0) {
+      std::string value;
+      const auto eq = s.find('=');
+      if (eq != std::string::npos) { value = s.substr(eq + 1); s = s.substr(0, eq); }
+      auto it = known.find(s);
+      if (it == known.end()) usage_error("unknown option '" + s + "'", usage);
+      if (it->second) {  // takes a value
+        if (eq == std::string::npos) {
+          if (i + 1 >= argc) usage_error("option '" + s + "' needs a value", usage);
+          value = argv[++i];
+        }
+        a.options[s] = value;
+      } else {
+        a.flags.push_back(s);
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+bool has_flag(const Args& a, const std::string& f) {
+  return std::find(a.flags.begin(), a.flags.end(), f) != a.flags.end();
+}
+
+long long int_option(const Args& a, const std::string& name, long long def, long long lo, long long hi,
+                     const char* usage) {
+  auto it = a.options.find(name);
+  if (it == a.options.end()) return def;
+  char* end = nullptr;
+  const long long v = std::strtoll(it->second.c_str(), &end, 10);
+  if (it->second.empty() || *end != 0 || v < lo || v > hi)
+    usage_error(name + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "], not '" + it->second + "'",
+                usage);
+  return v;
+}
+
+std::string scene_arg(const Args& a, const char* usage) {
+  if (a.positional.size() != 1) usage_error(a.positional.empty() ? "missing SCENE" : "expected one SCENE", usage);
+  return a.positional[0];
+}
+
+Scene load_scene(const std::string& path, bool quiet) {
+  Scene scene = load_gltf(path);
+  if (!quiet)
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "penumbra: warning: %s\n", w.c_str());
+  return scene;
+}
+
+int cmd_render(int argc, char** argv) {
+  const Args a = parse(argc, argv,
+                       {{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
+                        {"--method", true}, {"--light-samples", true}, {"--seed", true},
+                        {"--png", true}, {"--quiet", false}},
+                       kRenderUsage);
+  const std::string path = scene_arg(a, kRenderUsage);
+  if (!a.options.count("--output")) usage_error("missing -o OUT.exr", kRenderUsage);
+  RenderParams p;
+  p.width = int(int_option(a, "--width", 256, 1, 16384, kRenderUsage));
+  p.height = int(int_option(a, "--height", 0, 1, 16384, kRenderUsage));
+  p.spp = int(int_option(a, "--spp", 4, 1, 65536, kRenderUsage));
+  p.light_samples = int(int_option(a, "--light-samples", 64, 1, 1 << 24, kRenderUsage));
+  p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
+  if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), p.method))
+    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce or mc)", kRenderUsage);
+  const bool quiet = has_flag(a, "--quiet");
+  p.progress = !quiet;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(path, quiet);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RenderStats st;
+  const Image img = render(scene, p, &st);
+  write_image(img, a.options.at("--output"));
+  if (a.options.count("--png")) write_image(img, a.options.at("--png"));
+  if (!quiet) {
+    const double pixels = double(img.width) * img.height;
+    std::fprintf(stderr,
+                 "penumbra: %s: %dx%d, %d spp, method %s, camera %s\n"
+                 "  load %.3f s, render %.3f s (%.2f us/pixel, %.2f us/shading point, 2 cores)\n"
+                 "  shading points %lld",
+                 a.options.at("--output").c_str(), img.width, img.height, p.spp, to_string(p.method),
+                 scene.camera.source.c_str(), load_s, st.seconds, 1e6 * st.seconds / pixels,
+                 st.shading_points ? 1e6 * st.seconds / st.shading_points : 0.0, st.shading_points);
+    if (p.method == DirectMethod::mc)
+      std::fprintf(stderr, ", shadow rays %lld (%d per light per point)\n", st.shadow_rays, p.light_samples);
+    else
+      std::fprintf(stderr, ", occluder faces per point-light: %.2f tested, %.2f projected; %.1f%% needed Booleans\n",
+                   double(st.backprojection.faces_tested) / std::max(1LL, st.backprojection.queries),
+                   double(st.backprojection.faces_projected) / std::max(1LL, st.backprojection.queries),
+                   100.0 * st.backprojection.boolean_queries / std::max(1LL, st.backprojection.queries));
+  }
+  return 0;
+}
+
+int cmd_irradiance(int argc, char** argv) {
+  const Args a = parse(argc, argv,
+                       {{"--points", true}, {"--output", true}, {"--method", true},
+                        {"--light-samples", true}, {"--seed", true}, {"--quiet", false}},
+                       kIrradianceUsage);
+  const std::string path = scene_arg(a, kIrradianceUsage);
+  if (!a.options.count("--points")) usage_error("missing --points IN.csv", kIrradianceUsage);
+  DirectMethod method = DirectMethod::bruteforce;
+  if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), method))
+    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce or mc)", kIrradianceUsage);
+  const int samples = int(int_option(a, "--light-samples", 4096, 1, 1 << 26, kIrradianceUsage));
+  const uint64_t seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kIrradianceUsage));
+  const bool quiet = has_flag(a, "--quiet");
+  const Scene scene = load_scene(path, quiet);
+  if (scene.lights.empty()) throw InputError(path + ": the scene has no emissive material, so nothing is lit");
+
+  // Read the points.
+  const std::string in_path = a.options.at("--points");
+  std::ifstream in(in_path);
+  if (!in) throw InputError(in_path + ": cannot open");
+  struct Query { Vec3 p; int face; };
+  std::vector<Query> queries;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    double v[3];
+    char* s = line.data();
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(s, &end);
+      ok = end != s;
+      s = end;
+      while (*s == ' ' || *s == '\t') ++s;
+      if (k < 2) { ok = ok && *s == ','; ++s; }
+    }
+    ok = ok && (*s == 0 || *s == ',');
+    if (!ok) {
+      if (queries.empty() && line_no == 1) continue;  // a header line
+      throw InputError(in_path + ":" + std::to_string(line_no) + ": expected 'x,y,z', got '" + line + "'");
+    }
+    const Vec3 p{v[0], v[1], v[2]};
+    if (!is_finite(p)) throw InputError(in_path + ":" + std::to_string(line_no) + ": coordinate is not finite");
+    const int face = locate_face(scene, p);
+    if (face < 0)
+      throw InputError(in_path + ":" + std::to_string(line_no) + ": point (" + std::to_string(v[0]) + ", " +
+                       std::to_string(v[1]) + ", " + std::to_string(v[2]) + ") lies on no face of " + path);
+    queries.push_back({p, face});
+  }
+
+  std::vector<Rgb> e(queries.size()), sigma(queries.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<MonteCarloDirect> mc;
+  std::unique_ptr<DirectIrradianceOracle> oracle;
+  if (method == DirectMethod::mc) {
+    tracer = std::make_unique<RayTracer>(scene.mesh);
+    mc = std::make_unique<MonteCarloDirect>(scene, *tracer);
+  } else {
+    oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
+  }
+  Progress progress("irradiance", (long long)queries.size(), !quiet && queries.size() > 10000);
+  tbb::parallel_for(size_t(0), queries.size(), [&](size_t i) {
+    const Query& q = queries[i];
+    const Face& f = scene.mesh.faces[q.face];
+    const Vec3 p = q.p - (dot(f.normal, q.p) - f.offset) * f.normal;  // onto the plane
+    if (oracle) {
+      e[i] = oracle->irradiance(p, f.normal, q.face);
+    } else {
+      Pcg32 rng(seed * 0x9e3779b97f4a7c15ULL + i);
+      const RgbEstimate est = mc->irradiance(p, f.normal, q.face, samples, rng);
+      e[i] = est.value;
+      sigma[i] = est.sigma;
+    }
+    progress.advance();
+  });
+  progress.finish();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (a.options.count("--output")) {
+    file.open(a.options.at("--output"));
+    if (!file) throw InputError(a.options.at("--output") + ": cannot write");
+    out = &file;
+  }
+  *out << "x,y,z,face,E_r,E_g,E_b" << (mc ? ",sigma_r,sigma_g,sigma_b" : "") << "\n";
+  char buf[512];
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const Query& q = queries[i];
+    int n = std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g", q.p.x, q.p.y, q.p.z,
+                          q.face, e[i].r, e[i].g, e[i].b);
+    if (mc) std::snprintf(buf + n, sizeof buf - n, ",%.17g,%.17g,%.17g", sigma[i].r, sigma[i].g, sigma[i].b);
+    *out << buf << "\n";
+  }
+  if (!quiet)
+    std::fprintf(stderr, "penumbra: %zu points, method %s, %.3f s (%.2f us/point, 2 cores)\n", queries.size(),
+                 to_string(method), secs, queries.empty() ? 0.0 : 1e6 * secs / queries.size());
+  return 0;
+}
+
+int cmd_info(int argc, char** argv) {
+  const Args a = parse(argc, argv, {}, kInfoUsage);
+  const std::string path = scene_arg(a, kInfoUsage);
+  const Scene scene = load_scene(path, false);
+  const Polyhedra& m = scene.mesh;
+  size_t flat = 0, boundary = 0, loops = 0, holes = 0, nonconvex = 0;
+  for (const Edge& e : m.edges) { flat += e.flat; boundary += e.faces.size() == 1; }
+  for (const Face& f : m.faces) {
+    loops += f.loops.size();
+    for (const auto& l : f.loops) {
+      std::vector<Vec3> pts;
+      for (int v : l) pts.push_back(m.vertices[v]);
+      holes += signed_area(pts, f.normal) < 0;
+    }
+    nonconvex += !f.convex;
+  }
+  std::printf("scene        %s\n", path.c_str());
+  std::printf("triangles    %zu input, %zu degenerate dropped\n", scene.input_triangles, m.dropped_triangles.size());
+  std::printf("vertices     %zu (welded from %d corners)\n", m.vertices.size(), m.welded_corners);
+  std::printf("faces        %zu (%zu loops, %zu holes, %zu non-convex)\n", m.faces.size(), loops, holes, nonconvex);
+  std::printf("edges        %zu (%zu between coplanar faces, cast nothing; %zu on one face only)\n", m.edges.size(),
+              flat, boundary);
+  std::printf("materials    %zu\n", scene.materials.size() - 1);
+  std::printf("lights       %zu\n", scene.lights.size());
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    const AreaLight& L = scene.lights[k];
+    std::printf("  light %zu: face %d, %zu vertices, area %.6g m², radiance (%g, %g, %g), normal (%.4g, %.4g, %.4g)\n",
+                k, L.polygon.face, L.polygon.loops[0].size(), L.polygon.area, L.radiance.r, L.radiance.g,
+                L.radiance.b, L.polygon.normal.x, L.polygon.normal.y, L.polygon.normal.z);
+  }
+  std::printf("bounds       (%.6g, %.6g, %.6g) – (%.6g, %.6g, %.6g)\n", m.bounds.lo.x, m.bounds.lo.y, m.bounds.lo.z,
+              m.bounds.hi.x, m.bounds.hi.y, m.bounds.hi.z);
+  const Camera& c = scene.camera;
+  std::printf("camera       %s: position (%.4g, %.4g, %.4g), forward (%.4g, %.4g, %.4g), yfov %.4g°\n",
+              c.source.c_str(), c.position.x, c.position.y, c.position.z, c.forward.x, c.forward.y, c.forward.z,
+              c.yfov * 180 / M_PI);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "help")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "render") return cmd_render(argc, argv);
+    if (cmd == "irradiance") return cmd_irradiance(argc, argv);
+    if (cmd == "info") return cmd_info(argc, argv);
+    usage_error("unknown command '" + cmd + "'", kUsage);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+    return 1;
+  }
+}
