@@ -17,10 +17,13 @@ find_package(TBB REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(GTest REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 enable_testing()
 
-# Dependencies point one way: aspect <- radiosity <- renderer <- viewer/tools.
 add_subdirectory(aspect)
 add_subdirectory(radiosity)
 add_subdirectory(renderer)

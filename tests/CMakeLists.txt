@@ -1,1 +1,35 @@
 # Unit and property tests (GoogleTest) and image regressions (idiff), run by ctest.
+include(GoogleTest)
+
+# One executable per concept; each test case is registered with ctest by name.
+function(penumbra_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE penumbra_renderer GTest::gtest GTest::gtest_main TBB::tbb)
+  target_compile_definitions(${name} PRIVATE
+    PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PENUMBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+penumbra_test(test_lambert)
+penumbra_test(test_polyhedra)
+penumbra_test(test_loader)
+add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
+penumbra_test(test_oracle)
+
+# Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
+# committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only
+# compiler/library rounding may differ. Monte Carlo at 256 samples per light against the
+# exact render: measured max error 1.4e-3 on this machine, threshold 5e-3.
+find_program(IDIFF idiff REQUIRED)
+find_program(OIIOTOOL oiiotool REQUIRED)
+set(COMPARE ${CMAKE_CURRENT_SOURCE_DIR}/render_compare.sh)
+set(OUT ${PROJECT_BINARY_DIR}/test-images)
+add_test(NAME Regression.CornellDirectBruteForce
+  COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_direct_64.exr
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 1e-4 64 64 --
+          ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method bruteforce)
+add_test(NAME Regression.CornellMonteCarloMatchesBruteForce
+  COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_mc_64.exr
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 5e-3 64 64 --
+          ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method mc --light-samples 256)

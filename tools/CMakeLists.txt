@@ -1,2 +1,5 @@
 add_executable(penumbra penumbra.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_renderer TBB::tbb)
+
+add_executable(bench_direct bench_direct.cpp)
+target_link_libraries(bench_direct PRIVATE penumbra_renderer TBB::tbb)

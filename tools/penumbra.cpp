@@ -34,6 +34,7 @@ commands:
   irradiance SCENE --points IN.csv
                               direct irradiance at points on the scene's faces
   info SCENE                  faces, edges, vertices, lights, bounds after welding/merging
+  view SCENE                  interactive OpenGL view of the lit mesh (--screenshot: headless)
 
 Run 'penumbra <command> --help' for a command's options.
 )";

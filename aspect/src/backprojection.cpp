@@ -96,15 +96,24 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
   }
   if (!any_above) return finish();
 
-  // The shaft: the cone from p over σ's hull. Its planes contain p; inside is positive.
+  // The shaft: the cone from p over σ's hull; its planes contain p, inside is positive.
+  // Pieces are tested against it exactly, but projected after clipping to a cone over the
+  // hull enlarged 1.5× about its centroid: a piece that covers σ then projects to a polygon
+  // strictly larger than σ, so the Boolean difference leaves no rounding slivers along σ's
+  // edges (as it would if the projection's boundary coincided with them).
   Vec3 centroid;
   for (const Vec3& s : L.hull) centroid += s;
   centroid = centroid / double(L.hull.size());
-  std::vector<Vec3> cone_normals;
+  std::vector<Vec3> cone_normals, wide_normals;
   for (size_t i = 0; i < L.hull.size(); ++i) {
-    Vec3 m = cross(L.hull[i] - p, L.hull[(i + 1) % L.hull.size()] - p);
+    const Vec3 a = L.hull[i], b = L.hull[(i + 1) % L.hull.size()];
+    Vec3 m = cross(a - p, b - p);
     if (dot(m, centroid - p) < 0) m = -m;
     cone_normals.push_back(m);
+    const Vec3 wa = centroid + 1.5 * (a - centroid), wb = centroid + 1.5 * (b - centroid);
+    Vec3 w = cross(wa - p, wb - p);
+    if (dot(w, centroid - p) < 0) w = -w;
+    wide_normals.push_back(w);
   }
   Box3 shaft = L.bounds;
   shaft.extend(p);
@@ -123,6 +132,12 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
     ++local.faces_tested;
     std::vector<Vec3> clipped = piece.points;
     for (const Vec3& m : cone_normals) {
+      clipped = clip_convex(clipped, [&](Vec3 x) { return dot(m, x - p); });
+      if (clipped.size() < 3) break;
+    }
+    if (clipped.size() < 3) continue;
+    clipped = piece.points;
+    for (const Vec3& m : wide_normals) {
       clipped = clip_convex(clipped, [&](Vec3 x) { return dot(m, x - p); });
       if (clipped.size() < 3) break;
     }

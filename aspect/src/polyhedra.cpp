@@ -104,6 +104,22 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
     tri_normal[t] = normalize(c);
   }
 
+  // Dropped triangles must not leave vertices or widen the bounds: keep only the vertices
+  // live triangles use, renumbered in first-use order.
+  {
+    std::vector<int> remap(out.vertices.size(), -1);
+    std::vector<Vec3> kept;
+    for (size_t t = 0; t < nt; ++t)
+      if (alive[t])
+        for (int& v : tri[t]) {
+          if (remap[v] < 0) { remap[v] = int(kept.size()); kept.push_back(out.vertices[v]); }
+          v = remap[v];
+        }
+    out.vertices = std::move(kept);
+    out.bounds = Box3{};
+    for (const Vec3& p : out.vertices) out.bounds.extend(p);
+  }
+
   // 2. Directed-edge table: which live triangles use each undirected edge.
   std::unordered_map<uint64_t, std::vector<int>> edge_tris;
   for (size_t t = 0; t < nt; ++t)
@@ -121,12 +137,22 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
     return true;
   };
   UnionFind uf(nt);
+  auto uses = [&](int t, int a, int b) {  // does triangle t run along a → b?
+    for (int k = 0; k < 3; ++k)
+      if (tri[t][k] == a && tri[t][(k + 1) % 3] == b) return true;
+    return false;
+  };
   for (const auto& [key, ts] : edge_tris) {
-    // Only a manifold edge (exactly two triangles) joins a face: at a non-manifold edge
-    // the triangles are distinct sheets even when coplanar.
-    if (ts.size() != 2) continue;
-    const int a = ts[0], b = ts[1];
-    if (soup.group[a] == soup.group[b] && coplanar(a, b)) uf.unite(a, b);
+    // Two triangles continue one surface across an edge when they traverse it in opposite
+    // directions and are coplanar with the same orientation. At a non-manifold edge (a
+    // two-sided sheet, touching solids) only such pairs join.
+    const int a = int(key >> 32), b = int(key & 0xffffffffu);
+    for (size_t i = 0; i < ts.size(); ++i)
+      for (size_t j = i + 1; j < ts.size(); ++j) {
+        const int s = ts[i], t = ts[j];
+        const bool opposite = (uses(s, a, b) && uses(t, b, a)) || (uses(s, b, a) && uses(t, a, b));
+        if (opposite && soup.group[s] == soup.group[t] && coplanar(s, t)) uf.unite(s, t);
+      }
   }
 
   // 4. Faces: boundary loops of each merged group.

@@ -23,6 +23,11 @@ double DirectIrradianceOracle::form_factor(size_t k, Vec3 p, Vec3 n, int receive
   return penumbra::form_factor(p, n, visible_part(k, p, n, receiver, stats));
 }
 
+double DirectIrradianceOracle::unoccluded_form_factor(size_t k, Vec3 p, Vec3 n) const {
+  const LightPolygon& L = lights_[k].polygon;
+  return L.height(p) > 0 ? penumbra::form_factor(p, n, L.loops) : 0.0;
+}
+
 Rgb DirectIrradianceOracle::irradiance(Vec3 p, Vec3 n, int receiver,
                                        BackprojectionStats* stats) const {
   Rgb e;

@@ -175,7 +175,7 @@ class Loader {
     const Mat4 world = multiply(parent, local_transform(node, where));
     if (node.mesh >= 0) {
       if (node.mesh >= int(model_.meshes.size())) fail(where + ": mesh index out of range");
-      add_mesh(node.mesh, world);
+      add_mesh(node.mesh, world, where);
     }
     if (node.camera >= 0 && !camera_found_) {
       if (node.camera >= int(model_.cameras.size())) fail(where + ": camera index out of range");
@@ -221,12 +221,19 @@ class Loader {
     }
     if (!indices && acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) fail(aw + ": POSITION must be FLOAT");
     if (indices && acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) fail(aw + ": indices must be unsigned integers");
-    const size_t stride = view.byteStride ? view.byteStride : comps * csize;
+    const size_t elem = comps * csize;
+    const size_t stride = view.byteStride ? view.byteStride : elem;
+    if (stride < elem) fail(aw + ": byteStride " + std::to_string(stride) + " is smaller than one element (" + std::to_string(elem) + " bytes)");
     const size_t start = view.byteOffset + acc.byteOffset;
+    if (view.byteOffset > buf.size() || view.byteLength > buf.size() - view.byteOffset)
+      fail(aw + ": bufferView " + std::to_string(acc.bufferView) + " runs past the end of its buffer");
     if (acc.count > 0) {
-      const size_t last = start + (acc.count - 1) * stride + comps * csize;
-      if (acc.byteOffset + (acc.count - 1) * stride + comps * csize > view.byteLength || last > buf.size())
-        fail(aw + ": data runs past the end of its buffer (" + std::to_string(last) + " > " + std::to_string(std::min(buf.size(), view.byteOffset + view.byteLength)) + " bytes)");
+      // Divide rather than multiply: a huge count must not wrap around size_t.
+      const bool fits = acc.byteOffset <= view.byteLength && elem <= view.byteLength - acc.byteOffset &&
+                        acc.count - 1 <= (view.byteLength - acc.byteOffset - elem) / stride;
+      if (!fits)
+        fail(aw + ": " + std::to_string(acc.count) + " elements run past the end of bufferView " +
+             std::to_string(acc.bufferView) + " (" + std::to_string(view.byteLength) + " bytes)");
     }
     std::vector<double> out(acc.count * comps);
     for (size_t i = 0; i < acc.count; ++i)
@@ -244,12 +251,12 @@ class Loader {
     return out;
   }
 
-  void add_mesh(int mesh_index, const Mat4& world) {
+  void add_mesh(int mesh_index, const Mat4& world, const std::string& node_where) {
     const auto& mesh = model_.meshes[mesh_index];
     const bool mirrored = determinant3(world) < 0;  // a mirror flips the winding
     for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
       const auto& prim = mesh.primitives[pi];
-      const std::string where = "mesh " + std::to_string(mesh_index) +
+      const std::string where = node_where + ", mesh " + std::to_string(mesh_index) +
                                 (mesh.name.empty() ? "" : " ('" + mesh.name + "')") +
                                 ", primitive " + std::to_string(pi);
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;

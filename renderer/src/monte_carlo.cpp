@@ -37,7 +37,9 @@ Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, i
   double weights[16];
   float visible[16];
   int batch = 0;
+  long long rays = 0;
   auto flush = [&]() {
+    rays += batch;
     tracer_.visible16(origin, targets, batch, visible);
     for (int i = 0; i < batch; ++i) {
       const double w = weights[i] * visible[i];
@@ -75,7 +77,7 @@ Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, i
   if (batch) flush();
   const double mean = sum / samples;
   const double var = std::max(sum2 / samples - mean * mean, 0.0);
-  return {mean, std::sqrt(var / samples)};
+  return {mean, std::sqrt(var / samples), rays};
 }
 
 RgbEstimate MonteCarloDirect::irradiance(Vec3 p, Vec3 n, int receiver, int samples, Pcg32& rng) const {
@@ -86,7 +88,7 @@ RgbEstimate MonteCarloDirect::irradiance(Vec3 p, Vec3 n, int receiver, int sampl
     e.value += (std::numbers::pi * f.value) * L;
     const double s = std::numbers::pi * f.sigma;
     e.sigma = {std::hypot(e.sigma.r, s * L.r), std::hypot(e.sigma.g, s * L.g), std::hypot(e.sigma.b, s * L.b)};
-    e.rays += samples;
+    e.rays += f.rays;
   }
   return e;
 }

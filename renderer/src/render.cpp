@@ -76,7 +76,11 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     long long points = 0, rays = 0;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
-        Pcg32 rng(mix(params.seed * 0x100000001b3ULL + uint64_t(y) * width + x));
+        // Camera jitter and light sampling draw from separate streams, so every method
+        // sees the same camera samples and their images differ only in the light.
+        const uint64_t pixel_seed = mix(params.seed * 0x100000001b3ULL + uint64_t(y) * width + x);
+        Pcg32 rng(pixel_seed);
+        Pcg32 light_rng(pixel_seed, 0x5851f42d4c957f2dULL);
         // Latin-hypercube strata when spp is not a square: shuffle the y strata.
         std::vector<int> perm(spp);
         std::iota(perm.begin(), perm.end(), 0);
@@ -111,7 +115,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
           if (oracle) {
             e = oracle->irradiance(p, n, hit.face, &local);
           } else {
-            const RgbEstimate est = mc->irradiance(p, n, hit.face, params.light_samples, rng);
+            const RgbEstimate est = mc->irradiance(p, n, hit.face, params.light_samples, light_rng);
             e = est.value;
             rays += est.rays;
           }

@@ -26,9 +26,13 @@ void finish_scene(Scene& scene, const TriangleSoup& soup, const std::vector<std:
       for (size_t j = i + 1; j < e.faces.size(); ++j) {
         const Face& a = mesh.faces[e.faces[i]];
         const Face& b = mesh.faces[e.faces[j]];
-        if (a.group == b.group && scene.materials[a.group].emissive())
-          throw InputError(scene.path + ": " + names[a.source_triangles.front()] +
-                           ": emissive patch is not planar (an area light must be a planar polygon)");
+        if (a.group != b.group || !scene.materials[a.group].emissive()) continue;
+        if (dot(a.normal, b.normal) < -0.999999)
+          throw InputError(scene.path + ": " + names[a.source_triangles.front()] + " and " +
+                           names[b.source_triangles.front()] +
+                           ": emissive triangles of one patch are wound inconsistently (they face opposite ways)");
+        throw InputError(scene.path + ": " + names[a.source_triangles.front()] +
+                         ": emissive patch is not planar (an area light must be a planar polygon)");
       }
   }
   scene.face_light.assign(mesh.faces.size(), -1);

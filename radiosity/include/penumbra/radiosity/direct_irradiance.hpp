@@ -26,6 +26,9 @@ class DirectIrradianceOracle {
   /// Form factor from p to the visible part of light k (E_k = π L_k F).
   double form_factor(size_t k, Vec3 p, Vec3 n, int receiver, BackprojectionStats* stats = nullptr) const;
 
+  /// Form factor from p to the whole of light k, ignoring occluders (0 behind σ's plane).
+  double unoccluded_form_factor(size_t k, Vec3 p, Vec3 n) const;
+
   /// The visible part of light k from p.
   std::vector<Ring> visible_part(size_t k, Vec3 p, Vec3 n, int receiver,
                                  BackprojectionStats* stats = nullptr) const;

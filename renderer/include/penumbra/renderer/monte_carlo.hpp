@@ -29,6 +29,7 @@ class Pcg32 {
 struct Estimate {
   double value = 0;
   double sigma = 0;
+  long long rays = 0;   ///< shadow rays traced (samples below the horizon need none)
 };
 
 struct RgbEstimate {

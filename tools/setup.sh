@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# One-step set-up on a fresh Debian 12 machine: install the Debian packages, configure and
+# build (Release, Ninja) into build/. Safe to run again: it only does what is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/install-deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build --parallel "$(nproc)"
+echo "setup: built build/bin/penumbra"
