@@ -3,6 +3,7 @@ add_library(penumbra_aspect
   src/polyhedra.cpp
   src/light_polygon.cpp
   src/backprojection.cpp
+  src/structure.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
 target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL)

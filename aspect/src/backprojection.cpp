@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <list>
+#include <unordered_map>
 
 namespace penumbra {
 namespace {
@@ -19,73 +20,90 @@ using Polygon2 = CGAL::Polygon_2<K>;
 using PolygonWithHoles2 = CGAL::Polygon_with_holes_2<K>;
 using PolygonSet2 = CGAL::Polygon_set_2<K>;
 
-// Sutherland–Hodgman against the half-space side(x) >= 0, for a convex polygon.
+const Generator kInternal{};  // an edge that cannot bound the visible part (a clip or a diagonal)
+
+// Sutherland–Hodgman against the half-space side(x) >= 0 for a convex polygon, carrying
+// each edge's generator: an edge cut by the plane keeps its generator, and the new edge
+// along the plane gets `clip`.
 template <class Side>
-std::vector<Vec3> clip_convex(const std::vector<Vec3>& poly, Side side) {
-  std::vector<Vec3> out;
+void clip_convex(std::vector<Vec3>& poly, std::vector<Generator>& gens, Side side, Generator clip) {
   const size_t m = poly.size();
-  if (m == 0) return out;
+  std::vector<Vec3> out;
+  std::vector<Generator> out_gens;
   out.reserve(m + 2);
+  out_gens.reserve(m + 2);
   for (size_t i = 0; i < m; ++i) {
     const Vec3 a = poly[i], b = poly[(i + 1) % m];
     const double sa = side(a), sb = side(b);
-    if (sa >= 0) out.push_back(a);
-    if ((sa >= 0) != (sb >= 0)) {
-      const double t = sa / (sa - sb);
-      out.push_back(a + t * (b - a));
+    const bool ia = sa >= 0, ib = sb >= 0;
+    if (ia) { out.push_back(a); out_gens.push_back(gens[i]); }
+    if (ia != ib) {
+      out.push_back(a + (sa / (sa - sb)) * (b - a));
+      out_gens.push_back(ia ? clip : gens[i]);
     }
   }
-  return out;
+  poly = std::move(out);
+  gens = std::move(out_gens);
 }
 
-Polygon2 exact_polygon(const std::vector<Vec2>& pts) {
-  Polygon2 poly;
-  for (const Vec2& q : pts) poly.push_back(Point2(q.x, q.y));
-  return poly;
-}
+struct LabelledSegment {
+  Point2 a, b;
+  Generator generator;
+};
 
 }  // namespace
 
+struct OccluderSet::Work {
+  PolygonSet2 visible;
+  std::vector<LabelledSegment> segments;  // every boundary the visible set can have
+};
+
 OccluderSet::OccluderSet(const Polyhedra& mesh, const LightPolygon& light)
     : light_(light), plane_eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)) {
+  std::unordered_map<uint64_t, int> edge_of;
+  auto key = [](int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
+  };
+  for (int e = 0; e < int(mesh.edges.size()); ++e) edge_of[key(mesh.edges[e].v0, mesh.edges[e].v1)] = e;
+  auto generator = [&](int a, int b) {
+    auto it = edge_of.find(key(a, b));
+    return it == edge_of.end() ? kInternal : Generator{Generator::Kind::scene_edge, it->second};
+  };
   for (int fi = 0; fi < int(mesh.faces.size()); ++fi) {
     if (fi == light.face) continue;
     const Face& f = mesh.faces[fi];
-    std::vector<std::vector<Vec3>> convex_parts;
-    if (f.convex) {
+    std::vector<std::vector<int>> convex_parts;
+    if (f.convex) convex_parts.push_back(f.loops[0]);
+    else for (const auto& t : f.triangles) convex_parts.push_back({t[0], t[1], t[2]});
+    for (const auto& part : convex_parts) {
       std::vector<Vec3> pts;
-      for (int v : f.loops[0]) pts.push_back(mesh.vertices[v]);
-      convex_parts.push_back(std::move(pts));
-    } else {
-      for (const auto& t : f.triangles)
-        convex_parts.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
-    }
-    for (auto& part : convex_parts) {
-      // Only the part strictly in front of σ can block a segment from a lit point to σ.
-      auto front = clip_convex(part, [&](Vec3 x) { return light.height(x); });
-      if (front.size() < 3) continue;
+      std::vector<Generator> gens;
+      for (size_t k = 0; k < part.size(); ++k) {
+        pts.push_back(mesh.vertices[part[k]]);
+        gens.push_back(generator(part[k], part[(k + 1) % part.size()]));
+      }
+      // Only the part strictly in front of σ can block a segment from a lit point to σ;
+      // where a face crosses σ's plane, that crossing bounds it.
+      clip_convex(pts, gens, [&](Vec3 x) { return light.height(x); },
+                  Generator{Generator::Kind::face_in_light_plane, fi});
+      if (pts.size() < 3) continue;
       double hmax = 0;
-      for (const Vec3& x : front) hmax = std::max(hmax, light.height(x));
+      for (const Vec3& x : pts) hmax = std::max(hmax, light.height(x));
       if (hmax <= plane_eps_) continue;  // lies in σ's plane: subtends no solid angle
-      Piece piece{std::move(front), f.normal, f.offset, fi, {}};
+      Piece piece{std::move(pts), std::move(gens), f.normal, f.offset, fi, {}};
       for (const Vec3& x : piece.points) piece.bounds.extend(x);
       pieces_.push_back(std::move(piece));
     }
   }
 }
 
-std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
-                                            BackprojectionStats* stats) const {
-  BackprojectionStats local;
-  local.queries = 1;
-  std::vector<Ring> result;
+bool OccluderSet::compute(Vec3 p, Vec3 n, int receiver, bool always_exact, BackprojectionStats& stats,
+                          Work& work) const {
+  ++stats.queries;
   const LightPolygon& L = light_;
   const double hp = L.height(p);
-  auto finish = [&]() {
-    if (stats) stats->add(local);
-    return result;
-  };
-  if (hp <= 0) return finish();
+  if (hp <= 0) return true;  // on or behind σ's plane: nothing
 
   // Is σ (its hull) above p's horizon at all, and does the horizon cut it?
   bool any_above = false, any_below = false;
@@ -94,7 +112,7 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
     any_above |= h > 0;
     any_below |= h < 0;
   }
-  if (!any_above) return finish();
+  if (!any_above) return true;
 
   // The shaft: the cone from p over σ's hull; its planes contain p, inside is positive.
   // Pieces are tested against it exactly, but projected after clipping to a cone over the
@@ -118,7 +136,13 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
   Box3 shaft = L.bounds;
   shaft.extend(p);
 
-  std::vector<std::vector<Vec2>> projections;
+  struct Projection {
+    std::vector<Vec2> points;
+    std::vector<Generator> generators;
+  };
+  std::vector<Projection> projections;
+  std::vector<Vec3> clipped;
+  std::vector<Generator> gens;
   for (const Piece& piece : pieces_) {
     if (piece.face == receiver || !piece.bounds.overlaps(shaft)) continue;
     // A face whose plane has p and all of σ on one side cannot cross a segment p→σ;
@@ -129,49 +153,61 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
     for (const Vec3& s : L.hull)
       if ((dot(piece.normal, s) - piece.offset) * dp <= 0) { separates = true; break; }
     if (!separates) continue;
-    ++local.faces_tested;
-    std::vector<Vec3> clipped = piece.points;
-    for (const Vec3& m : cone_normals) {
-      clipped = clip_convex(clipped, [&](Vec3 x) { return dot(m, x - p); });
-      if (clipped.size() < 3) break;
-    }
-    if (clipped.size() < 3) continue;
+    ++stats.faces_tested;
+    // What lies below p's horizon can only hide what the horizon already hides: clip it
+    // away. Faces meeting the receiver at a convex edge then vanish instead of casting a
+    // boundary that runs along the horizon line (which would make the structure depend on
+    // which of several collinear lines an edge was matched to).
     clipped = piece.points;
-    for (const Vec3& m : wide_normals) {
-      clipped = clip_convex(clipped, [&](Vec3 x) { return dot(m, x - p); });
+    gens = piece.generators;
+    clip_convex(clipped, gens, [&](Vec3 x) { return dot(n, x - p); }, Generator{Generator::Kind::horizon, 0});
+    if (clipped.size() < 3) continue;
+    double above = 0;
+    for (const Vec3& x : clipped) above = std::max(above, dot(n, x - p));
+    if (above <= plane_eps_) continue;
+    const std::vector<Vec3> front = clipped;
+    const std::vector<Generator> front_gens = gens;
+    for (const Vec3& m : cone_normals) {
+      clip_convex(clipped, gens, [&](Vec3 x) { return dot(m, x - p); }, kInternal);
       if (clipped.size() < 3) break;
     }
     if (clipped.size() < 3) continue;
-    std::vector<Vec2> proj;
+    clipped = front;
+    gens = front_gens;
+    for (const Vec3& m : wide_normals) {
+      clip_convex(clipped, gens, [&](Vec3 x) { return dot(m, x - p); }, kInternal);
+      if (clipped.size() < 3) break;
+    }
+    if (clipped.size() < 3) continue;
+    Projection proj;
     bool ok = true;
     for (const Vec3& x : clipped) {
       const double depth = hp - L.height(x);  // > 0 inside the shaft, except at p itself
       if (!(depth > 0)) { ok = false; break; }
-      proj.push_back(L.to_2d(p + (hp / depth) * (x - p)));
+      proj.points.push_back(L.to_2d(p + (hp / depth) * (x - p)));
     }
     if (!ok) continue;
-    ++local.faces_projected;
+    proj.generators = gens;
+    ++stats.faces_projected;
     projections.push_back(std::move(proj));
   }
-
-  if (projections.empty()) {
-    // Nothing blocks: σ itself (Lambert's formula clips it to the horizon).
-    result = L.loops;
-    return finish();
-  }
+  if (projections.empty() && !(always_exact && any_below)) return false;
 
   // Exact Booleans in σ's plane.
-  ++local.boolean_queries;
-  PolygonSet2 visible;
+  ++stats.boolean_queries;
+  size_t light_edge = 0;
   for (const auto& loop : L.loops_2d) {
-    Polygon2 poly = exact_polygon(loop);
-    if (poly.orientation() == CGAL::COUNTERCLOCKWISE) visible.join(poly);
-  }
-  for (const auto& loop : L.loops_2d) {
-    Polygon2 poly = exact_polygon(loop);
-    if (poly.orientation() == CGAL::CLOCKWISE) {
+    Polygon2 poly;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      poly.push_back(Point2(loop[i].x, loop[i].y));
+      const Vec2 b = loop[(i + 1) % loop.size()];
+      work.segments.push_back({poly.vertex(i), Point2(b.x, b.y), {Generator::Kind::light_edge, int(light_edge++)}});
+    }
+    if (poly.orientation() == CGAL::COUNTERCLOCKWISE) {
+      work.visible.join(poly);
+    } else {
       poly.reverse_orientation();
-      visible.difference(poly);
+      work.visible.difference(poly);
     }
   }
   if (any_below) {
@@ -186,49 +222,107 @@ std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver,
     const double pad = 0.01 * std::max(x1 - x0, y1 - y0);
     std::vector<Vec3> rect = {{x0 - pad, y0 - pad, 0}, {x1 + pad, y0 - pad, 0},
                               {x1 + pad, y1 + pad, 0}, {x0 - pad, y1 + pad, 0}};
-    auto half = clip_convex(rect, [&](Vec3 q) { return a * q.x + b * q.y + c; });
-    std::vector<Vec2> half2;
-    for (const Vec3& q : half) half2.push_back({q.x, q.y});
-    if (half2.size() < 3) return finish();
+    std::vector<Generator> rect_gens(4, kInternal);
+    clip_convex(rect, rect_gens, [&](Vec3 q) { return a * q.x + b * q.y + c; }, Generator{Generator::Kind::horizon, 0});
     std::vector<Point2> pts;
-    for (const Vec2& q : half2) pts.emplace_back(q.x, q.y);
+    for (const Vec3& q : rect) pts.emplace_back(q.x, q.y);
     std::vector<Point2> hull;
     CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));
-    if (hull.size() < 3) return finish();
-    visible.intersection(Polygon2(hull.begin(), hull.end()));
-  }
-  {
-    // A convex polygon's central projection is convex; its exact hull repairs the
-    // rounding of nearly degenerate (sliver) projections into a simple polygon.
-    std::vector<Polygon2> blockers;
-    for (const auto& proj : projections) {
-      std::vector<Point2> pts;
-      for (const Vec2& q : proj) pts.emplace_back(q.x, q.y);
-      std::vector<Point2> hull;
-      CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));
-      if (hull.size() >= 3) blockers.emplace_back(hull.begin(), hull.end());
+    if (hull.size() < 3) {
+      work.visible.clear();
+      return true;
     }
-    if (!blockers.empty()) {
-      PolygonSet2 occluded;
-      occluded.join(blockers.begin(), blockers.end());
-      visible.difference(occluded);
-    }
+    for (size_t i = 0; i < rect.size(); ++i)
+      if (rect_gens[i].kind == Generator::Kind::horizon)
+        work.segments.push_back({pts[i], pts[(i + 1) % pts.size()], rect_gens[i]});
+    work.visible.intersection(Polygon2(hull.begin(), hull.end()));
   }
+  // A convex polygon's central projection is convex; its exact hull repairs the rounding
+  // of nearly degenerate (sliver) projections into a simple polygon.
+  std::vector<Polygon2> blockers;
+  for (const Projection& proj : projections) {
+    std::vector<Point2> pts;
+    for (const Vec2& q : proj.points) pts.emplace_back(q.x, q.y);
+    for (size_t i = 0; i < pts.size(); ++i)  // (a zero-length segment would match any line)
+      if (proj.generators[i] != kInternal && pts[i] != pts[(i + 1) % pts.size()])
+        work.segments.push_back({pts[i], pts[(i + 1) % pts.size()], proj.generators[i]});
+    std::vector<Point2> hull;
+    CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));
+    if (hull.size() >= 3) blockers.emplace_back(hull.begin(), hull.end());
+  }
+  if (!blockers.empty()) {
+    PolygonSet2 occluded;
+    occluded.join(blockers.begin(), blockers.end());
+    work.visible.difference(occluded);
+  }
+  return true;
+}
 
-  std::list<PolygonWithHoles2> parts;
-  visible.polygons_with_holes(std::back_inserter(parts));
-  auto lift = [&](const Polygon2& poly) {
-    Ring ring;
-    for (auto it = poly.vertices_begin(); it != poly.vertices_end(); ++it)
-      ring.push_back(L.to_3d({CGAL::to_double(it->x()), CGAL::to_double(it->y())}));
-    return ring;
-  };
-  for (const auto& pwh : parts) {
-    result.push_back(lift(pwh.outer_boundary()));                 // CCW
-    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)   // CW
-      result.push_back(lift(*h));
+std::vector<Ring> OccluderSet::visible_part(Vec3 p, Vec3 n, int receiver, BackprojectionStats* stats) const {
+  BackprojectionStats local;
+  Work work;
+  std::vector<Ring> result;
+  if (!compute(p, n, receiver, false, local, work)) {
+    result = light_.loops;  // nothing blocks: σ itself (Lambert's formula clips the horizon)
+  } else {
+    std::list<PolygonWithHoles2> parts;
+    work.visible.polygons_with_holes(std::back_inserter(parts));
+    auto lift = [&](const Polygon2& poly) {
+      Ring ring;
+      for (auto it = poly.vertices_begin(); it != poly.vertices_end(); ++it)
+        ring.push_back(light_.to_3d({CGAL::to_double(it->x()), CGAL::to_double(it->y())}));
+      return ring;
+    };
+    for (const auto& pwh : parts) {
+      result.push_back(lift(pwh.outer_boundary()));                 // CCW
+      for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)   // CW
+        result.push_back(lift(*h));
+    }
   }
-  return finish();
+  if (stats) stats->add(local);
+  return result;
+}
+
+Backprojection OccluderSet::backprojection(Vec3 p, Vec3 n, int receiver, BackprojectionStats* stats) const {
+  BackprojectionStats local;
+  Work work;
+  Backprojection result;
+  if (!compute(p, n, receiver, true, local, work)) {
+    // Nothing blocks and σ is entirely above the horizon: σ's own edges.
+    int k = 0;
+    for (const auto& loop : light_.loops) {
+      result.rings.push_back(loop);
+      result.generators.emplace_back();
+      for (size_t i = 0; i < loop.size(); ++i) result.generators.back().push_back({Generator::Kind::light_edge, k++});
+    }
+  } else {
+    std::list<PolygonWithHoles2> parts;
+    work.visible.polygons_with_holes(std::back_inserter(parts));
+    // Every output edge lies on the line of an input segment; exact collinearity finds it.
+    auto generator_of = [&](const Point2& a, const Point2& b) {
+      for (const LabelledSegment& s : work.segments)
+        if (CGAL::collinear(s.a, s.b, a) && CGAL::collinear(s.a, s.b, b)) return s.generator;
+      return Generator{};
+    };
+    auto add = [&](const Polygon2& poly) {
+      Ring ring;
+      std::vector<Generator> gens;
+      const size_t m = poly.size();
+      for (size_t i = 0; i < m; ++i) {
+        const Point2& a = poly.vertex(i);
+        ring.push_back(light_.to_3d({CGAL::to_double(a.x()), CGAL::to_double(a.y())}));
+        gens.push_back(generator_of(a, poly.vertex((i + 1) % m)));
+      }
+      result.rings.push_back(std::move(ring));
+      result.generators.push_back(std::move(gens));
+    };
+    for (const auto& pwh : parts) {
+      add(pwh.outer_boundary());
+      for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) add(*h);
+    }
+  }
+  if (stats) stats->add(local);
+  return result;
 }
 
 }  // namespace penumbra

@@ -1,0 +1,110 @@
+#include "penumbra/aspect/structure.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace penumbra {
+
+Structure structure_of(const Backprojection& bp) {
+  Structure s;
+  for (const auto& gens : bp.generators) {
+    std::vector<Generator> cycle;
+    for (const Generator& g : gens)
+      if (cycle.empty() || cycle.back() != g) cycle.push_back(g);
+    while (cycle.size() > 1 && cycle.front() == cycle.back()) cycle.pop_back();
+    if (cycle.empty()) continue;
+    std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+    s.push_back(std::move(cycle));
+  }
+  std::sort(s.begin(), s.end());
+  return s;
+}
+
+namespace {
+
+// A line a·x + b·y + c = 0 in σ's plane frame.
+struct Line2 {
+  double a, b, c;
+};
+
+// The line where a plane (normal m through point x0) meets σ's plane.
+Line2 plane_line(const LightPolygon& L, Vec3 m, Vec3 x0) {
+  return {dot(m, L.u), dot(m, L.v), dot(m, L.origin - x0)};
+}
+
+Line2 generator_line(const Generator& g, const LightPolygon& L, const Polyhedra& mesh, Vec3 q, Vec3 n) {
+  switch (g.kind) {
+    case Generator::Kind::light_edge: {
+      int k = g.id;
+      for (const auto& loop : L.loops_2d) {
+        if (k < int(loop.size())) {
+          const Vec2 a = loop[k], b = loop[(k + 1) % loop.size()];
+          // Through a and b: normal (−dy, dx).
+          const double na = -(b.y - a.y), nb = b.x - a.x;
+          return {na, nb, -(na * a.x + nb * a.y)};
+        }
+        k -= int(loop.size());
+      }
+      return {0, 0, 1};
+    }
+    case Generator::Kind::scene_edge: {
+      const Vec3 a = mesh.vertices[mesh.edges[g.id].v0], b = mesh.vertices[mesh.edges[g.id].v1];
+      return plane_line(L, cross(a - q, b - a), q);  // Π(q, e)
+    }
+    case Generator::Kind::horizon:
+      return plane_line(L, n, q);
+    case Generator::Kind::face_in_light_plane: {
+      const Face& f = mesh.faces[g.id];
+      return {dot(f.normal, L.u), dot(f.normal, L.v), dot(f.normal, L.origin) - f.offset};
+    }
+    case Generator::Kind::unknown: break;
+  }
+  return {0, 0, 1};
+}
+
+}  // namespace
+
+std::vector<Ring> instantiate(const Structure& s, const LightPolygon& L, const Polyhedra& mesh, Vec3 q, Vec3 n) {
+  std::vector<Ring> rings;
+  for (const auto& cycle : s) {
+    const size_t m = cycle.size();
+    if (m < 3) continue;
+    std::vector<Line2> lines;
+    for (const Generator& g : cycle) lines.push_back(generator_line(g, L, mesh, q, n));
+    Ring ring;
+    for (size_t i = 0; i < m; ++i) {
+      // Vertex i+1 is where edge i's line meets edge i+1's (homogeneous cross product).
+      const Line2 &l0 = lines[i], &l1 = lines[(i + 1) % m];
+      const double w = l0.a * l1.b - l0.b * l1.a;
+      const double x = (l0.b * l1.c - l0.c * l1.b) / w;
+      const double y = (l0.c * l1.a - l0.a * l1.c) / w;
+      ring.push_back(L.to_3d({x, y}));
+    }
+    // Vertex k (the start of edge k) is the meet of edges k−1 and k: rotate so ring[k]
+    // starts edge k, matching the backprojection's convention.
+    std::rotate(ring.rbegin(), ring.rbegin() + 1, ring.rend());
+    rings.push_back(std::move(ring));
+  }
+  return rings;
+}
+
+std::string to_string(const Structure& s) {
+  std::string out;
+  for (size_t c = 0; c < s.size(); ++c) {
+    if (c) out += " | ";
+    for (size_t i = 0; i < s[c].size(); ++i) {
+      if (i) out += ' ';
+      const Generator& g = s[c][i];
+      switch (g.kind) {
+        case Generator::Kind::light_edge: out += "L" + std::to_string(g.id); break;
+        case Generator::Kind::scene_edge: out += "S" + std::to_string(g.id); break;
+        case Generator::Kind::horizon: out += "H"; break;
+        case Generator::Kind::face_in_light_plane: out += "P" + std::to_string(g.id); break;
+        case Generator::Kind::unknown: out += "?"; break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,136 @@
+// Backprojection structure (aspect/structure.hpp): the generators recovered from the exact
+// Booleans, and the closed-form instantiation of a structure at another point of the same
+// region, checked against the brute-force oracle on every committed scene.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "penumbra/aspect/structure.hpp"
+#include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/monte_carlo.hpp"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> committed_scenes() {
+  std::vector<std::string> out;
+  for (const char* dir : {"scenes", "scenes/hard"})
+    for (const auto& e : fs::directory_iterator(fs::path(PENUMBRA_SOURCE_DIR) / dir))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct Sample {
+  Vec3 p;
+  int face;
+};
+
+std::vector<Sample> random_points(const Scene& scene, int count, uint64_t seed) {
+  Pcg32 rng(seed);
+  std::vector<Sample> out;
+  std::vector<std::pair<int, std::array<int, 3>>> tris;
+  std::vector<double> cdf;
+  double total = 0;
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+    if (scene.face_light[f] >= 0) continue;
+    for (const auto& t : scene.mesh.faces[f].triangles) {
+      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
+      total += 0.5 * length(cross(b - a, c - a));
+      tris.push_back({f, t});
+      cdf.push_back(total);
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    const size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), rng.uniform() * total) - cdf.begin()),
+                              tris.size() - 1);
+    double b1 = 0.02 + 0.96 * rng.uniform(), b2 = 0.02 + 0.96 * rng.uniform();
+    if (b1 + b2 > 0.98) { b1 = 1 - b1; b2 = 1 - b2; }
+    const auto& t = tris[k].second;
+    out.push_back({(1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] +
+                       b2 * scene.mesh.vertices[t[2]],
+                   tris[k].first});
+  }
+  return out;
+}
+
+class StructureOnScene : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(StructureOnScene, InstantiatedStructureMatchesBruteForceNearby) {
+  // At random points p: (1) the generator-labelled backprojection integrates to the same
+  // form factor as the plain one; (2) its structure instantiated at p gives it again; (3) at
+  // a nearby point q whose brute-force structure is the same, the structure taken at p
+  // instantiated at q gives the brute-force value at q. Tolerance 1e-9 relative to the
+  // unoccluded form factor (the rounding of one projection per vertex, well inside).
+  const Scene scene = load_gltf(GetParam());
+  const Polyhedra& mesh = scene.mesh;
+  const double step = 1e-3 * mesh.diagonal();
+  int same = 0, checked = 0, unknown = 0;
+  Pcg32 rng(9);
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    const OccluderSet occ(mesh, scene.lights[k].polygon);
+    const LightPolygon& L = scene.lights[k].polygon;
+    for (const Sample& s : random_points(scene, 120, 17 + k)) {
+      const Face& face = mesh.faces[s.face];
+      const Vec3 n = face.normal;
+      const double full = L.height(s.p) > 0 ? form_factor(s.p, n, L.loops) : 0.0;
+      const double tol = 1e-9 * std::max(full, 1e-6);
+      const Backprojection bp = occ.backprojection(s.p, n, s.face);
+      const double plain = form_factor(s.p, n, occ.visible_part(s.p, n, s.face));
+      ASSERT_NEAR(form_factor(s.p, n, bp.rings), plain, tol) << to_string(structure_of(bp));
+      const Structure st = structure_of(bp);
+      for (const auto& c : st)
+        for (const Generator& g : c) unknown += g.kind == Generator::Kind::unknown;
+      ++checked;
+      EXPECT_NEAR(form_factor(s.p, n, instantiate(st, L, mesh, s.p, n)), plain, tol)
+          << "at p = (" << s.p.x << ", " << s.p.y << ", " << s.p.z << "), structure " << to_string(st);
+      // A nearby point on the same face, in a random tangent direction.
+      const Vec3 t1 = normalize(cross(n, std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));
+      const Vec3 t2 = cross(n, t1);
+      const double a = 2 * M_PI * rng.uniform();
+      const Vec3 q = s.p + step * (std::cos(a) * t1 + std::sin(a) * t2);
+      const Backprojection bq = occ.backprojection(q, n, s.face);
+      if (structure_of(bq) != st) continue;
+      ++same;
+      EXPECT_NEAR(form_factor(q, n, instantiate(st, L, mesh, q, n)), form_factor(q, n, bq.rings), tol)
+          << "at q, structure " << to_string(st);
+    }
+  }
+  EXPECT_EQ(unknown, 0) << "generators that matched no input line";
+  EXPECT_GT(same, checked / 2) << "too few nearby points in the same region to mean anything";
+  std::printf("  %s: %d points, %d nearby points in the same region checked\n",
+              fs::path(GetParam()).filename().c_str(), checked, same);
+}
+
+INSTANTIATE_TEST_SUITE_P(CommittedScenes, StructureOnScene, ::testing::ValuesIn(committed_scenes()),
+                         [](const auto& info) {
+                           std::string name = fs::path(info.param).stem().string();
+                           if (info.param.find("/hard/") != std::string::npos) name = "hard_" + name;
+                           return name;
+                         });
+
+TEST(Structure, HandDerivedUmbraPenumbraAndFullLight) {
+  // single_occluder: from (1.5, 0, 1.5) the light is whole: its 4 edges. From the origin
+  // (umbra) nothing. From (0.45, 0, 0) the plate's edge x = 0.3 cuts the light: the visible
+  // part is bounded by 3 light edges and the projection of one plate edge.
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/single_occluder.gltf");
+  const OccluderSet occ(scene.mesh, scene.lights[0].polygon);
+  const Vec3 up{0, 1, 0};
+  auto st = [&](Vec3 p) { return structure_of(occ.backprojection(p, up, locate_face(scene, p))); };
+  const Structure full = st({1.5, 0, 1.5});
+  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(full[0].size(), 4u);
+  for (const Generator& g : full[0]) EXPECT_EQ(g.kind, Generator::Kind::light_edge);
+  EXPECT_TRUE(st({0, 0, 0}).empty());
+  const Structure part = st({0.45, 0, 0});
+  ASSERT_EQ(part.size(), 1u) << to_string(part);
+  ASSERT_EQ(part[0].size(), 4u) << to_string(part);
+  int scene_edges = 0;
+  for (const Generator& g : part[0]) scene_edges += g.kind == Generator::Kind::scene_edge;
+  EXPECT_EQ(scene_edges, 1) << to_string(part);
+}
