@@ -2,8 +2,11 @@
 add_library(penumbra_aspect
   src/polyhedra.cpp
   src/light_polygon.cpp
+  src/front_pieces.cpp
   src/backprojection.cpp
   src/structure.cpp
+  src/ev_caster.cpp
+  src/aspect_graph.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
-target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL)
+target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL TBB::tbb)

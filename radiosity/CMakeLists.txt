@@ -2,6 +2,7 @@
 add_library(penumbra_radiosity
   src/lambert.cpp
   src/direct_irradiance.cpp
+  src/aspect_irradiance.cpp
 )
 target_include_directories(penumbra_radiosity PUBLIC include)
 target_link_libraries(penumbra_radiosity PUBLIC penumbra_aspect)

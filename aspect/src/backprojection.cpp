@@ -22,30 +22,6 @@ using PolygonSet2 = CGAL::Polygon_set_2<K>;
 
 const Generator kInternal{};  // an edge that cannot bound the visible part (a clip or a diagonal)
 
-// Sutherland–Hodgman against the half-space side(x) >= 0 for a convex polygon, carrying
-// each edge's generator: an edge cut by the plane keeps its generator, and the new edge
-// along the plane gets `clip`.
-template <class Side>
-void clip_convex(std::vector<Vec3>& poly, std::vector<Generator>& gens, Side side, Generator clip) {
-  const size_t m = poly.size();
-  std::vector<Vec3> out;
-  std::vector<Generator> out_gens;
-  out.reserve(m + 2);
-  out_gens.reserve(m + 2);
-  for (size_t i = 0; i < m; ++i) {
-    const Vec3 a = poly[i], b = poly[(i + 1) % m];
-    const double sa = side(a), sb = side(b);
-    const bool ia = sa >= 0, ib = sb >= 0;
-    if (ia) { out.push_back(a); out_gens.push_back(gens[i]); }
-    if (ia != ib) {
-      out.push_back(a + (sa / (sa - sb)) * (b - a));
-      out_gens.push_back(ia ? clip : gens[i]);
-    }
-  }
-  poly = std::move(out);
-  gens = std::move(out_gens);
-}
-
 struct LabelledSegment {
   Point2 a, b;
   Generator generator;
@@ -60,42 +36,7 @@ struct OccluderSet::Work {
 
 OccluderSet::OccluderSet(const Polyhedra& mesh, const LightPolygon& light)
     : light_(light), plane_eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)) {
-  std::unordered_map<uint64_t, int> edge_of;
-  auto key = [](int a, int b) {
-    if (a > b) std::swap(a, b);
-    return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
-  };
-  for (int e = 0; e < int(mesh.edges.size()); ++e) edge_of[key(mesh.edges[e].v0, mesh.edges[e].v1)] = e;
-  auto generator = [&](int a, int b) {
-    auto it = edge_of.find(key(a, b));
-    return it == edge_of.end() ? kInternal : Generator{Generator::Kind::scene_edge, it->second};
-  };
-  for (int fi = 0; fi < int(mesh.faces.size()); ++fi) {
-    if (fi == light.face) continue;
-    const Face& f = mesh.faces[fi];
-    std::vector<std::vector<int>> convex_parts;
-    if (f.convex) convex_parts.push_back(f.loops[0]);
-    else for (const auto& t : f.triangles) convex_parts.push_back({t[0], t[1], t[2]});
-    for (const auto& part : convex_parts) {
-      std::vector<Vec3> pts;
-      std::vector<Generator> gens;
-      for (size_t k = 0; k < part.size(); ++k) {
-        pts.push_back(mesh.vertices[part[k]]);
-        gens.push_back(generator(part[k], part[(k + 1) % part.size()]));
-      }
-      // Only the part strictly in front of σ can block a segment from a lit point to σ;
-      // where a face crosses σ's plane, that crossing bounds it.
-      clip_convex(pts, gens, [&](Vec3 x) { return light.height(x); },
-                  Generator{Generator::Kind::face_in_light_plane, fi});
-      if (pts.size() < 3) continue;
-      double hmax = 0;
-      for (const Vec3& x : pts) hmax = std::max(hmax, light.height(x));
-      if (hmax <= plane_eps_) continue;  // lies in σ's plane: subtends no solid angle
-      Piece piece{std::move(pts), std::move(gens), f.normal, f.offset, fi, {}};
-      for (const Vec3& x : piece.points) piece.bounds.extend(x);
-      pieces_.push_back(std::move(piece));
-    }
-  }
+  pieces_ = front_pieces(mesh, light, plane_eps_);
 }
 
 bool OccluderSet::compute(Vec3 p, Vec3 n, int receiver, bool always_exact, BackprojectionStats& stats,
@@ -143,7 +84,7 @@ bool OccluderSet::compute(Vec3 p, Vec3 n, int receiver, bool always_exact, Backp
   std::vector<Projection> projections;
   std::vector<Vec3> clipped;
   std::vector<Generator> gens;
-  for (const Piece& piece : pieces_) {
+  for (const FacePiece& piece : pieces_) {
     if (piece.face == receiver || !piece.bounds.overlaps(shaft)) continue;
     // A face whose plane has p and all of σ on one side cannot cross a segment p→σ;
     // a face whose plane contains p subtends no solid angle at p.

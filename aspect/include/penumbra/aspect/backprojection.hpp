@@ -11,32 +11,12 @@
 // central projection per vertex.
 #pragma once
 #include <vector>
+#include "penumbra/aspect/backprojection_types.hpp"
+#include "penumbra/aspect/front_pieces.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 #include "penumbra/aspect/polyhedra.hpp"
 
 namespace penumbra {
-
-/// A ring of points on σ's plane: outer boundaries CCW about σ's normal, holes CW.
-using Ring = std::vector<Vec3>;
-
-/// What an edge of the backprojection lies on. Its line in σ's plane at a point q:
-/// - light_edge k: σ's k-th edge (loops flattened in order), fixed;
-/// - scene_edge e: Π(q, e) ∩ plane(σ), the central projection of mesh edge e from q;
-/// - horizon: q's tangent plane ∩ plane(σ);
-/// - face_in_light_plane f: face f's plane ∩ plane(σ), where an occluder crosses σ's plane;
-/// - unknown: none of these matched exactly (only for rounding-degenerate input).
-struct Generator {
-  enum class Kind : unsigned char { light_edge, scene_edge, horizon, face_in_light_plane, unknown };
-  Kind kind = Kind::unknown;
-  int id = -1;
-  auto operator<=>(const Generator&) const = default;
-};
-
-/// The visible part with, for each ring edge i (ring[i] → ring[i+1]), its generator.
-struct Backprojection {
-  std::vector<Ring> rings;
-  std::vector<std::vector<Generator>> generators;
-};
 
 struct BackprojectionStats {
   long long queries = 0;
@@ -70,14 +50,7 @@ class OccluderSet {
   size_t pieces() const { return pieces_.size(); }
 
  private:
-  struct Piece {
-    std::vector<Vec3> points;           ///< convex, in front of σ's plane
-    std::vector<Generator> generators;  ///< per edge points[i] → points[i+1]
-    Vec3 normal;
-    double offset;
-    int face;
-    Box3 bounds;
-  };
+
   struct Work;  // the exact visible set and its labelled input segments (backprojection.cpp)
   /// False when the answer is σ's own loops unchanged (nothing blocks and, unless
   /// `always_exact`, the horizon is left to Lambert); true when `work` holds the exact set.
@@ -85,7 +58,7 @@ class OccluderSet {
   bool compute(Vec3 p, Vec3 n, int receiver, bool always_exact, BackprojectionStats& stats, Work& work) const;
 
   LightPolygon light_;
-  std::vector<Piece> pieces_;
+  std::vector<FacePiece> pieces_;
   double plane_eps_;            ///< a point this close to a face's plane lies in it
 };
 

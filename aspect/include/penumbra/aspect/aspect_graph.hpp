@@ -1,0 +1,69 @@
+// The σ-aspect graph of one light: for every face that σ can light, the arrangement of the
+// discontinuity curves on it (a CGAL Arrangement_2 on the exact kernel, in the face's plane
+// coordinates), its regions with ids, and each region's backprojection structure, so that
+// the visible part of σ at any point follows in closed form (structure.hpp).
+//
+// This is the reference construction: curves come from casting every candidate surface
+// (ev_caster.hpp). EV surfaces only for now — EEE surfaces are not cast yet, so inside a
+// region bounded by a missing EEE curve the structure can differ from the brute force;
+// `verify` measures how often.
+#pragma once
+#include <memory>
+#include <vector>
+#include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/discontinuity.hpp"
+#include "penumbra/aspect/ev_caster.hpp"
+#include "penumbra/aspect/structure.hpp"
+
+namespace penumbra {
+
+struct Region {
+  int id = -1;
+  int face = -1;
+  Vec3 sample;          ///< a point strictly inside, where the structure was computed
+  Structure structure;
+};
+
+struct AspectStats {
+  CastStats cast;
+  size_t lit_faces = 0, curves = 0, regions = 0, arrangement_vertices = 0, arrangement_edges = 0;
+  double seconds_cast = 0, seconds_arrange = 0, seconds_structures = 0;
+};
+
+class AspectGraph {
+ public:
+  AspectGraph(const Polyhedra& mesh, const LightPolygon& light);
+  ~AspectGraph();
+  AspectGraph(AspectGraph&&) noexcept;
+
+  /// The region of face `face` containing p (a point on the face), or -1 when the face has
+  /// no arrangement (unlit) or p lies outside it.
+  int locate(int face, Vec3 p) const;
+  const Region& region(int id) const { return regions_[id]; }
+  const std::vector<Region>& regions() const { return regions_; }
+  const std::vector<Curve>& curves() const { return curves_; }
+  const AspectStats& stats() const { return stats_; }
+  const LightPolygon& light() const { return light_; }
+
+  /// The visible rings at p (on `face`, normal n): locate, then instantiate the region's
+  /// structure at p — no brute force per query. Empty for unlit faces.
+  std::vector<Ring> visible_part(int face, Vec3 p, Vec3 n) const;
+
+  /// Pairs of regions (lower id first, each pair once) that share an arrangement edge: the
+  /// curve between them should change the structure, or it is spurious.
+  std::vector<std::pair<int, int>> neighbours() const;
+
+  /// Whether a face has an arrangement (σ can light it).
+  bool lit(int face) const;
+
+ private:
+  struct FaceArrangement;
+  const Polyhedra& mesh_;
+  LightPolygon light_;
+  std::vector<std::unique_ptr<FaceArrangement>> faces_;  // per mesh face; null when unlit
+  std::vector<Region> regions_;
+  std::vector<Curve> curves_;
+  AspectStats stats_;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,236 @@
+#include "penumbra/aspect/aspect_graph.hpp"
+
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arr_landmarks_point_location.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Snap_rounding_2.h>
+#include <CGAL/Snap_rounding_traits_2.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <list>
+
+#include "penumbra/aspect/light_polygon.hpp"
+
+namespace penumbra {
+namespace {
+
+using K = CGAL::Epeck;
+using Traits = CGAL::Arr_segment_traits_2<K>;
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: region id, or -1 outside
+using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
+using PointLocation = CGAL::Arr_landmarks_point_location<Arrangement>;
+using Point2 = K::Point_2;
+using Segment2 = K::Segment_2;
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Winding-number test of a point against a face's loops (outer CCW, holes CW) in 2D.
+bool inside_loops(const std::vector<std::vector<Vec2>>& loops, Vec2 q) {
+  int winding = 0;
+  for (const auto& loop : loops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
+      const double side = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
+      if (a.y <= q.y) { if (b.y > q.y && side > 0) ++winding; }
+      else if (b.y <= q.y && side < 0) --winding;
+    }
+  return winding != 0;
+}
+
+}  // namespace
+
+struct AspectGraph::FaceArrangement {
+  Vec3 origin, u, v;
+  std::vector<std::vector<Vec2>> loops;
+  Arrangement arr;
+  std::unique_ptr<PointLocation> locator;
+  Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
+  Vec3 to3(Vec2 q) const { return origin + q.x * u + q.y * v; }
+};
+
+AspectGraph::AspectGraph(AspectGraph&&) noexcept = default;
+AspectGraph::~AspectGraph() = default;
+
+bool AspectGraph::lit(int face) const { return face >= 0 && face < int(faces_.size()) && faces_[face]; }
+
+AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light) : mesh_(mesh), light_(light) {
+  auto t0 = std::chrono::steady_clock::now();
+  curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
+  stats_.curves = curves_.size();
+  stats_.seconds_cast = seconds_since(t0);
+
+  // Faces σ can light: not σ, some part in front of σ's plane, facing some point of σ.
+  t0 = std::chrono::steady_clock::now();
+  const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
+  faces_.resize(mesh.faces.size());
+  std::vector<std::vector<Segment2>> segments(mesh.faces.size());
+  for (int f = 0; f < int(mesh.faces.size()); ++f) {
+    const Face& face = mesh.faces[f];
+    if (f == light.face) continue;
+    bool in_front = false, faces_sigma = false;
+    for (const auto& loop : face.loops)
+      for (int v : loop) in_front |= light.height(mesh.vertices[v]) > eps;
+    for (const Vec3& s : light.hull) faces_sigma |= dot(face.normal, s) - face.offset > eps;
+    if (!in_front || !faces_sigma) continue;
+    auto fa = std::make_unique<FaceArrangement>();
+    fa->origin = mesh.vertices[face.loops[0][0]];
+    fa->u = normalize(mesh.vertices[face.loops[0][1]] - fa->origin);
+    fa->v = cross(face.normal, fa->u);
+    for (const auto& loop : face.loops) {
+      std::vector<Vec2> l2;
+      for (int v : loop) l2.push_back(fa->to2(mesh.vertices[v]));
+      for (size_t i = 0; i < l2.size(); ++i) {
+        const Vec2 a = l2[i], b = l2[(i + 1) % l2.size()];
+        segments[f].emplace_back(Point2(a.x, a.y), Point2(b.x, b.y));
+      }
+      fa->loops.push_back(std::move(l2));
+    }
+    faces_[f] = std::move(fa);
+    ++stats_.lit_faces;
+  }
+  for (const Curve& c : curves_) {
+    if (!lit(c.face)) continue;
+    const Vec2 a = faces_[c.face]->to2(c.a), b = faces_[c.face]->to2(c.b);
+    const Point2 pa(a.x, a.y), pb(b.x, b.y);
+    if (pa != pb) segments[c.face].emplace_back(pa, pb);
+  }
+  // Arrangements (aggregated insertion), then one region per arrangement face inside the
+  // scene face, with a sample point found next to one of its edges.
+  std::vector<std::vector<Region>> face_regions(mesh.faces.size());
+  const double pixel = 1e-9 * std::max(mesh.diagonal(), 1e-300);
+  tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
+    if (!faces_[f]) return;
+    FaceArrangement& fa = *faces_[f];
+    // The curves' end points are computed in floating point, so curves that meet in theory
+    // (a T-junction where one shadow line ends on another, collinear pieces of one line from
+    // different surfaces) miss each other by rounding. Iterated snap rounding (CGAL) makes
+    // them meet: every segment becomes a polyline through the centres of the "hot pixels"
+    // (size `pixel` = 1e-9 × scene diagonal) it crosses, so nothing moves by more than a
+    // pixel and no two curves are left a rounding apart.
+    std::list<std::list<Point2>> polylines;
+    CGAL::snap_rounding_2<CGAL::Snap_rounding_traits_2<K>>(segments[f].begin(), segments[f].end(), polylines,
+                                                          pixel, true, false, 1);
+    std::vector<Segment2> snapped;
+    for (const auto& pl : polylines)
+      for (auto it = pl.begin(), nx = std::next(it); it != pl.end() && nx != pl.end(); ++it, ++nx)
+        if (*it != *nx) snapped.emplace_back(*it, *nx);
+    CGAL::insert(fa.arr, snapped.begin(), snapped.end());
+    fa.locator = std::make_unique<PointLocation>(fa.arr);
+    for (auto fit = fa.arr.faces_begin(); fit != fa.arr.faces_end(); ++fit) {
+      fit->set_data(-1);
+      if (fit->is_unbounded()) continue;
+      // Try points just left of each outer-boundary edge (the face lies to the left of its
+      // outer CCB), longest edge first, until one locates back into this face.
+      std::vector<std::pair<double, Arrangement::Halfedge_const_handle>> edges;
+      auto circ = fit->outer_ccb(), start = circ;
+      do {
+        const auto& s = circ->source()->point();
+        const auto& t = circ->target()->point();
+        const double len = std::hypot(CGAL::to_double(t.x() - s.x()), CGAL::to_double(t.y() - s.y()));
+        edges.push_back({len, circ});
+      } while (++circ != start);
+      std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+      bool found = false;
+      Vec2 sample{};
+      for (const auto& [len, he] : edges) {
+        const Vec2 s{CGAL::to_double(he->source()->point().x()), CGAL::to_double(he->source()->point().y())};
+        const Vec2 t{CGAL::to_double(he->target()->point().x()), CGAL::to_double(he->target()->point().y())};
+        const Vec2 mid{0.5 * (s.x + t.x), 0.5 * (s.y + t.y)};
+        const Vec2 left{-(t.y - s.y) / len, (t.x - s.x) / len};
+        for (double delta = 1e-3 * len; delta > 1e-9 * len && !found; delta *= 0.1) {
+          const Vec2 q{mid.x + delta * left.x, mid.y + delta * left.y};
+          auto obj = fa.locator->locate(Point2(q.x, q.y));
+          if (auto* fh = boost::get<Arrangement::Face_const_handle>(&obj); fh && *fh == Arrangement::Face_const_handle(fit)) {
+            sample = q;
+            found = true;
+          }
+        }
+        if (found) break;
+      }
+      if (!found || !inside_loops(fa.loops, sample)) continue;
+      Region r;
+      r.face = f;
+      r.sample = fa.to3(sample);
+      fit->set_data(int(face_regions[f].size()));  // local id for now
+      face_regions[f].push_back(std::move(r));
+    }
+  });
+  // Global ids in face order.
+  std::vector<int> first(mesh.faces.size(), 0);
+  for (int f = 0; f < int(mesh.faces.size()); ++f) {
+    first[f] = int(regions_.size());
+    for (Region& r : face_regions[f]) {
+      r.id = int(regions_.size());
+      regions_.push_back(std::move(r));
+    }
+    if (!faces_[f]) continue;
+    for (auto fit = faces_[f]->arr.faces_begin(); fit != faces_[f]->arr.faces_end(); ++fit)
+      if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
+    stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
+    stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
+  }
+  stats_.regions = regions_.size();
+  stats_.seconds_arrange = seconds_since(t0);
+
+  // Each region's structure, computed once at its sample point by the brute-force oracle
+  // (the Gigus–Canny–Seidel traversal will replace this).
+  t0 = std::chrono::steady_clock::now();
+  const OccluderSet occluders(mesh, light);
+  tbb::parallel_for(size_t(0), regions_.size(), [&](size_t i) {
+    Region& r = regions_[i];
+    r.structure = structure_of(occluders.backprojection(r.sample, mesh.faces[r.face].normal, r.face));
+  });
+  stats_.seconds_structures = seconds_since(t0);
+}
+
+int AspectGraph::locate(int face, Vec3 p) const {
+  if (!lit(face)) return -1;
+  const FaceArrangement& fa = *faces_[face];
+  const Vec2 q = fa.to2(p);
+  auto obj = fa.locator->locate(Point2(q.x, q.y));
+  if (auto* fh = boost::get<Arrangement::Face_const_handle>(&obj)) return (*fh)->data();
+  // On a curve or at a vertex: any incident region (the irradiance is continuous there,
+  // except across D0 curves where either side's limit is as good).
+  if (auto* he = boost::get<Arrangement::Halfedge_const_handle>(&obj)) {
+    const int a = (*he)->face()->data();
+    return a >= 0 ? a : (*he)->twin()->face()->data();
+  }
+  if (auto* vh = boost::get<Arrangement::Vertex_const_handle>(&obj)) {
+    if ((*vh)->is_isolated()) return (*vh)->face()->data();
+    auto circ = (*vh)->incident_halfedges(), start = circ;
+    do {
+      if (circ->face()->data() >= 0) return circ->face()->data();
+    } while (++circ != start);
+  }
+  return -1;
+}
+
+std::vector<std::pair<int, int>> AspectGraph::neighbours() const {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& fa : faces_) {
+    if (!fa) continue;
+    for (auto e = fa->arr.edges_begin(); e != fa->arr.edges_end(); ++e) {
+      int a = e->face()->data(), b = e->twin()->face()->data();
+      if (a < 0 || b < 0 || a == b) continue;
+      if (a > b) std::swap(a, b);
+      out.push_back({a, b});
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<Ring> AspectGraph::visible_part(int face, Vec3 p, Vec3 n) const {
+  const int r = locate(face, p);
+  if (r < 0) return {};
+  return instantiate(regions_[r].structure, light_, mesh_, p, n);
+}
+
+}  // namespace penumbra

@@ -1,0 +1,546 @@
+#include "penumbra/aspect/ev_caster.hpp"
+
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <tuple>
+
+#include "penumbra/aspect/front_pieces.hpp"
+
+namespace penumbra {
+
+const char* to_string(SurfaceKind k) {
+  switch (k) {
+    case SurfaceKind::ev_light_vertex: return "EV light-vertex";
+    case SurfaceKind::ev_light_edge: return "EV light-edge";
+    case SurfaceKind::ev_scene: return "EV scene";
+    case SurfaceKind::eee_light_edge: return "EEE light-edge";
+    case SurfaceKind::eee_scene: return "EEE scene";
+  }
+  return "?";
+}
+
+const char* to_string(Order o) { return o == Order::d0 ? "D0" : o == Order::d1 ? "D1" : "D2"; }
+
+std::string to_string(const Feature& f) {
+  const char* p = f.type == Feature::Type::light_vertex ? "LV" : f.type == Feature::Type::light_edge ? "LE"
+                  : f.type == Feature::Type::scene_vertex ? "V" : "E";
+  return p + std::to_string(f.id);
+}
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double cross2(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+Vec2 sub2(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+
+// An angle brought into [lo, lo + 2π).
+double wrap(double a, double lo) {
+  while (a < lo) a += 2 * kPi;
+  while (a >= lo + 2 * kPi) a -= 2 * kPi;
+  return a;
+}
+
+// The arc of directions from the origin to the points of segment [p, q] (not through the
+// origin): [lo, hi] with hi − lo < π.
+std::pair<double, double> arc_of(Vec2 p, Vec2 q) {
+  double a = std::atan2(p.y, p.x), b = std::atan2(q.y, q.x);
+  if (cross2(p, q) < 0) std::swap(a, b);
+  b = wrap(b, a);
+  return {a, b};
+}
+
+// Intersection of two arcs [a0, a1], [b0, b1] (each shorter than π).
+std::optional<std::pair<double, double>> intersect_arcs(std::pair<double, double> a, std::pair<double, double> b) {
+  const double b0 = wrap(b.first, a.first);
+  double lo = std::max(a.first, b0), hi = std::min(a.second, b0 + (b.second - b.first));
+  if (hi > lo) return std::pair{lo, hi};
+  // b may start before a: try b shifted down by 2π.
+  const double c0 = b0 - 2 * kPi;
+  lo = std::max(a.first, c0);
+  hi = std::min(a.second, c0 + (b.second - b.first));
+  if (hi > lo) return std::pair{lo, hi};
+  return std::nullopt;
+}
+
+// Parameter t where the line {t·d} meets the line through p, q; NaN if parallel.
+double ray_line(Vec2 d, Vec2 p, Vec2 q) {
+  const Vec2 e = sub2(q, p);
+  const double den = cross2(d, e);
+  if (den == 0) return NAN;
+  return cross2(p, e) / den;
+}
+
+// The same, but only where it meets the closed segment [p, q].
+bool ray_segment(Vec2 d, Vec2 p, Vec2 q, double& t) {
+  const Vec2 e = sub2(q, p);
+  const double den = cross2(d, e);
+  if (den == 0) return false;
+  t = cross2(p, e) / den;
+  const double u = cross2(p, d) / den;
+  return u >= 0 && u <= 1;
+}
+
+struct Frame {
+  Vec3 origin, u, v, n;
+  Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
+  Vec3 to3(Vec2 q) const { return origin + q.x * u + q.y * v; }
+  Vec3 dir3(double phi) const { return std::cos(phi) * u + std::sin(phi) * v; }
+};
+
+Frame make_frame(Vec3 pivot, Vec3 normal, Vec3 along) {
+  Frame f;
+  f.origin = pivot;
+  f.n = normalize(normal);
+  f.u = normalize(along - dot(along, f.n) * f.n);
+  f.v = cross(f.n, f.u);
+  return f;
+}
+
+struct Trace {
+  Vec2 a, b;
+  int piece;
+};
+
+// Where the fan's features sit along each critical line t·d(φ) (pivot at t = 0).
+enum class Mode {
+  light_vertex_edge,   // ⟨s, e⟩: s = pivot (on σ), e beyond, generator e
+  light_edge_vertex,   // ⟨g, v⟩: g behind the pivot v (generator)
+  edge_then_vertex,    // ⟨e, v⟩: σ, e, v (generator = v = pivot)
+  vertex_then_edge,    // ⟨e, v⟩: σ, v (pivot), e (generator)
+};
+
+struct Fan {
+  Mode mode;
+  Frame frame;
+  double phi0, phi1;
+  Vec2 ea, eb;        // the scene edge's segment in the frame (modes with an edge)
+  Vec2 ga, gb;        // the light edge's segment (light_edge_vertex)
+  int edge = -1;      // scene edge whose tangency is tested, or -1
+  std::vector<int> excluded_faces;
+  Curve prototype;
+};
+
+class Caster {
+ public:
+  Caster(const Polyhedra& mesh, const LightPolygon& light)
+      : mesh_(mesh), L_(light), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)) {
+    pieces_ = front_pieces(mesh, light, eps_);
+    vertex_faces_.resize(mesh.vertices.size());
+    vertex_edges_.resize(mesh.vertices.size());
+    for (int f = 0; f < int(mesh.faces.size()); ++f)
+      for (const auto& loop : mesh.faces[f].loops)
+        for (int v : loop) vertex_faces_[v].push_back(f);
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      vertex_edges_[mesh.edges[e].v0].push_back(e);
+      vertex_edges_[mesh.edges[e].v1].push_back(e);
+    }
+    edge_convex_.resize(mesh.edges.size(), 1);
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Edge& E = mesh.edges[e];
+      if (E.faces.size() != 2) continue;
+      const Face& f1 = mesh.faces[E.faces[0]];
+      const Face& f2 = mesh.faces[E.faces[1]];
+      // Convex when f2 lies below f1's plane (beside the edge).
+      double worst = 0;
+      for (const auto& loop : f2.loops)
+        for (int w : loop) {
+          const double d = dot(f1.normal, mesh.vertices[w]) - f1.offset;
+          if (std::fabs(d) > std::fabs(worst)) worst = d;
+        }
+      edge_convex_[e] = worst < 0;
+    }
+    int k = 0;
+    for (const auto& loop : L_.loops) {
+      for (size_t i = 0; i < loop.size(); ++i) {
+        light_vertices_.push_back(loop[i]);
+        light_edges_.push_back({loop[i], loop[(i + 1) % loop.size()]});
+        const int first = k - int(i);
+        light_prev_.push_back(first + int((i + loop.size() - 1) % loop.size()));
+        ++k;
+      }
+    }
+  }
+
+  void run(std::vector<Curve>& out, CastStats& stats) {
+    tbb::combinable<std::vector<Curve>> curves;
+    tbb::combinable<CastStats> local_stats;
+    const int nlv = int(light_vertices_.size()), ne = int(mesh_.edges.size()), nv = int(mesh_.vertices.size());
+    // ⟨σ vertex, scene edge⟩
+    tbb::parallel_for(0, nlv * ne, [&](int i) {
+      light_vertex_edge(i / ne, i % ne, curves.local(), local_stats.local());
+    });
+    // ⟨σ edge, scene vertex⟩
+    tbb::parallel_for(0, nlv * nv, [&](int i) {
+      light_edge_vertex(i / nv, i % nv, curves.local(), local_stats.local());
+    });
+    // ⟨scene edge, scene vertex⟩
+    tbb::parallel_for(0, ne, [&](int e) {
+      for (int v = 0; v < nv; ++v) scene_edge_vertex(e, v, curves.local(), local_stats.local());
+    });
+    curves.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
+    local_stats.combine_each([&](const CastStats& s) { stats.add(s); });
+    // Deterministic order whatever the threads did.
+    std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
+      return std::tie(x.face, x.kind, x.generators, x.a.x, x.a.y, x.a.z, x.b.x, x.b.y, x.b.z) <
+             std::tie(y.face, y.kind, y.generators, y.a.x, y.a.y, y.a.z, y.b.x, y.b.y, y.b.z);
+    });
+  }
+
+ private:
+  // Scene edge clipped to the front of σ; false if nothing of it is strictly in front.
+  bool front_edge(int e, Vec3& a, Vec3& b) const {
+    a = mesh_.vertices[mesh_.edges[e].v0];
+    b = mesh_.vertices[mesh_.edges[e].v1];
+    const double ha = L_.height(a), hb = L_.height(b);
+    if (ha <= eps_ && hb <= eps_) return false;
+    if (ha < 0) a = a + (ha / (ha - hb)) * (b - a);
+    if (hb < 0) b = b + (hb / (hb - ha)) * (a - b);
+    return true;
+  }
+
+  // Can a line of plane Π (normal m) cross edge e without entering its solid? The answer is
+  // the same for every such line (n_i·d depends only on d's component across e).
+  bool edge_tangent_in_plane(int e, Vec3 m, Vec3 edge_dir) const {
+    const Edge& E = mesh_.edges[e];
+    if (E.faces.size() != 2) return true;  // a sheet's border, or non-manifold: keep
+    if (!edge_convex_[e]) return false;     // a line through a reflex edge enters one side
+    const Vec3 w = cross(m, edge_dir);
+    const double s1 = dot(mesh_.faces[E.faces[0]].normal, w), s2 = dot(mesh_.faces[E.faces[1]].normal, w);
+    return s1 * s2 <= 0;
+  }
+
+  bool parallel(Vec3 a, Vec3 b) const { return length(cross(a, b)) <= 1e-9 * length(a) * length(b); }
+
+  void light_vertex_edge(int s, int e, std::vector<Curve>& out, CastStats& st) {
+    if (mesh_.edges[e].flat) return;
+    Vec3 a, b;
+    if (!front_edge(e, a, b)) return;
+    ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+    const Vec3 S = light_vertices_[s];
+    const Vec3 m = cross(a - S, b - S);
+    if (length(m) <= eps_ * length(b - a)) return;  // s on e's line
+    if (!edge_tangent_in_plane(e, m, b - a)) return;
+    Fan fan;
+    fan.mode = Mode::light_vertex_edge;
+    fan.frame = make_frame(S, m, a - S);
+    fan.ea = fan.frame.to2(a);
+    fan.eb = fan.frame.to2(b);
+    std::tie(fan.phi0, fan.phi1) = arc_of(fan.ea, fan.eb);
+    fan.edge = e;
+    fan.excluded_faces = mesh_.edges[e].faces;
+    fan.prototype.kind = SurfaceKind::ev_light_vertex;
+    fan.prototype.generators = {Feature{Feature::Type::light_vertex, s}, Feature{Feature::Type::scene_edge, e}, Feature{}};
+    fan.prototype.generator_count = 2;
+    const auto& g0 = light_edges_[s];
+    const auto& g1 = light_edges_[light_prev_[s]];
+    const bool d1 = parallel(b - a, g0.second - g0.first) || parallel(b - a, g1.second - g1.first);
+    fan.prototype.order = d1 ? Order::d1 : Order::d2;
+    cast(fan, out, st);
+  }
+
+  void light_edge_vertex(int g, int v, std::vector<Curve>& out, CastStats& st) {
+    if (vertex_edges_[v].empty()) return;
+    const Vec3 V = mesh_.vertices[v];
+    if (L_.height(V) <= eps_) return;
+    bool casts = false;
+    for (int e : vertex_edges_[v]) casts |= !mesh_.edges[e].flat;
+    if (!casts) return;
+    ++st.candidates[int(SurfaceKind::ev_light_edge)];
+    const auto [G0, G1] = light_edges_[g];
+    const Vec3 m = cross(G0 - V, G1 - V);
+    if (length(m) <= eps_ * length(G1 - G0)) return;
+    Fan fan;
+    fan.mode = Mode::light_edge_vertex;
+    fan.frame = make_frame(V, m, V - G0);
+    fan.ga = fan.frame.to2(G0);
+    fan.gb = fan.frame.to2(G1);
+    // Beyond-directions: from points of g through v, i.e. the arc of −(g − v).
+    std::tie(fan.phi0, fan.phi1) = arc_of({-fan.ga.x, -fan.ga.y}, {-fan.gb.x, -fan.gb.y});
+    fan.excluded_faces = vertex_faces_[v];
+    fan.prototype.kind = SurfaceKind::ev_light_edge;
+    fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
+    bool d1 = false;
+    for (int e : vertex_edges_[v])
+      if (!mesh_.edges[e].flat)
+        d1 |= parallel(mesh_.vertices[mesh_.edges[e].v1] - mesh_.vertices[mesh_.edges[e].v0], G1 - G0);
+    fan.prototype.order = d1 ? Order::d1 : Order::d2;
+    cast(fan, out, st);
+  }
+
+  void scene_edge_vertex(int e, int v, std::vector<Curve>& out, CastStats& st) {
+    const Edge& E = mesh_.edges[e];
+    if (E.flat || v == E.v0 || v == E.v1 || vertex_edges_[v].empty()) return;
+    const Vec3 V = mesh_.vertices[v];
+    if (L_.height(V) <= eps_) return;
+    Vec3 a, b;
+    if (!front_edge(e, a, b)) return;
+    // On a common face, Π is that face's plane: no critical line leaves the face.
+    for (int f : E.faces)
+      if (std::find(vertex_faces_[v].begin(), vertex_faces_[v].end(), f) != vertex_faces_[v].end()) return;
+    ++st.candidates[int(SurfaceKind::ev_scene)];
+    const Vec3 m = cross(a - V, b - V);
+    if (length(m) <= eps_ * length(b - a)) return;
+    const Vec3 mn = normalize(m);
+    // Π must reach σ: σ's hull on both sides of (or touching) Π.
+    bool pos = false, neg = false;
+    for (const Vec3& s : L_.hull) {
+      const double d = dot(mn, s - V);
+      pos |= d >= -eps_;
+      neg |= d <= eps_;
+    }
+    if (!pos || !neg) return;
+    if (!edge_tangent_in_plane(e, m, b - a)) return;
+    // σ ∩ Π: the chords of σ's loops along the line where Π meets σ's plane.
+    const Frame frame = make_frame(V, m, a - V);
+    std::vector<std::pair<Vec2, Vec2>> chords = sigma_chords(frame);
+    if (chords.empty()) return;
+    // Split e where it crosses v's height above σ: there the order σ, e, v flips.
+    const double hv = L_.height(V), ha = L_.height(a), hb = L_.height(b);
+    std::vector<std::pair<Vec3, Vec3>> parts;
+    if ((ha - hv) * (hb - hv) < 0) {
+      const Vec3 c = a + ((hv - ha) / (hb - ha)) * (b - a);
+      parts = {{a, c}, {c, b}};
+    } else {
+      parts = {{a, b}};
+    }
+    bool d1 = false;
+    for (int k : vertex_edges_[v])
+      if (!mesh_.edges[k].flat)
+        d1 |= parallel(mesh_.vertices[mesh_.edges[k].v1] - mesh_.vertices[mesh_.edges[k].v0], b - a);
+    for (const auto& [pa, pb] : parts) {
+      const double hmid = L_.height(0.5 * (pa + pb));
+      if (std::fabs(hmid - hv) <= eps_) continue;  // e level with v: lines parallel to σ
+      const bool v_generates = hmid < hv;            // σ, e, v
+      Fan fan;
+      fan.mode = v_generates ? Mode::edge_then_vertex : Mode::vertex_then_edge;
+      fan.frame = frame;
+      fan.ea = frame.to2(a);
+      fan.eb = frame.to2(b);
+      const Vec2 qa = frame.to2(pa), qb = frame.to2(pb);
+      auto e_arc = v_generates ? arc_of({-qa.x, -qa.y}, {-qb.x, -qb.y}) : arc_of(qa, qb);
+      fan.edge = e;
+      fan.excluded_faces = E.faces;
+      fan.excluded_faces.insert(fan.excluded_faces.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+      fan.prototype.kind = SurfaceKind::ev_scene;
+      fan.prototype.generators = {Feature{Feature::Type::scene_edge, e}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
+      fan.prototype.order = d1 ? Order::d1 : Order::d2;
+      // The line must come from σ: its source direction −d points at a chord of σ.
+      for (const auto& [c0, c1] : chords) {
+        const auto s_arc = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
+        const auto both = intersect_arcs(e_arc, s_arc);
+        if (!both) continue;
+        Fan f = fan;
+        std::tie(f.phi0, f.phi1) = *both;
+        cast(f, out, st);
+      }
+    }
+  }
+
+  // The pieces of σ (all loops, holes removed) on the line where Π meets σ's plane.
+  std::vector<std::pair<Vec2, Vec2>> sigma_chords(const Frame& frame) const {
+    // Line ℓ = Π ∩ plane(σ): points x with h(x) = 0 in Π. Parametrise ℓ by s along its
+    // direction; collect where σ's loop edges cross Π, sorted along ℓ, and pair them up.
+    const Vec3 dir = cross(frame.n, L_.normal);
+    if (length(dir) < 1e-12) return {};
+    const Vec3 ld = normalize(dir);
+    std::vector<std::pair<double, Vec3>> hits;
+    for (const auto& loop : L_.loops)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec3 p = loop[i], q = loop[(i + 1) % loop.size()];
+        const double dp = dot(frame.n, p - frame.origin), dq = dot(frame.n, q - frame.origin);
+        if ((dp > 0) == (dq > 0)) continue;  // half-open: a vertex on Π counts once
+        const Vec3 x = p + (dp / (dp - dq)) * (q - p);
+        hits.push_back({dot(ld, x), x});
+      }
+    std::sort(hits.begin(), hits.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<std::pair<Vec2, Vec2>> chords;
+    for (size_t i = 0; i + 1 < hits.size(); i += 2) {
+      const Vec2 c0 = frame.to2(hits[i].second), c1 = frame.to2(hits[i + 1].second);
+      if (std::hypot(c1.x - c0.x, c1.y - c0.y) > eps_) chords.push_back({c0, c1});
+    }
+    return chords;
+  }
+
+  struct Evaluation {
+    bool valid = false;
+    int trace = -1;
+    bool contact = false;
+  };
+
+  Evaluation evaluate(const Fan& fan, const std::vector<Trace>& traces, double phi) const {
+    Evaluation ev;
+    const Vec2 d{std::cos(phi), std::sin(phi)};
+    const Vec3 d3 = fan.frame.dir3(phi);
+    double t_src = 0, t_gen = 0;
+    switch (fan.mode) {
+      case Mode::light_vertex_edge:
+        t_src = 0;
+        t_gen = ray_line(d, fan.ea, fan.eb);
+        break;
+      case Mode::light_edge_vertex:
+        t_src = ray_line(d, fan.ga, fan.gb);
+        t_gen = 0;
+        break;
+      case Mode::edge_then_vertex:
+      case Mode::vertex_then_edge: {
+        const double nd = dot(L_.normal, d3);
+        if (nd == 0) return ev;
+        t_src = -L_.height(fan.frame.origin) / nd;
+        t_gen = fan.mode == Mode::edge_then_vertex ? 0.0 : ray_line(d, fan.ea, fan.eb);
+        break;
+      }
+    }
+    if (!std::isfinite(t_src) || !std::isfinite(t_gen) || !(t_src < t_gen)) return ev;
+    auto excluded = [&](int face) {
+      return std::find(fan.excluded_faces.begin(), fan.excluded_faces.end(), face) != fan.excluded_faces.end();
+    };
+    double best = INFINITY;
+    int best_trace = -1;
+    for (size_t i = 0; i < traces.size(); ++i) {
+      const FacePiece& piece = pieces_[traces[i].piece];
+      if (excluded(piece.face)) continue;
+      double t;
+      if (!ray_segment(d, traces[i].a, traces[i].b, t)) continue;
+      if (t > t_src + eps_ && t < t_gen - eps_) return ev;  // blocked between σ and the generator
+      if (t >= t_gen - eps_ && t < best) { best = t; best_trace = int(i); }
+    }
+    if (best_trace < 0) return ev;
+    const FacePiece& hit = pieces_[traces[best_trace].piece];
+    if (dot(hit.normal, d3) >= 0) return ev;  // seen from behind (or inside a solid): no light
+    ev.valid = true;
+    ev.trace = best_trace;
+    ev.contact = best - t_gen <= 1e3 * eps_;
+    return ev;
+  }
+
+  void cast(const Fan& fan, std::vector<Curve>& out, CastStats& st) {
+    if (!(fan.phi1 > fan.phi0)) return;
+    // Traces of the pieces in Π.
+    std::vector<Trace> traces;
+    for (int i = 0; i < int(pieces_.size()); ++i) {
+      const FacePiece& piece = pieces_[i];
+      double lo = INFINITY, hi = -INFINITY;
+      std::vector<double> ds(piece.points.size());
+      for (size_t k = 0; k < piece.points.size(); ++k) {
+        ds[k] = dot(fan.frame.n, piece.points[k] - fan.frame.origin);
+        lo = std::min(lo, ds[k]);
+        hi = std::max(hi, ds[k]);
+      }
+      // Only a piece that crosses Π can block or receive a line of Π: one that lies in Π
+      // or merely touches it along an edge or at a vertex is grazed, not crossed (a shadow
+      // line sliding along a face and leaving it at its edge goes on past it).
+      if (lo >= -eps_ || hi <= eps_) continue;
+      std::vector<Vec3> xs;
+      for (size_t k = 0; k < ds.size(); ++k) {
+        const size_t k1 = (k + 1) % ds.size();
+        if (ds[k] == 0) xs.push_back(piece.points[k]);
+        else if ((ds[k] > 0) != (ds[k1] > 0) && ds[k1] != 0)
+          xs.push_back(piece.points[k] + (ds[k] / (ds[k] - ds[k1])) * (piece.points[k1] - piece.points[k]));
+      }
+      if (xs.size() < 2) continue;
+      // The two extreme points along the chord (a convex piece meets a plane in a segment).
+      const Vec3 axis = xs[1] - xs[0];
+      Vec3 pmin = xs[0], pmax = xs[0];
+      for (const Vec3& x : xs) {
+        if (dot(x - pmin, axis) < 0) pmin = x;
+        if (dot(x - pmax, axis) > 0) pmax = x;
+      }
+      Trace tr{fan.frame.to2(pmin), fan.frame.to2(pmax), i};
+      traces.push_back(tr);
+    }
+    // Breakpoints: directions (both senses) of trace endpoints, of the feature segments'
+    // endpoints, and of crossings between any two of them.
+    std::vector<std::pair<Vec2, Vec2>> segs;
+    for (const Trace& t : traces) segs.push_back({t.a, t.b});
+    if (fan.mode != Mode::light_edge_vertex) segs.push_back({fan.ea, fan.eb});
+    else segs.push_back({fan.ga, fan.gb});
+    std::vector<double> cuts = {fan.phi0, fan.phi1};
+    auto add_point = [&](Vec2 q) {
+      if (std::hypot(q.x, q.y) <= eps_) return;
+      const double a = std::atan2(q.y, q.x);
+      for (double b : {a, a + kPi}) {
+        const double w = wrap(b, fan.phi0);
+        if (w > fan.phi0 && w < fan.phi1) cuts.push_back(w);
+      }
+    };
+    for (const auto& [p, q] : segs) { add_point(p); add_point(q); }
+    for (size_t i = 0; i < segs.size(); ++i)
+      for (size_t j = i + 1; j < segs.size(); ++j) {
+        const Vec2 p = segs[i].first, r = sub2(segs[i].second, p);
+        const Vec2 q = segs[j].first, s = sub2(segs[j].second, q);
+        const double den = cross2(r, s);
+        if (den == 0) continue;
+        const double t = cross2(sub2(q, p), s) / den, u = cross2(sub2(q, p), r) / den;
+        if (t > 0 && t < 1 && u > 0 && u < 1) add_point({p.x + t * r.x, p.y + t * r.y});
+      }
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+
+    // Walk the elementary intervals, merging runs that hit the same trace.
+    bool produced = false;
+    int run_trace = -1;
+    bool run_contact = false;
+    double run_start = 0, run_end = 0;
+    auto flush = [&]() {
+      if (run_trace < 0) return;
+      const Trace& tr = traces[run_trace];
+      const Vec2 da{std::cos(run_start), std::sin(run_start)}, db{std::cos(run_end), std::sin(run_end)};
+      const double ta = ray_line(da, tr.a, tr.b), tb = ray_line(db, tr.a, tr.b);
+      if (std::isfinite(ta) && std::isfinite(tb)) {
+        Curve c = fan.prototype;
+        c.face = pieces_[tr.piece].face;
+        c.a = fan.frame.to3({ta * da.x, ta * da.y});
+        c.b = fan.frame.to3({tb * db.x, tb * db.y});
+        if (run_contact) c.order = Order::d0;
+        if (length(c.b - c.a) > eps_) {
+          out.push_back(c);
+          ++st.curves[int(c.kind)];
+          produced = true;
+        }
+      }
+      run_trace = -1;
+    };
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      const double lo = cuts[i], hi = cuts[i + 1];
+      if (hi - lo <= 1e-14) continue;
+      const Evaluation ev = evaluate(fan, traces, 0.5 * (lo + hi));
+      if (!ev.valid) { flush(); continue; }
+      if (ev.trace == run_trace && ev.contact == run_contact) { run_end = hi; continue; }
+      flush();
+      run_trace = ev.trace;
+      run_contact = ev.contact;
+      run_start = lo;
+      run_end = hi;
+    }
+    flush();
+    if (produced) ++st.surfaces[int(fan.prototype.kind)];
+  }
+
+  const Polyhedra& mesh_;
+  const LightPolygon& L_;
+  double eps_;
+  std::vector<FacePiece> pieces_;
+  std::vector<std::vector<int>> vertex_faces_, vertex_edges_;
+  std::vector<char> edge_convex_;
+  std::vector<Vec3> light_vertices_;
+  std::vector<std::pair<Vec3, Vec3>> light_edges_;
+  std::vector<int> light_prev_;   // the σ edge ending at each σ vertex
+};
+
+}  // namespace
+
+std::vector<Curve> cast_ev_surfaces(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats) {
+  std::vector<Curve> curves;
+  CastStats st;
+  Caster(mesh, light).run(curves, st);
+  if (stats) stats->add(st);
+  return curves;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,216 @@
+// The σ-aspect graph (aspect/aspect_graph.hpp) against the brute-force oracle: at random
+// points the structure of the region containing the point equals the brute-force structure
+// there, and the irradiance through the graph equals the brute force; plus counts derived
+// by hand on a tiny scene, and no spurious curves.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/monte_carlo.hpp"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group) {
+  s.triangles.push_back({a, b, c});
+  s.group.push_back(group);
+  s.triangles.push_back({a, c, d});
+  s.group.push_back(group);
+}
+
+struct Agreement {
+  int points = 0, same = 0;
+  double max_error = 0;  // |F_graph − F_bf| / F_unoccluded
+};
+
+// Random points on the lit faces of light k's graph.
+Agreement agreement(const Polyhedra& mesh, const AspectGraph& g, int count, uint64_t seed) {
+  const OccluderSet occ(mesh, g.light());
+  Pcg32 rng(seed);
+  Agreement a;
+  for (int tries = 0; a.points < count && tries < 100 * count; ++tries) {
+    const int f = int(rng.next() % mesh.faces.size());
+    if (!g.lit(f)) continue;
+    const Face& face = mesh.faces[f];
+    const auto& t = face.triangles[rng.next() % face.triangles.size()];
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+    const Vec3 p = (1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]];
+    const int r = g.locate(f, p);
+    EXPECT_GE(r, 0) << "point on a lit face outside every region";
+    if (r < 0) continue;
+    ++a.points;
+    const Backprojection bp = occ.backprojection(p, face.normal, f);
+    if (structure_of(bp) == g.region(r).structure) ++a.same;
+    const double full = g.light().height(p) > 0 ? form_factor(p, face.normal, g.light().loops) : 0.0;
+    const double fb = form_factor(p, face.normal, bp.rings);
+    const double fg = form_factor(p, face.normal, g.visible_part(f, p, face.normal));
+    EXPECT_TRUE(std::isfinite(fg));
+    if (full > 0) a.max_error = std::max(a.max_error, std::fabs(fg - fb) / full);
+  }
+  return a;
+}
+
+Scene committed(const std::string& name) { return load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
+
+}  // namespace
+
+TEST(AspectGraph, HandDerivedSquareSheetUnderSquareLight) {
+  // Light: square |x|, |z| ≤ 0.25 at y = 2, facing down. Occluder: one square sheet
+  // |x|, |z| ≤ 0.3 at y = 0.8. Floor: 4 × 4 at y = 0. All edges are parallel to x or z.
+  // The EV wedges through a sheet edge at z = 0.3 and the light's edges z = ±0.25 meet the
+  // floor at z = 0.3 + (0.3 ∓ 0.25)·0.8/1.2 = 1/3 and 2/3; by symmetry the floor holds 8
+  // shadow lines, x, z ∈ {±1/3, ±2/3}, each spanning [−2/3, 2/3] (D1: edges parallel).
+  // Their arrangement inside the floor: a 3 × 3 grid of cells (umbra in the middle, 4 edge
+  // penumbrae, 4 corner penumbrae) plus the fully lit rest: 10 regions, 16 + 4 vertices.
+  TriangleSoup s;
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, 0);                    // floor, up
+  add_quad(s, {-0.3, 0.8, -0.3}, {-0.3, 0.8, 0.3}, {0.3, 0.8, 0.3}, {0.3, 0.8, -0.3}, 0);  // sheet, up
+  add_quad(s, {-0.25, 2, -0.25}, {0.25, 2, -0.25}, {0.25, 2, 0.25}, {-0.25, 2, 0.25}, 1);  // light, down
+  const Polyhedra mesh = build_polyhedra(s);
+  ASSERT_EQ(mesh.faces.size(), 3u);
+  int floor = -1, light = -1;
+  for (int f = 0; f < 3; ++f) {
+    if (mesh.faces[f].normal.y < 0) light = f;
+    else if (mesh.faces[f].offset < 0.1) floor = f;
+  }
+  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+  std::set<std::pair<int, long long>> lines;  // (axis, rounded offset)
+  for (const Curve& c : g.curves()) {
+    if (c.face != floor) continue;
+    EXPECT_EQ(c.order, Order::d1);
+    const bool along_x = std::fabs(c.a.z - c.b.z) < 1e-12;
+    ASSERT_TRUE(along_x || std::fabs(c.a.x - c.b.x) < 1e-12);
+    const double offset = along_x ? c.a.z : c.a.x;
+    const double k = std::round(std::fabs(offset) * 3);
+    EXPECT_NEAR(std::fabs(offset), k / 3, 1e-12);
+    lines.insert({along_x, std::llround(offset * 3)});
+    for (double end : {along_x ? c.a.x : c.a.z, along_x ? c.b.x : c.b.z}) EXPECT_LE(std::fabs(end), 2.0 / 3 + 1e-12);
+  }
+  EXPECT_EQ(lines.size(), 8u);
+  int floor_regions = 0, umbra = 0, full = 0;
+  for (const Region& r : g.regions()) {
+    if (r.face != floor) continue;
+    ++floor_regions;
+    if (r.structure.empty()) ++umbra;
+    if (r.structure.size() == 1 && r.structure[0].size() == 4) {
+      bool all_light = true;
+      for (const Generator& gen : r.structure[0]) all_light &= gen.kind == Generator::Kind::light_edge;
+      full += all_light;
+    }
+  }
+  EXPECT_EQ(floor_regions, 10);
+  EXPECT_EQ(umbra, 1);
+  EXPECT_EQ(full, 1);
+  const Agreement a = agreement(mesh, g, 1000, 3);
+  EXPECT_EQ(a.same, a.points);
+  EXPECT_LT(a.max_error, 1e-9);
+}
+
+TEST(AspectGraph, TriangleSheetUnderTriangleLightHasOnlyEvEvents) {
+  // One skew triangle over a floor, lit by a triangle: every pair of the occluder's edges
+  // meets at a vertex and no edges are parallel, so every EEE surface degenerates to EV:
+  // the EV graph is complete and must agree with the brute force everywhere. 9 wedges
+  // ⟨σ vertex, sheet edge⟩ and 9 ⟨σ edge, sheet vertex⟩ all reach the floor.
+  TriangleSoup s;
+  add_quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
+  s.triangles.push_back({Vec3{-0.4, 0.9, -0.2}, Vec3{0.1, 1.1, 0.5}, Vec3{0.5, 0.7, -0.3}});
+  s.group.push_back(0);
+  s.triangles.push_back({Vec3{-0.3, 2.2, -0.2}, Vec3{0.35, 2.1, -0.1}, Vec3{0.0, 2.3, 0.4}});
+  s.group.push_back(1);
+  Polyhedra mesh = build_polyhedra(s);
+  int light = -1;
+  for (int f = 0; f < int(mesh.faces.size()); ++f)
+    if (mesh.faces[f].group == 1) light = f;
+  if (mesh.faces[light].normal.y > 0) {  // make σ face down
+    std::swap(s.triangles.back()[1], s.triangles.back()[2]);
+    mesh = build_polyhedra(s);
+  }
+  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+  EXPECT_EQ(g.stats().cast.surfaces[int(SurfaceKind::ev_light_vertex)], 9);
+  EXPECT_EQ(g.stats().cast.surfaces[int(SurfaceKind::ev_light_edge)], 9);
+  const Agreement a = agreement(mesh, g, 2000, 5);
+  EXPECT_EQ(a.same, a.points);
+  EXPECT_LT(a.max_error, 1e-9);
+}
+
+class EvOnlyScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EvOnlyScene, RegionStructureAndIrradianceEqualBruteForce) {
+  // Scenes whose every discontinuity surface is an EV wedge (axis-aligned boxes parallel to
+  // the light, one occluder, or separated ones): at 1000 random points per light, the
+  // region's structure is the brute-force structure, and F through the graph equals the
+  // brute force to 1e-9 of the unoccluded F.
+  const Scene scene = committed(GetParam());
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    const AspectGraph g(scene.mesh, scene.lights[k].polygon);
+    const Agreement a = agreement(scene.mesh, g, 1000, 11 + k);
+    EXPECT_EQ(a.same, a.points) << "light " << k;
+    EXPECT_LT(a.max_error, 1e-9) << "light " << k;
+    std::printf("  %s light %zu: %zu curves, %zu regions, %d/%d points agree, max error %.2g\n", GetParam().c_str(), k,
+                g.curves().size(), g.regions().size(), a.same, a.points, a.max_error);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CommittedScenes, EvOnlyScene,
+                         ::testing::Values("single_occluder.gltf", "two_lights.gltf", "hard/edge_in_light_plane.gltf",
+                                           "hard/offset_1e4.gltf", "hard/receiver_coplanar_with_light.gltf",
+                                           "hard/sliver.gltf", "hard/t_junctions.gltf"),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           return info.param.find("hard/") == 0 ? "hard_" + n : n;
+                         });
+
+TEST(AspectGraph, NoSpuriousCurvesBetweenRegions) {
+  // Regions on either side of an arrangement edge have different structures: a curve that
+  // changes nothing would be a spurious surface (or two regions that should be one).
+  for (const char* name : {"single_occluder.gltf", "two_lights.gltf", "hard/sliver.gltf", "hard/t_junctions.gltf"}) {
+    const Scene scene = committed(name);
+    for (size_t k = 0; k < scene.lights.size(); ++k) {
+      const AspectGraph g(scene.mesh, scene.lights[k].polygon);
+      int same = 0;
+      const auto pairs = g.neighbours();
+      for (const auto& [a, b] : pairs) same += g.region(a).structure == g.region(b).structure;
+      EXPECT_EQ(same, 0) << name << " light " << k << ": " << same << " of " << pairs.size()
+                         << " neighbouring region pairs have equal structures";
+    }
+  }
+}
+
+TEST(AspectGraph, EveryHardSceneBuildsWithoutNaN) {
+  // All committed scenes: valid arrangements (every lit face has at least one region), no
+  // NaN in any curve or sample point. Agreement with the brute force is measured and
+  // printed; it is complete only where no EEE surface exists (EEE casting is not built
+  // yet), so it is asserted above on those scenes only.
+  std::vector<std::string> all;
+  for (const char* dir : {"scenes", "scenes/hard"})
+    for (const auto& e : fs::directory_iterator(fs::path(PENUMBRA_SOURCE_DIR) / dir))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") all.push_back(e.path().string());
+  std::sort(all.begin(), all.end());
+  for (const auto& path : all) {
+    const Scene scene = load_gltf(path);
+    for (size_t k = 0; k < scene.lights.size(); ++k) {
+      const AspectGraph g(scene.mesh, scene.lights[k].polygon);
+      for (const Curve& c : g.curves()) ASSERT_TRUE(is_finite(c.a) && is_finite(c.b)) << path;
+      std::vector<int> per_face(scene.mesh.faces.size(), 0);
+      for (const Region& r : g.regions()) {
+        ASSERT_TRUE(is_finite(r.sample)) << path;
+        ++per_face[r.face];
+      }
+      for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
+        if (g.lit(f)) EXPECT_GT(per_face[f], 0) << path << " face " << f;
+      const Agreement a = agreement(scene.mesh, g, 500, 21 + k);
+      std::printf("  %-50s light %zu: %4zu curves %5zu regions, structure agrees at %5.1f%% of %d points\n",
+                  fs::relative(path, PENUMBRA_SOURCE_DIR).c_str(), k, g.curves().size(), g.regions().size(),
+                  100.0 * a.same / std::max(1, a.points), a.points);
+    }
+  }
+}
