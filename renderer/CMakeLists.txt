@@ -8,6 +8,7 @@ add_library(penumbra_renderer
   src/render.cpp
   src/image_io.cpp
   src/progress.cpp
+  src/aspect_export.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

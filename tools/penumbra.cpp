@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
+#include "penumbra/renderer/aspect_export.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -34,6 +36,7 @@ commands:
   irradiance SCENE --points IN.csv
                               direct irradiance at points on the scene's faces
   info SCENE                  faces, edges, vertices, lights, bounds after welding/merging
+  mesh SCENE [-o OUT.json]    the σ-aspect graph: curves and regions per face (JSON, OBJ)
   view SCENE                  interactive OpenGL view of the lit mesh (--screenshot: headless)
 
 Run 'penumbra <command> --help' for a command's options.
@@ -51,6 +54,8 @@ options:
   --height H              image height (default: from the camera's aspect ratio, else W)
   --spp S                 stratified camera samples per pixel, box filter (default 4)
   --method M              bruteforce: exact visible light per shading point (default)
+                          aspect: exact, through the σ-aspect graph (EV surfaces only
+                            for now: exact where no EEE surface exists)
                           mc: Monte Carlo, stratified light samples + Embree shadow rays
   --light-samples N       samples per light per shading point for mc (default 64)
   --seed N                random seed (default 1)
@@ -68,7 +73,7 @@ columns give each channel's standard error (sigma_r,sigma_g,sigma_b).
 options:
   --points IN.csv         query points (required)
   -o, --output OUT.csv    output (default: standard output)
-  --method M              bruteforce (default, exact) or mc
+  --method M              bruteforce (default, exact), aspect (σ-aspect graph) or mc
   --light-samples N       samples per light per point for mc (default 4096)
   --seed N                random seed (default 1)
   --quiet                 no progress or statistics on stderr
@@ -167,7 +172,7 @@ int cmd_render(int argc, char** argv) {
   p.light_samples = int(int_option(a, "--light-samples", 64, 1, 1 << 24, kRenderUsage));
   p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
   if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), p.method))
-    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce or mc)", kRenderUsage);
+    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce, aspect or mc)", kRenderUsage);
   const bool quiet = has_flag(a, "--quiet");
   p.progress = !quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -188,6 +193,9 @@ int cmd_render(int argc, char** argv) {
                  st.shading_points ? 1e6 * st.seconds / st.shading_points : 0.0, st.shading_points);
     if (p.method == DirectMethod::mc)
       std::fprintf(stderr, ", shadow rays %lld (%d per light per point)\n", st.shadow_rays, p.light_samples);
+    else if (p.method == DirectMethod::aspect)
+      std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions, included in the render time)\n",
+                   st.seconds_graph, st.curves, st.regions);
     else
       std::fprintf(stderr, ", occluder faces per point-light: %.2f tested, %.2f projected; %.1f%% needed Booleans\n",
                    double(st.backprojection.faces_tested) / std::max(1LL, st.backprojection.queries),
@@ -206,7 +214,7 @@ int cmd_irradiance(int argc, char** argv) {
   if (!a.options.count("--points")) usage_error("missing --points IN.csv", kIrradianceUsage);
   DirectMethod method = DirectMethod::bruteforce;
   if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), method))
-    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce or mc)", kIrradianceUsage);
+    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce, aspect or mc)", kIrradianceUsage);
   const int samples = int(int_option(a, "--light-samples", 4096, 1, 1 << 26, kIrradianceUsage));
   const uint64_t seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kIrradianceUsage));
   const bool quiet = has_flag(a, "--quiet");
@@ -255,7 +263,10 @@ int cmd_irradiance(int argc, char** argv) {
   std::unique_ptr<RayTracer> tracer;
   std::unique_ptr<MonteCarloDirect> mc;
   std::unique_ptr<DirectIrradianceOracle> oracle;
-  if (method == DirectMethod::mc) {
+  std::unique_ptr<AspectIrradiance> aspect;
+  if (method == DirectMethod::aspect) {
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+  } else if (method == DirectMethod::mc) {
     tracer = std::make_unique<RayTracer>(scene.mesh);
     mc = std::make_unique<MonteCarloDirect>(scene, *tracer);
   } else {
@@ -266,7 +277,9 @@ int cmd_irradiance(int argc, char** argv) {
     const Query& q = queries[i];
     const Face& f = scene.mesh.faces[q.face];
     const Vec3 p = q.p - (dot(f.normal, q.p) - f.offset) * f.normal;  // onto the plane
-    if (oracle) {
+    if (aspect) {
+      e[i] = aspect->irradiance(p, f.normal, q.face);
+    } else if (oracle) {
       e[i] = oracle->irradiance(p, f.normal, q.face);
     } else {
       Pcg32 rng(seed * 0x9e3779b97f4a7c15ULL + i);
@@ -298,6 +311,84 @@ int cmd_irradiance(int argc, char** argv) {
   if (!quiet)
     std::fprintf(stderr, "penumbra: %zu points, method %s, %.3f s (%.2f us/point, 2 cores)\n", queries.size(),
                  to_string(method), secs, queries.empty() ? 0.0 : 1e6 * secs / queries.size());
+  return 0;
+}
+
+const char* kMeshUsage = R"(usage: penumbra mesh SCENE [-o OUT.json] [--obj CURVES.obj] [--light K] [--stats]
+
+Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on
+every face σ can light, and the regions of each face's arrangement with their
+backprojection structure. Reference construction, EV surfaces only for now (EEE surfaces
+are not cast yet).
+
+options:
+  -o, --output OUT.json   the graph as JSON (default: standard output unless --obj or
+                          --stats alone is asked for)
+  --obj CURVES.obj        the curves as OBJ line elements (groups per light, usemtl D0/D1/D2)
+  --light K               only light K (see 'penumbra info')
+  --stats                 counts and time per stage on stderr
+  --quiet                 no warnings
+)";
+
+int cmd_mesh(int argc, char** argv) {
+  const Args a = parse(argc, argv,
+                       {{"--output", true}, {"--obj", true}, {"--light", true}, {"--stats", false}, {"--quiet", false}},
+                       kMeshUsage);
+  const std::string path = scene_arg(a, kMeshUsage);
+  const bool quiet = has_flag(a, "--quiet");
+  const Scene scene = load_scene(path, quiet);
+  if (scene.lights.empty()) throw InputError(path + ": the scene has no emissive material, so there is no light to mesh for");
+  std::vector<int> lights;
+  if (a.options.count("--light")) {
+    const long long k = int_option(a, "--light", 0, 0, 1 << 30, kMeshUsage);
+    if (k >= (long long)scene.lights.size())
+      throw InputError(path + ": --light " + std::to_string(k) + " out of range (" + std::to_string(scene.lights.size()) + " lights)");
+    lights.push_back(int(k));
+  } else {
+    for (size_t k = 0; k < scene.lights.size(); ++k) lights.push_back(int(k));
+  }
+  std::vector<std::unique_ptr<AspectGraph>> owned;
+  std::vector<const AspectGraph*> graphs;
+  Progress progress("σ-aspect graph", (long long)lights.size(), !quiet && lights.size() > 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k : lights) {
+    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon));
+    graphs.push_back(owned.back().get());
+    progress.advance();
+  }
+  progress.finish();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool want_json = a.options.count("--output") || (!a.options.count("--obj") && !has_flag(a, "--stats"));
+  if (want_json) {
+    if (a.options.count("--output")) {
+      std::ofstream out(a.options.at("--output"));
+      if (!out) throw InputError(a.options.at("--output") + ": cannot write");
+      write_aspect_json(out, scene, graphs, lights);
+    } else {
+      write_aspect_json(std::cout, scene, graphs, lights);
+    }
+  }
+  if (a.options.count("--obj")) {
+    std::ofstream out(a.options.at("--obj"));
+    if (!out) throw InputError(a.options.at("--obj") + ": cannot write");
+    write_curves_obj(out, graphs, lights);
+  }
+  if (has_flag(a, "--stats")) {
+    std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on 2 cores\n", path.c_str(), lights.size(), secs);
+    std::fprintf(stderr, "  chord tolerance: none (EV curves are exact segments; snap-rounding pixel 1e-9 x diagonal = %.3g)\n",
+                 1e-9 * scene.mesh.diagonal());
+    for (size_t i = 0; i < graphs.size(); ++i) {
+      const AspectStats& st = graphs[i]->stats();
+      std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges\n",
+                   lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices, st.arrangement_edges);
+      for (int kind = 0; kind < 3; ++kind)
+        std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
+                     to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);
+      std::fprintf(stderr, "    %-16s not cast yet\n", "EEE");
+      std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
+                   st.seconds_arrange, st.seconds_structures);
+    }
+  }
   return 0;
 }
 
@@ -352,6 +443,7 @@ int main(int argc, char** argv) {
     if (cmd == "render") return cmd_render(argc, argv);
     if (cmd == "irradiance") return cmd_irradiance(argc, argv);
     if (cmd == "info") return cmd_info(argc, argv);
+    if (cmd == "mesh") return cmd_mesh(argc, argv);
     usage_error("unknown command '" + cmd + "'", kUsage);
   } catch (const InputError& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());

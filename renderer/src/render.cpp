@@ -11,6 +11,7 @@
 #include <numeric>
 #include <random>
 
+#include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/input_error.hpp"
@@ -24,6 +25,7 @@ const char* to_string(DirectMethod m) {
   switch (m) {
     case DirectMethod::bruteforce: return "bruteforce";
     case DirectMethod::mc: return "mc";
+    case DirectMethod::aspect: return "aspect";
   }
   return "?";
 }
@@ -31,6 +33,7 @@ const char* to_string(DirectMethod m) {
 bool parse_direct_method(const std::string& s, DirectMethod& out) {
   if (s == "bruteforce") { out = DirectMethod::bruteforce; return true; }
   if (s == "mc") { out = DirectMethod::mc; return true; }
+  if (s == "aspect") { out = DirectMethod::aspect; return true; }
   return false;
 }
 
@@ -57,10 +60,20 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const PinholeCamera camera(scene.camera, width, height);
   std::unique_ptr<DirectIrradianceOracle> oracle;
   std::unique_ptr<MonteCarloDirect> mc;
-  if (params.method == DirectMethod::bruteforce)
+  std::unique_ptr<AspectIrradiance> aspect;
+  double seconds_graph = 0;
+  if (params.method == DirectMethod::bruteforce) {
     oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
-  else
+  } else if (params.method == DirectMethod::aspect) {
+    const auto t0 = std::chrono::steady_clock::now();
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    // The graph covers the front sides of faces; a double-sided face's back is lit through
+    // the brute force.
+    oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
+    seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
     mc = std::make_unique<MonteCarloDirect>(scene, tracer);
+  }
 
   const int spp = std::max(1, params.spp);
   const int side = int(std::lround(std::sqrt(double(spp))));
@@ -112,7 +125,9 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
           const Vec3 p = hit.point - (dot(face.normal, hit.point) - face.offset) * face.normal;
           ++points;
           Rgb e;
-          if (oracle) {
+          if (aspect && dot(n, face.normal) > 0) {
+            e = aspect->irradiance(p, n, hit.face);
+          } else if (oracle) {
             e = oracle->irradiance(p, n, hit.face, &local);
           } else {
             const RgbEstimate est = mc->irradiance(p, n, hit.face, params.light_samples, light_rng);
@@ -135,6 +150,12 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     stats->shading_points = shading_points;
     stats->shadow_rays = shadow_rays;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
+    stats->seconds_graph = seconds_graph;
+    if (aspect)
+      for (size_t k = 0; k < aspect->light_count(); ++k) {
+        stats->regions += aspect->graph(k).regions().size();
+        stats->curves += aspect->graph(k).curves().size();
+      }
   }
   return image;
 }

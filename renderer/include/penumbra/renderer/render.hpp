@@ -8,7 +8,7 @@
 
 namespace penumbra {
 
-enum class DirectMethod { bruteforce, mc };
+enum class DirectMethod { bruteforce, mc, aspect };
 const char* to_string(DirectMethod m);
 bool parse_direct_method(const std::string& s, DirectMethod& out);
 
@@ -28,6 +28,8 @@ struct RenderStats {
   long long shading_points = 0;
   long long shadow_rays = 0;
   BackprojectionStats backprojection;
+  double seconds_graph = 0;     ///< building the σ-aspect graphs (method aspect)
+  size_t regions = 0, curves = 0;
 };
 
 /// Renders the direct light of the scene. Throws InputError if the scene has no light.
