@@ -17,6 +17,7 @@ find_package(TBB REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(GTest REQUIRED)
+# The viewer: GLFW for the window and context, epoxy as the OpenGL loader.
 find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -24,8 +25,10 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 enable_testing()
 
+# Dependencies point one way: aspect <- radiosity <- renderer <- viewer/tools.
 add_subdirectory(aspect)
 add_subdirectory(radiosity)
 add_subdirectory(renderer)
+add_subdirectory(viewer)
 add_subdirectory(tools)
 add_subdirectory(tests)

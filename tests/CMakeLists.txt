@@ -35,3 +35,4 @@ add_test(NAME Regression.CornellMonteCarloMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_mc_64.exr
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 5e-3 64 64 --
           ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method mc --light-samples 256)
+add_subdirectory(viewer)

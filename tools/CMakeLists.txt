@@ -1,5 +1,8 @@
 add_executable(penumbra penumbra.cpp)
-target_link_libraries(penumbra PRIVATE penumbra_renderer TBB::tbb)
+target_link_libraries(penumbra PRIVATE penumbra_renderer penumbra_viewer TBB::tbb)
 
 add_executable(bench_direct bench_direct.cpp)
 target_link_libraries(bench_direct PRIVATE penumbra_renderer TBB::tbb)
+
+add_executable(bench_aspect bench_aspect.cpp)
+target_link_libraries(bench_aspect PRIVATE penumbra_renderer TBB::tbb)

@@ -22,6 +22,7 @@
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/render.hpp"
+#include "penumbra/viewer/view_command.hpp"
 
 using namespace penumbra;
 
@@ -444,6 +445,7 @@ int main(int argc, char** argv) {
     if (cmd == "irradiance") return cmd_irradiance(argc, argv);
     if (cmd == "info") return cmd_info(argc, argv);
     if (cmd == "mesh") return cmd_mesh(argc, argv);
+    if (cmd == "view") return run_view_command(argc, argv);
     usage_error("unknown command '" + cmd + "'", kUsage);
   } catch (const InputError& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());

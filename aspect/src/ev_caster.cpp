@@ -28,7 +28,7 @@ const char* to_string(Order o) { return o == Order::d0 ? "D0" : o == Order::d1 ?
 
 std::string to_string(const Feature& f) {
   const char* p = f.type == Feature::Type::light_vertex ? "LV" : f.type == Feature::Type::light_edge ? "LE"
-                  : f.type == Feature::Type::scene_vertex ? "V" : "E";
+                  : f.type == Feature::Type::scene_vertex ? "V" : f.type == Feature::Type::scene_edge ? "E" : "F";
   return p + std::to_string(f.id);
 }
 
@@ -113,6 +113,7 @@ enum class Mode {
   light_edge_vertex,   // ⟨g, v⟩: g behind the pivot v (generator)
   edge_then_vertex,    // ⟨e, v⟩: σ, e, v (generator = v = pivot)
   vertex_then_edge,    // ⟨e, v⟩: σ, v (pivot), e (generator)
+  vertex_only,         // ⟨face plane, v⟩: σ, v (pivot, generator); no edge to cross
 };
 
 struct Fan {
@@ -140,21 +141,7 @@ class Caster {
       vertex_edges_[mesh.edges[e].v0].push_back(e);
       vertex_edges_[mesh.edges[e].v1].push_back(e);
     }
-    edge_convex_.resize(mesh.edges.size(), 1);
-    for (int e = 0; e < int(mesh.edges.size()); ++e) {
-      const Edge& E = mesh.edges[e];
-      if (E.faces.size() != 2) continue;
-      const Face& f1 = mesh.faces[E.faces[0]];
-      const Face& f2 = mesh.faces[E.faces[1]];
-      // Convex when f2 lies below f1's plane (beside the edge).
-      double worst = 0;
-      for (const auto& loop : f2.loops)
-        for (int w : loop) {
-          const double d = dot(f1.normal, mesh.vertices[w]) - f1.offset;
-          if (std::fabs(d) > std::fabs(worst)) worst = d;
-        }
-      edge_convex_[e] = worst < 0;
-    }
+    edge_convex_ = convex_edges(mesh);
     int k = 0;
     for (const auto& loop : L_.loops) {
       for (size_t i = 0; i < loop.size(); ++i) {
@@ -178,6 +165,11 @@ class Caster {
     // ⟨σ edge, scene vertex⟩
     tbb::parallel_for(0, nlv * nv, [&](int i) {
       light_edge_vertex(i / nv, i % nv, curves.local(), local_stats.local());
+    });
+    // ⟨face plane, vertex⟩
+    tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) {
+      for (const auto& loop : mesh_.faces[f].loops)
+        for (int v : loop) face_plane_vertex(f, v, curves.local(), local_stats.local());
     });
     // ⟨scene edge, scene vertex⟩
     tbb::parallel_for(0, ne, [&](int e) {
@@ -280,9 +272,10 @@ class Caster {
     if (L_.height(V) <= eps_) return;
     Vec3 a, b;
     if (!front_edge(e, a, b)) return;
-    // On a common face, Π is that face's plane: no critical line leaves the face.
-    for (int f : E.faces)
-      if (std::find(vertex_faces_[v].begin(), vertex_faces_[v].end(), f) != vertex_faces_[v].end()) return;
+    // e and v on a common face: Π is that face's plane, and its critical lines graze the face
+    // (seen edge-on, its projection is where the silhouette passes from one of its edges to
+    // another: the structure changes though the visible polygon does not jump). The face lies
+    // in Π and its neighbours only touch Π, so the traces below leave them out by themselves.
     ++st.candidates[int(SurfaceKind::ev_scene)];
     const Vec3 m = cross(a - V, b - V);
     if (length(m) <= eps_ * length(b - a)) return;
@@ -342,6 +335,38 @@ class Caster {
     }
   }
 
+  void face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st) {
+    if (f == L_.face) return;
+    const Face& face = mesh_.faces[f];
+    const Vec3 V = mesh_.vertices[v];
+    if (L_.height(V) <= eps_) return;
+    bool pos = false, neg = false;
+    for (const Vec3& s : L_.hull) {
+      const double d = dot(face.normal, s) - face.offset;
+      pos |= d > eps_;
+      neg |= d < -eps_;
+    }
+    if (!pos || !neg) return;  // the face's plane must cut σ
+    ++st.candidates[int(SurfaceKind::ev_scene)];
+    // Lines through v in the face's plane graze its solid (a convex vertex's solid lies on
+    // one side of each of its faces' planes); at a reflex vertex a line may enter the solid,
+    // and then lands on a back face and is dropped.
+    const Vec3 along = std::fabs(face.normal.y) < 0.9 ? cross(face.normal, Vec3{0, 1, 0}) : cross(face.normal, Vec3{1, 0, 0});
+    const Frame frame = make_frame(V, face.normal, along);
+    Fan fan;
+    fan.mode = Mode::vertex_only;
+    fan.frame = frame;
+    fan.excluded_faces = vertex_faces_[v];
+    fan.prototype.kind = SurfaceKind::ev_scene;
+    fan.prototype.generators = {Feature{Feature::Type::scene_face, f}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
+    fan.prototype.order = Order::d2;
+    for (const auto& [c0, c1] : sigma_chords(frame)) {
+      Fan fc = fan;
+      std::tie(fc.phi0, fc.phi1) = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
+      cast(fc, out, st);
+    }
+  }
+
   // The pieces of σ (all loops, holes removed) on the line where Π meets σ's plane.
   std::vector<std::pair<Vec2, Vec2>> sigma_chords(const Frame& frame) const {
     // Line ℓ = Π ∩ plane(σ): points x with h(x) = 0 in Π. Parametrise ℓ by s along its
@@ -388,11 +413,12 @@ class Caster {
         t_gen = 0;
         break;
       case Mode::edge_then_vertex:
-      case Mode::vertex_then_edge: {
+      case Mode::vertex_then_edge:
+      case Mode::vertex_only: {
         const double nd = dot(L_.normal, d3);
         if (nd == 0) return ev;
         t_src = -L_.height(fan.frame.origin) / nd;
-        t_gen = fan.mode == Mode::edge_then_vertex ? 0.0 : ray_line(d, fan.ea, fan.eb);
+        t_gen = fan.mode == Mode::vertex_then_edge ? ray_line(d, fan.ea, fan.eb) : 0.0;
         break;
       }
     }
@@ -458,8 +484,8 @@ class Caster {
     // endpoints, and of crossings between any two of them.
     std::vector<std::pair<Vec2, Vec2>> segs;
     for (const Trace& t : traces) segs.push_back({t.a, t.b});
-    if (fan.mode != Mode::light_edge_vertex) segs.push_back({fan.ea, fan.eb});
-    else segs.push_back({fan.ga, fan.gb});
+    if (fan.mode == Mode::light_edge_vertex) segs.push_back({fan.ga, fan.gb});
+    else if (fan.mode != Mode::vertex_only) segs.push_back({fan.ea, fan.eb});
     std::vector<double> cuts = {fan.phi0, fan.phi1};
     auto add_point = [&](Vec2 q) {
       if (std::hypot(q.x, q.y) <= eps_) return;

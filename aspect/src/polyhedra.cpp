@@ -70,6 +70,25 @@ bool convex_loop(const std::vector<Vec3>& pts, Vec3 normal) {
 
 }  // namespace
 
+std::vector<char> convex_edges(const Polyhedra& mesh) {
+  std::vector<char> convex(mesh.edges.size(), 1);
+  for (size_t e = 0; e < mesh.edges.size(); ++e) {
+    const Edge& E = mesh.edges[e];
+    if (E.faces.size() != 2) continue;
+    const Face& f1 = mesh.faces[E.faces[0]];
+    const Face& f2 = mesh.faces[E.faces[1]];
+    // Convex when f2 lies below f1's plane: its farthest vertex from that plane decides.
+    double worst = 0;
+    for (const auto& loop : f2.loops)
+      for (int w : loop) {
+        const double d = dot(f1.normal, mesh.vertices[w]) - f1.offset;
+        if (std::fabs(d) > std::fabs(worst)) worst = d;
+      }
+    convex[e] = worst < 0;
+  }
+  return convex;
+}
+
 double signed_area(const std::vector<Vec3>& loop, Vec3 normal) {
   Vec3 s;
   for (size_t i = 0; i < loop.size(); ++i) s += cross(loop[i], loop[(i + 1) % loop.size()]);

@@ -8,9 +8,10 @@
 namespace penumbra {
 
 /// A feature that defines a surface: σ's vertices and edges (σ's loops flattened, the same
-/// numbering as Generator::light_edge) or the mesh's vertices and edges (Polyhedra ids).
+/// numbering as Generator::light_edge), the mesh's vertices and edges (Polyhedra ids), or a
+/// mesh face (for the fans in a face's plane through one of its vertices).
 struct Feature {
-  enum class Type : unsigned char { light_vertex, light_edge, scene_vertex, scene_edge };
+  enum class Type : unsigned char { light_vertex, light_edge, scene_vertex, scene_edge, scene_face };
   Type type = Type::scene_vertex;
   int id = -1;
   auto operator<=>(const Feature&) const = default;
@@ -19,7 +20,9 @@ struct Feature {
 enum class SurfaceKind : unsigned char {
   ev_light_vertex,   ///< ⟨σ vertex, scene edge⟩: an umbra/penumbra boundary
   ev_light_edge,     ///< ⟨σ edge, scene vertex⟩
-  ev_scene,          ///< ⟨scene edge, scene vertex⟩
+  ev_scene,          ///< ⟨scene edge, scene vertex⟩, and ⟨face plane, vertex⟩: lines through a
+                     ///< vertex in the plane of one of its faces, where that face turns
+                     ///< edge-on and the silhouette passes from one of its edges to another
   eee_light_edge,    ///< ⟨σ edge, scene edge, scene edge⟩
   eee_scene,         ///< three scene edges
 };

@@ -3,6 +3,8 @@
 // nor block it) and split into convex pieces (convex faces stay whole, others go by their
 // triangles). Each piece edge remembers what generates it in a backprojection.
 #pragma once
+#include <tuple>
+#include <utility>
 #include <vector>
 #include "penumbra/aspect/backprojection_types.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
@@ -38,7 +40,13 @@ void clip_convex(std::vector<Vec3>& poly, std::vector<Generator>& gens, Side sid
     const bool ia = sa >= 0, ib = sb >= 0;
     if (ia) { out.push_back(a); out_gens.push_back(gens[i]); }
     if (ia != ib) {
-      out.push_back(a + (sa / (sa - sb)) * (b - a));
+      // Interpolate from the lexicographically smaller end point, so that the two faces
+      // sharing an edge (which traverse it in opposite directions) get bit-identical clip
+      // points: their projections then share the edge exactly and leave no rounding slit.
+      Vec3 p = a, q = b;
+      double sp = sa, sq = sb;
+      if (std::tie(q.x, q.y, q.z) < std::tie(p.x, p.y, p.z)) { std::swap(p, q); std::swap(sp, sq); }
+      out.push_back(p + (sp / (sp - sq)) * (q - p));
       out_gens.push_back(ia ? clip : gens[i]);
     }
   }

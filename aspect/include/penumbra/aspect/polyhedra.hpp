@@ -63,6 +63,10 @@ struct Polyhedra {
 /// `dropped_triangles`), never an error: the caller decides whether to warn.
 Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& params = {});
 
+/// Per edge: 1 when convex (each incident face lies below the other's plane) or on fewer or
+/// more than two faces; 0 when reflex. A line through a reflex edge always enters its solid.
+std::vector<char> convex_edges(const Polyhedra& mesh);
+
 /// Signed area of a loop of 3D points about `normal` (positive: counter-clockwise).
 double signed_area(const std::vector<Vec3>& loop, Vec3 normal);
 

@@ -1,0 +1,256 @@
+#include "penumbra/aspect/eee_caster.hpp"
+
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "penumbra/aspect/front_pieces.hpp"
+
+namespace penumbra {
+namespace {
+
+struct Landing {
+  bool valid = false;
+  int face = -1;
+  Vec3 point;
+};
+
+class EeeCaster {
+ public:
+  EeeCaster(const Polyhedra& mesh, const LightPolygon& light, const EeeParams& params)
+      : mesh_(mesh), L_(light), params_(params), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)),
+        convex_(convex_edges(mesh)) {
+    pieces_ = front_pieces(mesh, light, eps_);
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Edge& E = mesh.edges[e];
+      if (E.flat || !convex_[e]) continue;  // a reflex edge is never tangent to a line
+      const Vec3 a = mesh.vertices[E.v0], b = mesh.vertices[E.v1];
+      if (L_.height(a) <= eps_ && L_.height(b) <= eps_) continue;
+      edges_.push_back(e);
+    }
+    for (const auto& loop : L_.loops)
+      for (size_t i = 0; i < loop.size(); ++i) light_edges_.push_back({loop[i], loop[(i + 1) % loop.size()]});
+  }
+
+  void run(std::vector<Curve>& out, CastStats& stats) {
+    tbb::combinable<std::vector<Curve>> curves;
+    tbb::combinable<CastStats> local;
+    const int ne = int(edges_.size());
+    tbb::parallel_for(0, int(light_edges_.size()) * ne, [&](int i) {
+      const int g = i / ne, bi = i % ne;
+      for (int ci = bi + 1; ci < ne; ++ci) triple(g, edges_[bi], edges_[ci], curves.local(), local.local());
+    });
+    curves.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
+    local.combine_each([&](const CastStats& s) { stats.add(s); });
+    std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
+      return std::tie(x.face, x.generators, x.a.x, x.a.y, x.a.z) < std::tie(y.face, y.generators, y.a.x, y.a.y, y.a.z);
+    });
+  }
+
+ private:
+  struct Triple {
+    Vec3 g0, g1, b0, b1, c0, c1;
+    int eb, ec;
+    std::vector<int> excluded;   // faces incident to e_b and e_c
+  };
+
+  // The critical line through x(t): its landing point, or invalid.
+  Landing land(const Triple& T, double t) const {
+    Landing out;
+    const Vec3 x = T.g0 + t * (T.g1 - T.g0);
+    const Vec3 db = T.b1 - T.b0, dc = T.c1 - T.c0;
+    const Vec3 nb = cross(T.b0 - x, db), nc = cross(T.c0 - x, dc);
+    Vec3 d = cross(nb, nc);
+    const double dl = length(d);
+    if (!(dl > 1e-300)) return out;
+    d = d / dl;
+    if (dot(L_.normal, d) < 0) d = -d;  // away from σ, into its lit half-space
+    if (dot(L_.normal, d) <= 1e-12) return out;
+    // Where the line meets each edge's line: x + s·d = a + u·(b − a).
+    auto meet = [&](Vec3 a, Vec3 e, double& s, double& u) {
+      const Vec3 w = x - a;
+      const double A = dot(d, d), B = dot(d, e), C = dot(e, e), D = dot(d, w), E = dot(e, w);
+      const double den = A * C - B * B;
+      if (std::fabs(den) <= 1e-300) return false;
+      s = (B * E - C * D) / den;
+      u = (A * E - B * D) / den;
+      return true;
+    };
+    double sb, ub, sc, uc;
+    if (!meet(T.b0, db, sb, ub) || !meet(T.c0, dc, sc, uc)) return out;
+    if (ub < 0 || ub > 1 || uc < 0 || uc > 1 || sb <= eps_ || sc <= eps_) return out;
+    // Tangent at both edges: the line must not enter either solid (n₁·d, n₂·d of opposite signs).
+    for (int e : {T.eb, T.ec}) {
+      const Edge& E = mesh_.edges[e];
+      if (E.faces.size() != 2) continue;
+      if (dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return out;
+    }
+    const double s_gen = std::max(sb, sc);
+    double best = INFINITY;
+    int best_piece = -1;
+    for (int i = 0; i < int(pieces_.size()); ++i) {
+      const FacePiece& p = pieces_[i];
+      if (std::find(T.excluded.begin(), T.excluded.end(), p.face) != T.excluded.end()) continue;
+      const double den = dot(p.normal, d);
+      if (den == 0) continue;
+      const double s = (p.offset - dot(p.normal, x)) / den;
+      if (!(s > eps_) || s >= best) continue;
+      // Inside the convex piece (strictly, with the tolerance: a graze at its border passes).
+      const Vec3 q = x + s * d;
+      bool inside = true;
+      const size_t m = p.points.size();
+      for (size_t k = 0; k < m && inside; ++k)
+        inside = dot(cross(p.points[(k + 1) % m] - p.points[k], q - p.points[k]), p.normal) > eps_ * length(p.points[(k + 1) % m] - p.points[k]);
+      if (!inside) continue;
+      if (s < s_gen - eps_) return out;  // blocked between σ and the generator
+      best = s;
+      best_piece = i;
+    }
+    if (best_piece < 0) return out;
+    if (dot(pieces_[best_piece].normal, d) >= 0) return out;  // lands on a back face
+    out.valid = true;
+    out.face = pieces_[best_piece].face;
+    out.point = x + best * d;
+    return out;
+  }
+
+  bool same(const Landing& a, const Landing& b) const { return a.valid && b.valid && a.face == b.face; }
+
+  // Bisect (lo valid-on-face f, hi not) to the boundary; returns the last good landing.
+  Landing bisect(const Triple& T, double lo, double hi, Landing good) const {
+    for (int it = 0; it < 40 && hi - lo > 1e-12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const Landing l = land(T, mid);
+      if (same(l, good)) { lo = mid; good = l; } else { hi = mid; }
+    }
+    return good;
+  }
+
+  void refine(const Triple& T, double t0, const Landing& l0, double t1, const Landing& l1, std::vector<Vec3>& poly,
+              int depth) const {
+    const double tm = 0.5 * (t0 + t1);
+    const Landing lm = land(T, tm);
+    const Vec3 chord = l1.point - l0.point;
+    const double cl = length(chord);
+    const double dist = same(lm, l0) ? (cl > 0 ? length(cross(lm.point - l0.point, chord)) / cl : length(lm.point - l0.point)) : 0;
+    if (same(lm, l0) && dist > params_.chord_tolerance * mesh_.diagonal() && depth < 16) {
+      refine(T, t0, l0, tm, lm, poly, depth + 1);
+      refine(T, tm, lm, t1, l1, poly, depth + 1);
+      return;
+    }
+    poly.push_back(l1.point);
+  }
+
+  void triple(int g, int eb, int ec, std::vector<Curve>& out, CastStats& st) const {
+    const Edge& B = mesh_.edges[eb];
+    const Edge& C = mesh_.edges[ec];
+    // Sharing a vertex: the lines meeting both pass through it — an EV surface ⟨g, v⟩.
+    if (B.v0 == C.v0 || B.v0 == C.v1 || B.v1 == C.v0 || B.v1 == C.v1) return;
+    Triple T;
+    std::tie(T.g0, T.g1) = light_edges_[g];
+    T.b0 = mesh_.vertices[B.v0]; T.b1 = mesh_.vertices[B.v1];
+    T.c0 = mesh_.vertices[C.v0]; T.c1 = mesh_.vertices[C.v1];
+    T.eb = eb; T.ec = ec;
+    const Vec3 dg = T.g1 - T.g0, db = T.b1 - T.b0, dc = T.c1 - T.c0;
+    // Plücker side products: zero when two lines are coplanar (meet or parallel), which
+    // degenerates the quadric into planes (EV or D1 cases, cast elsewhere).
+    auto side = [](Vec3 a0, Vec3 da, Vec3 b0, Vec3 dbb) { return dot(da, cross(b0, b0 + dbb)) + dot(dbb, cross(a0, a0 + da)); };
+    const double scale = length(dg) * length(db) * length(dc) * std::max(mesh_.diagonal(), 1e-300);
+    if (std::fabs(side(T.b0, db, T.c0, dc)) <= 1e-12 * scale || std::fabs(side(T.g0, dg, T.b0, db)) <= 1e-12 * scale ||
+        std::fabs(side(T.g0, dg, T.c0, dc)) <= 1e-12 * scale)
+      return;
+    ++st.candidates[int(SurfaceKind::eee_light_edge)];
+    T.excluded = B.faces;
+    T.excluded.insert(T.excluded.end(), C.faces.begin(), C.faces.end());
+    const int K = params_.samples;
+    std::vector<Landing> samples(K + 1);
+    bool any = false;
+    for (int i = 0; i <= K; ++i) {
+      samples[i] = land(T, double(i) / K);
+      any |= samples[i].valid;
+    }
+    // A run entirely between two samples is missed: sampling is the stated limitation
+    // (a surface narrower than 1/K of the light edge in t).
+    if (!any) return;
+    Curve proto;
+    proto.kind = SurfaceKind::eee_light_edge;
+    proto.order = Order::d2;
+    proto.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_edge, eb},
+                        Feature{Feature::Type::scene_edge, ec}};
+    proto.generator_count = 3;
+    bool produced = false;
+    int i = 0;
+    while (i <= K) {
+      if (!samples[i].valid) { ++i; continue; }
+      // A run of samples landing on one face: [i, j].
+      int j = i;
+      while (j + 1 <= K && same(samples[j + 1], samples[i])) ++j;
+      std::vector<Vec3> poly;
+      double t_start = 0.0;
+      const Landing start = i > 0 ? bisect_back(T, double(i) / K, double(i - 1) / K, samples[i], t_start) : samples[i];
+      poly.push_back(start.point);
+      double tprev = t_start;
+      Landing lprev = start;
+      for (int k = i; k <= j; ++k) {
+        const double tk = double(k) / K;
+        if (tk > tprev) refine(T, tprev, lprev, tk, samples[k], poly, 0);
+        tprev = tk;
+        lprev = samples[k];
+      }
+      if (j < K) {
+        const Landing end = bisect(T, double(j) / K, double(j + 1) / K, samples[j]);
+        poly.push_back(end.point);
+      }
+      for (size_t k = 0; k + 1 < poly.size(); ++k) {
+        if (length(poly[k + 1] - poly[k]) <= eps_) continue;
+        Curve c = proto;
+        c.face = samples[i].face;
+        c.a = poly[k];
+        c.b = poly[k + 1];
+        out.push_back(c);
+        ++st.curves[int(SurfaceKind::eee_light_edge)];
+        produced = true;
+      }
+      i = j + 1;
+    }
+    if (produced) ++st.surfaces[int(SurfaceKind::eee_light_edge)];
+  }
+
+  // Bisect between t_in (valid, landing `good`) and t_out (not the same); the boundary
+  // parameter goes to `t_boundary`.
+  Landing bisect_back(const Triple& T, double t_in, double t_out, Landing good, double& t_boundary) const {
+    double in = t_in, outside = t_out;
+    for (int it = 0; it < 40 && std::fabs(in - outside) > 1e-12; ++it) {
+      const double mid = 0.5 * (in + outside);
+      const Landing l = land(T, mid);
+      if (same(l, good)) { in = mid; good = l; } else { outside = mid; }
+    }
+    t_boundary = in;
+    return good;
+  }
+
+  const Polyhedra& mesh_;
+  const LightPolygon& L_;
+  EeeParams params_;
+  double eps_;
+  std::vector<char> convex_;
+  std::vector<FacePiece> pieces_;
+  std::vector<int> edges_;
+  std::vector<std::pair<Vec3, Vec3>> light_edges_;
+};
+
+}  // namespace
+
+std::vector<Curve> cast_eee_light_edge_surfaces(const Polyhedra& mesh, const LightPolygon& light,
+                                                const EeeParams& params, CastStats* stats) {
+  std::vector<Curve> curves;
+  CastStats st;
+  EeeCaster(mesh, light, params).run(curves, st);
+  if (stats) stats->add(st);
+  return curves;
+}
+
+}  // namespace penumbra

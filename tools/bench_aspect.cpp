@@ -1,0 +1,158 @@
+// bench_aspect: cost of the σ-aspect graph (reference construction, EV surfaces) per
+// committed scene and for a scaling series of random boxes under one light; and the cost
+// of a direct-irradiance query through the graph against the brute-force oracle and
+// Monte Carlo. Prints a table; never asserted in tests.
+//
+// usage: bench_aspect [REPO_ROOT] [--boxes 10,20,40,80,160] [--queries N]
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/ray_tracer.hpp"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int g) {
+  s.triangles.push_back({a, b, c}); s.group.push_back(g);
+  s.triangles.push_back({a, c, d}); s.group.push_back(g);
+}
+
+// n boxes (random size, yaw, height; a third resting on the floor) on a 6 × 6 m floor under
+// a 1 m square light at y = 3: a scene model for scaling, with the light as group 1.
+Scene random_boxes(int n, uint64_t seed) {
+  Pcg32 rng(seed);
+  TriangleSoup s;
+  quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
+  quad(s, {-0.5, 3, -0.5}, {0.5, 3, -0.5}, {0.5, 3, 0.5}, {-0.5, 3, 0.5}, 1);
+  for (int i = 0; i < n; ++i) {
+    const double w = 0.1 + 0.3 * rng.uniform(), d = 0.1 + 0.3 * rng.uniform(), h = 0.1 + 0.4 * rng.uniform();
+    const double cx = -2.5 + 5 * rng.uniform(), cz = -2.5 + 5 * rng.uniform();
+    const double y0 = i % 3 == 0 ? 0.0 : 0.2 + 1.8 * rng.uniform();
+    const double a = M_PI * rng.uniform(), ca = std::cos(a), sa = std::sin(a);
+    auto P = [&](double x, double y, double z) { return Vec3{cx + ca * x - sa * z, y0 + y, cz + sa * x + ca * z}; };
+    const double X = w / 2, Z = d / 2;
+    // Outward-facing quads (counter-clockwise seen from outside).
+    quad(s, P(-X, h, -Z), P(-X, h, Z), P(X, h, Z), P(X, h, -Z), 0);   // top
+    quad(s, P(-X, 0, -Z), P(X, 0, -Z), P(X, 0, Z), P(-X, 0, Z), 0);   // bottom
+    quad(s, P(-X, 0, Z), P(X, 0, Z), P(X, h, Z), P(-X, h, Z), 0);     // +z
+    quad(s, P(X, 0, -Z), P(-X, 0, -Z), P(-X, h, -Z), P(X, h, -Z), 0); // -z
+    quad(s, P(X, 0, Z), P(X, 0, -Z), P(X, h, -Z), P(X, h, Z), 0);     // +x
+    quad(s, P(-X, 0, -Z), P(-X, 0, Z), P(-X, h, Z), P(-X, h, -Z), 0); // -x
+  }
+  Scene scene;
+  scene.path = "random_boxes_" + std::to_string(n);
+  scene.materials = {Material{"white", {0.7, 0.7, 0.7}, {}, false}, Material{"light", {0, 0, 0}, {10, 10, 10}, false}};
+  std::vector<std::string> names(s.triangles.size(), "box");
+  finish_scene(scene, s, names);
+  return scene;
+}
+
+long peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;
+}
+
+void bench(const std::string& name, const Scene& scene, int queries) {
+  const Polyhedra& mesh = scene.mesh;
+  const auto t0 = Clock::now();
+  const AspectGraph g(mesh, scene.lights[0].polygon);
+  const double build = since(t0);
+  const AspectStats& st = g.stats();
+  // Query points on lit faces.
+  Pcg32 rng(1);
+  struct Q { Vec3 p; int f; };
+  std::vector<Q> pts;
+  for (int tries = 0; int(pts.size()) < queries && tries < 100 * queries; ++tries) {
+    const int f = int(rng.next() % mesh.faces.size());
+    if (!g.lit(f)) continue;
+    const auto& t = mesh.faces[f].triangles[rng.next() % mesh.faces[f].triangles.size()];
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+    pts.push_back({(1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]], f});
+  }
+  const OccluderSet occ(mesh, scene.lights[0].polygon);
+  std::vector<double> exact(pts.size());
+  auto t1 = Clock::now();
+  for (size_t i = 0; i < pts.size(); ++i)
+    exact[i] = form_factor(pts[i].p, mesh.faces[pts[i].f].normal, occ.visible_part(pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f));
+  const double bf_us = 1e6 * since(t1) / pts.size();
+  double graph_err = 0, sum = 0;
+  int agree = 0;
+  t1 = Clock::now();
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Vec3 n = mesh.faces[pts[i].f].normal;
+    const double f = form_factor(pts[i].p, n, g.visible_part(pts[i].f, pts[i].p, n));
+    graph_err += std::fabs(f - exact[i]);
+    agree += std::fabs(f - exact[i]) <= 1e-9 * std::max(exact[i], 1e-6);
+    sum += exact[i];
+  }
+  const double graph_us = 1e6 * since(t1) / pts.size();
+  const RayTracer tracer(mesh);
+  const MonteCarloDirect mc(scene, tracer);
+  double mc_err = 0;
+  t1 = Clock::now();
+  Pcg32 r2(3);
+  for (size_t i = 0; i < pts.size(); ++i)
+    mc_err += std::fabs(mc.form_factor(0, pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f, 256, r2).value - exact[i]);
+  const double mc_us = 1e6 * since(t1) / pts.size();
+  std::printf("%-28s %6zu %6lld %6lld %6lld %6zu %7zu %7zu %8.3f %8.3f %8.3f %8.3f %6ld | %7.2f %7.2f %5.1f%% %9.2g | %7.2f %8.2g\n",
+              name.c_str(), mesh.faces.size(), st.cast.surfaces[0], st.cast.surfaces[1], st.cast.surfaces[2], st.curves,
+              st.regions, st.arrangement_vertices, st.seconds_cast, st.seconds_arrange, st.seconds_structures, build,
+              peak_rss_mib(), bf_us, graph_us, 100.0 * agree / pts.size(), graph_err / std::max(sum, 1e-300), mc_us,
+              mc_err / std::max(sum, 1e-300));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string root = ".";
+  std::vector<int> boxes = {10, 20, 40, 80, 160};
+  int queries = 2000;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
+      boxes.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string t; std::getline(ss, t, ',');) boxes.push_back(std::stoi(t));
+    } else if (!std::strcmp(argv[i], "--queries") && i + 1 < argc) {
+      queries = std::atoi(argv[++i]);
+    } else {
+      root = argv[i];
+    }
+  }
+  std::printf("σ-aspect graph, reference construction (EV surfaces; EEE not cast yet), light 0, 2 cores for the\n"
+              "graph, one core for queries. EV surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩,\n"
+              "SC = ⟨edge, vertex⟩. k = arrangement vertices. Queries: µs per point; 'agree' = graph within 1e-9 of\n"
+              "the brute force; errors are mean |F − F_exact| / mean F_exact. MC: 256 samples per point.\n\n");
+  std::printf("%-28s %6s %6s %6s %6s %6s %7s %7s %8s %8s %8s %8s %6s | %7s %7s %6s %9s | %7s %8s\n", "scene", "faces",
+              "LV", "LE", "SC", "curves", "regions", "k", "cast s", "arr s", "struct s", "total s", "MiB", "bf us",
+              "graph us", "agree", "graph err", "mc us", "mc err");
+  std::vector<std::string> scenes;
+  for (const char* dir : {"scenes", "scenes/hard"})
+    for (const auto& e : fs::directory_iterator(fs::path(root) / dir))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") scenes.push_back(e.path().string());
+  std::sort(scenes.begin(), scenes.end());
+  for (const auto& path : scenes) bench(fs::relative(path, root).string(), load_gltf(path), queries);
+  for (int n : boxes) bench("random boxes " + std::to_string(n), random_boxes(n, 42 + n), queries);
+  return 0;
+}

@@ -1,0 +1,38 @@
+// A binary cache of the lit mesh, so reopening a scene does not recompute its light.
+//
+// Format (native byte order, checked by a marker): magic "PNBRLMC\n", format version,
+// then the key — scene file size and modification time, the resolved max edge, the max
+// level, the scene's face and vertex counts — then the arrays of LitMesh. A cache whose
+// key differs from the current one is stale and is recomputed, never trusted.
+#pragma once
+#include <cstdint>
+#include <string>
+#include "penumbra/viewer/lit_mesh.hpp"
+
+namespace penumbra {
+
+struct LitMeshCacheKey {
+  uint64_t scene_size = 0;
+  int64_t scene_mtime = 0;     ///< std::filesystem::file_time_type ticks
+  double max_edge = 0;         ///< compared bit for bit
+  int32_t max_level = 0;
+  uint32_t scene_faces = 0, scene_vertices = 0;
+  bool operator==(const LitMeshCacheKey&) const = default;
+};
+
+/// The key for this scene file and parameters. Throws InputError if the file is gone.
+LitMeshCacheKey lit_mesh_cache_key(const Scene& scene, const LitMeshParams& params);
+
+enum class CacheStatus { loaded, missing, stale, corrupt };
+const char* to_string(CacheStatus s);
+
+/// Loads `path` into `out` if it exists, is well formed and matches `key`. `why` (if
+/// given) explains a stale or corrupt cache.
+CacheStatus load_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& key, LitMesh& out,
+                                std::string* why = nullptr);
+
+/// Writes the cache (to a temporary file renamed into place, so a reader never sees half
+/// a file). Throws std::runtime_error naming the file on failure.
+void save_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& key, const LitMesh& mesh);
+
+}  // namespace penumbra

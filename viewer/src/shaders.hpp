@@ -1,0 +1,92 @@
+// GLSL 3.30 sources of the viewer's two programs.
+#pragma once
+
+namespace penumbra::shaders {
+
+// The lit mesh. Radiance is linear and interpolated linearly across each element (the
+// perspective-correct interpolation of a per-vertex value is exactly linear on the
+// surface, as the mesh means it); exposure scales it, then it is clamped and encoded to
+// sRGB here, so the 8-bit target holds display values, as `penumbra render --png` writes.
+inline constexpr const char* kMeshVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;     // relative to the scene's centre
+layout(location = 1) in vec3 a_front;        // linear radiance, front side
+layout(location = 2) in vec3 a_back;         // linear radiance, back side
+layout(location = 3) in vec3 a_reflectance;
+layout(location = 4) in uint a_face;
+uniform mat4 u_mvp;
+out vec3 v_front;
+out vec3 v_back;
+out vec3 v_reflectance;
+flat out uint v_face;
+void main() {
+  gl_Position = u_mvp * vec4(a_position, 1.0);
+  v_front = a_front;
+  v_back = a_back;
+  v_reflectance = a_reflectance;
+  v_face = a_face;
+}
+)";
+
+inline constexpr const char* kMeshFragment = R"(#version 330 core
+in vec3 v_front;
+in vec3 v_back;
+in vec3 v_reflectance;
+flat in uint v_face;
+uniform int u_shading;      // 0 lit, 1 direct, 2 reflectance, 3 flat (view_settings.hpp)
+uniform float u_scale;      // 2^exposure, for lit and direct
+out vec4 o_colour;
+
+// IEC 61966-2-1, the same piecewise curve as renderer/src/image_io.cpp.
+vec3 srgb_encode(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  vec3 lo = 12.92 * c;
+  vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+  return mix(hi, lo, lessThanEqual(c, vec3(0.0031308)));
+}
+
+// Distinct colours for neighbouring ids: hues a golden-ratio step apart.
+vec3 face_colour(uint f) {
+  float h = fract(float(f) * 0.61803398875 + 0.13);
+  vec3 k = clamp(abs(fract(vec3(h) + vec3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0, 0.0, 1.0);
+  return mix(vec3(1.0), k, 0.75) * 0.6;
+}
+
+void main() {
+  vec3 c;
+  if (u_shading <= 1) {
+    // The back of a one-sided face is black, as in the offline renderer.
+    c = (gl_FrontFacing ? v_front : v_back) * u_scale;
+  } else {
+    // Unlit modes: backs are dimmed so one sees which side faces the camera.
+    c = (u_shading == 2 ? v_reflectance : face_colour(v_face)) * (gl_FrontFacing ? 1.0 : 0.25);
+  }
+  o_colour = vec4(srgb_encode(c), 1.0);
+}
+)";
+
+// Overlay lines: display colours, drawn as they are (no light, no exposure, no encoding).
+// Lines lie exactly on surfaces, so they would fight them in the depth test. Each vertex
+// slides toward the eye by a fraction of its distance: along its own view ray, so it
+// projects to the same pixel, but a few pixels' worth nearer (renderer_gl.cpp). Offsetting
+// the surfaces instead (glPolygonOffset) scales with each face's slope, and at an edge
+// where a steep and a flat face meet the flat one would then poke through the other.
+inline constexpr const char* kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_colour;
+uniform mat4 u_mvp;
+uniform vec3 u_eye;            // in the same (scene-centred) coordinates as a_position
+uniform float u_toward_eye;    // fraction of the distance to the eye
+out vec3 v_colour;
+void main() {
+  gl_Position = u_mvp * vec4(mix(a_position, u_eye, u_toward_eye), 1.0);
+  v_colour = a_colour;
+}
+)";
+
+inline constexpr const char* kLineFragment = R"(#version 330 core
+in vec3 v_colour;
+out vec4 o_colour;
+void main() { o_colour = vec4(v_colour, 1.0); }
+)";
+
+}  // namespace penumbra::shaders

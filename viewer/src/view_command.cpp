@@ -1,0 +1,260 @@
+// `penumbra view`: the command line of the viewer. Parses the options, loads the scene
+// (bad files throw InputError to the tool's main), decides where the lit mesh comes from
+// (cache or computation) and runs the window or the headless screenshot mode.
+#include "penumbra/viewer/view_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/input_error.hpp"
+#include "penumbra/viewer/lit_mesh_cache.hpp"
+#include "view_modes.hpp"
+
+namespace penumbra {
+
+std::string view_usage() {
+  std::string s = R"(usage: penumbra view SCENE [options]
+
+Opens a window (OpenGL 3.3 core) on the lit mesh of SCENE (.gltf or .glb): every face
+refined into elements by midpoint subdivision until their edges are shorter than
+--max-edge, the exact direct irradiance E computed at each vertex (in parallel, with a
+progress bar), radiance = reflectance × E / π (emission on lights) interpolated linearly
+across elements, scaled by 2^exposure and shown in sRGB.
+
+This lit mesh stands in for the radiosity solution until that lands: the light is direct
+only and the mesh uniform, so shadow boundaries blur over an element and there are no
+discontinuity curves to show yet.
+
+The view starts at the scene's camera (or a default one framing the scene) with the
+offline renderer's projection: at exposure 0 a pixel where the light is smooth shows
+what 'penumbra render ... --png' writes there.
+
+options:
+  --max-edge L            element edges shorter than L, in scene units
+                          (default: the scene's bounding-box diagonal / 64)
+  --cache FILE            reuse the lit mesh in FILE when it matches the scene file (size and
+                          modification time) and the options; otherwise compute it and
+                          write FILE
+  --size WxH              window size (default 1280x720), or screenshot size (default 512x512)
+  --shading MODE          lit (default), direct, reflectance or flat (as keys 1-4)
+  --exposure STOPS        radiance × 2^STOPS before the sRGB encoding (default 0)
+  --overlay LIST          overlays shown at start, comma-separated (default none):
+)";
+  for (const OverlayInfo& info : overlay_table()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "                            %-10s %s\n", info.name, info.help);
+    s += line;
+  }
+  s += R"(  --screenshot OUT.png    headless: render offscreen (an invisible window's context and a
+                          framebuffer object), write OUT.png (8-bit sRGB), print the mean frame
+                          time on stderr and exit; no input is read. It still needs a display
+                          server: on a machine without one, run it under 'xvfb-run -a'
+  --frames N              with --screenshot: frames to draw and time (default 1); in a window:
+                          close after N frames (default: run until closed)
+  --quiet                 no progress bar or statistics
+  -h, --help              this text
+
+mouse:
+  left drag               orbit about the target (a turntable about +Y, glTF's up)
+  right or middle drag    pan (also shift + left drag)
+  wheel                   zoom toward the target
+  left click              pick: prints the face id, material and area on standard output
+                          and shows them in the window title
+
+keys:
+)";
+  for (const OverlayInfo& info : overlay_table()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-23s %s (toggle)\n", info.key, info.help);
+    s += line;
+  }
+  s += R"(  1                       shading: lit (the lit mesh's radiance)
+  2                       shading: direct light only; the same as lit for now (no indirect
+                          light until the radiosity solver lands)
+  3                       shading: reflectance (the materials' diffuse colour, unlit)
+  4                       shading: flat, one colour per face id
+  +, -                    exposure up / down by half a stop ('=' and the keypad work too)
+  0                       exposure back to 0
+  R                       reset the camera to the start view
+  P, F12                  save a screenshot, penumbra-SCENE-NNN.png (sRGB), in the current
+                          directory
+  H                       print this help on standard output
+  Esc, Q                  quit
+
+The window title shows the scene, the triangle and vertex counts, the frame time (ms to
+draw a frame, to completion) and the frames per second shown (vsync caps them at the
+display's refresh), the shading, the exposure and the picked face.
+
+exit status: 0 on success; 1 for a bad scene, no display or no OpenGL 3.3; 2 for a usage
+error.
+)";
+  return s;
+}
+
+namespace {
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "penumbra: %s\n\n%s", msg.c_str(), view_usage().c_str());
+  std::exit(2);
+}
+
+double number_option(const std::string& name, const std::string& value) {
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != 0 || !std::isfinite(v)) usage_error(name + " must be a number, not '" + value + "'");
+  return v;
+}
+
+int int_option(const std::string& name, const std::string& value, int lo, int hi) {
+  char* end = nullptr;
+  const long v = std::strtol(value.c_str(), &end, 10);
+  if (value.empty() || *end != 0 || v < lo || v > hi)
+    usage_error(name + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" +
+                value + "'");
+  return int(v);
+}
+
+void parse_size(const std::string& value, int& w, int& h) {
+  const auto x = value.find('x');
+  if (x == std::string::npos) usage_error("--size must be WxH (e.g. 1280x720), not '" + value + "'");
+  w = int_option("--size width", value.substr(0, x), 1, 16384);
+  h = int_option("--size height", value.substr(x + 1), 1, 16384);
+}
+
+ViewOptions parse_options(int argc, char** argv) {
+  // name → takes a value
+  static const std::map<std::string, bool> known = {
+      {"--screenshot", true}, {"--frames", true}, {"--size", true},     {"--overlay", true}, {"--exposure", true},
+      {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false}};
+  ViewOptions o;
+  std::vector<std::string> positional;
+  for (int i = 2; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "-h" || s == "--help") {
+      std::fputs(view_usage().c_str(), stdout);
+      std::exit(0);
+    }
+    if (s.rfind("--", 0) != 0) {
+      positional.push_back(s);
+      continue;
+    }
+    std::string value;
+    const auto eq = s.find('=');
+    if (eq != std::string::npos) {
+      value = s.substr(eq + 1);
+      s = s.substr(0, eq);
+    }
+    const auto it = known.find(s);
+    if (it == known.end()) usage_error("unknown option '" + s + "'");
+    if (it->second && eq == std::string::npos) {
+      if (i + 1 >= argc) usage_error("option '" + s + "' needs a value");
+      value = argv[++i];
+    }
+    if (s == "--screenshot") {
+      if (value.empty()) usage_error("--screenshot needs a file name");
+      o.screenshot = value;
+    } else if (s == "--frames") {
+      o.frames = int_option(s, value, 1, 1000000);
+    } else if (s == "--size") {
+      parse_size(value, o.width, o.height);
+    } else if (s == "--overlay") {
+      std::string bad;
+      if (!parse_overlay_list(value, o.settings.overlays, bad))
+        usage_error("unknown overlay '" + bad + "' (wireframe, outlines, lights)");
+    } else if (s == "--exposure") {
+      o.settings.exposure = number_option(s, value);
+    } else if (s == "--shading") {
+      if (!parse_shading(value, o.settings.shading))
+        usage_error("unknown --shading '" + value + "' (lit, direct, reflectance or flat)");
+    } else if (s == "--max-edge") {
+      o.mesh.max_edge = number_option(s, value);
+      if (!(o.mesh.max_edge > 0)) usage_error("--max-edge must be positive");
+    } else if (s == "--cache") {
+      if (value.empty()) usage_error("--cache needs a file name");
+      o.cache = value;
+    } else if (s == "--quiet") {
+      o.quiet = true;
+    }
+  }
+  if (positional.size() != 1) usage_error(positional.empty() ? "missing SCENE" : "expected one SCENE");
+  o.scene_path = positional[0];
+  const bool headless = !o.screenshot.empty();
+  if (o.width == 0) {
+    o.width = headless ? 512 : 1280;
+    o.height = headless ? 512 : 720;
+  }
+  o.mesh.progress = !o.quiet;
+  return o;
+}
+
+// The lit mesh: from the cache when it is valid, else computed (and written to the cache).
+LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  LitMeshCacheKey key;
+  if (!o.cache.empty()) {
+    key = lit_mesh_cache_key(scene, o.mesh);
+    LitMesh cached;
+    std::string why;
+    const CacheStatus status = load_lit_mesh_cache(o.cache, key, cached, &why);
+    if (status == CacheStatus::loaded) {
+      if (!o.quiet)
+        std::fprintf(stderr, "penumbra: view: lit mesh from cache %s: %zu triangles, %zu vertices (%.3f s)\n",
+                     o.cache.c_str(), cached.triangle_count(), cached.vertex_count(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      return cached;
+    }
+    if (status != CacheStatus::missing)
+      std::fprintf(stderr, "penumbra: view: cache %s is %s (%s): recomputing\n", o.cache.c_str(), to_string(status),
+                   why.c_str());
+  }
+  LitMesh lit = compute_lit_mesh(scene, o.mesh, progress);
+  if (progress && progress->cancel) return lit;   // incomplete: never cached
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "penumbra: view: lit mesh: %zu triangles, %zu vertices, max edge %.4g (%s), direct light "
+                 "in %.3f s\n",
+                 lit.triangle_count(), lit.vertex_count(), lit.max_edge,
+                 o.mesh.max_edge > 0 ? "--max-edge" : "diagonal / 64", lit.seconds);
+  if (lit.mesh.capped_faces)
+    std::fprintf(stderr, "penumbra: warning: %d face(s) reached %d subdivision levels with edges still longer than %g\n",
+                 lit.mesh.capped_faces, o.mesh.max_level, lit.max_edge);
+  if (lit.nonfinite)
+    std::fprintf(stderr, "penumbra: warning: %d vertex irradiance value(s) were not finite and were set to 0\n",
+                 lit.nonfinite);
+  if (!o.cache.empty()) {
+    try {
+      save_lit_mesh_cache(o.cache, key, lit);
+      if (!o.quiet) std::fprintf(stderr, "penumbra: view: wrote cache %s\n", o.cache.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "penumbra: warning: %s\n", e.what());
+    }
+  }
+  return lit;
+}
+
+}  // namespace
+
+int run_view_command(int argc, char** argv) {
+  ViewOptions o = parse_options(argc, argv);
+  const auto start = std::chrono::steady_clock::now();
+  const Scene scene = load_gltf(o.scene_path);
+  o.scene_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!o.quiet) {
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "penumbra: warning: %s\n", w.c_str());
+    if (scene.lights.empty())
+      std::fprintf(stderr, "penumbra: warning: %s has no emissive material: lit shading is black (try --shading "
+                           "reflectance, or key 3)\n",
+                   o.scene_path.c_str());
+  }
+  const LitMeshSource source = [&](LitMeshProgress* p) { return obtain_lit_mesh(scene, o, p); };
+  return o.screenshot.empty() ? run_interactive(o, scene, source) : run_headless(o, scene, source);
+}
+
+}  // namespace penumbra
