@@ -18,6 +18,7 @@ add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)
 penumbra_test(test_aspect_graph)
+penumbra_test(test_eee)
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/aspect_export.hpp"
@@ -55,8 +56,8 @@ options:
   --height H              image height (default: from the camera's aspect ratio, else W)
   --spp S                 stratified camera samples per pixel, box filter (default 4)
   --method M              bruteforce: exact visible light per shading point (default)
-                          aspect: exact, through the σ-aspect graph (EV surfaces only
-                            for now: exact where no EEE surface exists)
+                          aspect: through the σ-aspect graph (exact where every surface is
+                            cast: see 'penumbra mesh --help')
                           mc: Monte Carlo, stratified light samples + Embree shadow rays
   --light-samples N       samples per light per shading point for mc (default 64)
   --seed N                random seed (default 1)
@@ -319,8 +320,9 @@ const char* kMeshUsage = R"(usage: penumbra mesh SCENE [-o OUT.json] [--obj CURV
 
 Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on
 every face σ can light, and the regions of each face's arrangement with their
-backprojection structure. Reference construction, EV surfaces only for now (EEE surfaces
-are not cast yet).
+backprojection structure. Reference construction: EV surfaces and EEE surfaces with a
+light edge (polylines within 1e-5 x diagonal of the exact conics); EEE surfaces of three
+scene edges and the D1 fans of parallel edge pairs are not cast yet.
 
 options:
   -o, --output OUT.json   the graph as JSON (default: standard output unless --obj or
@@ -376,16 +378,17 @@ int cmd_mesh(int argc, char** argv) {
   }
   if (has_flag(a, "--stats")) {
     std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on 2 cores\n", path.c_str(), lights.size(), secs);
-    std::fprintf(stderr, "  chord tolerance: none (EV curves are exact segments; snap-rounding pixel 1e-9 x diagonal = %.3g)\n",
+    std::fprintf(stderr, "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-5 x diagonal);"
+                 " snap-rounding pixel %.3g (1e-9 x diagonal)\n", EeeParams{}.chord_tolerance * scene.mesh.diagonal(),
                  1e-9 * scene.mesh.diagonal());
     for (size_t i = 0; i < graphs.size(); ++i) {
       const AspectStats& st = graphs[i]->stats();
       std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges\n",
                    lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices, st.arrangement_edges);
-      for (int kind = 0; kind < 3; ++kind)
+      for (int kind = 0; kind < 4; ++kind)
         std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
                      to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);
-      std::fprintf(stderr, "    %-16s not cast yet\n", "EEE");
+      std::fprintf(stderr, "    %-16s not cast yet (nor the D1 fans of parallel edge pairs)\n", "EEE scene");
       std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
                    st.seconds_arrange, st.seconds_structures);
     }

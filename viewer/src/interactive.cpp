@@ -256,9 +256,14 @@ std::optional<LitMesh> compute_with_progress(GLFWwindow* window, const std::stri
     glfwWaitEventsTimeout(0.1);
     if (glfwWindowShouldClose(window)) progress.cancel = true;
     const long long total = progress.total, done = progress.done;
+    const int graphs = progress.graphs_total, graphs_done = progress.graphs_done;
     char title[256];
-    std::snprintf(title, sizeof title, "penumbra view — %s — computing the lit mesh: %.0f%%", scene_name.c_str(),
-                  total > 0 ? 100.0 * double(done) / double(total) : 0.0);
+    if (total > 0 && done >= total && graphs > 0)
+      std::snprintf(title, sizeof title, "penumbra view — %s — building the σ-aspect graphs: %d of %d light(s) done",
+                    scene_name.c_str(), graphs_done, graphs);
+    else
+      std::snprintf(title, sizeof title, "penumbra view — %s — computing the lit mesh: %.0f%%", scene_name.c_str(),
+                    total > 0 ? 100.0 * double(done) / double(total) : 0.0);
     glfwSetWindowTitle(window, title);
     int w = 0, h = 0;
     glfwGetFramebufferSize(window, &w, &h);

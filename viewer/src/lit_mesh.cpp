@@ -1,20 +1,29 @@
 // STAND-IN for the radiosity solution: until the radiosity module delivers its
 // discontinuity-conforming mesh and interreflection solve, the viewer lights a uniform
-// refinement with exact *direct* light at its vertices. Linear interpolation between
-// vertices then blurs shadow boundaries and leaks light at contacts — exactly what the
-// discontinuity mesh is for — but wherever the light is smooth it matches the offline
-// renderer to within the interpolation error.
+// refinement with exact *direct* light at its vertices, then merges elements back wherever
+// the light over them is linear to a tolerance (so the mesh is fine only near shadows and
+// other changes of the light, which is what the rasteriser's time follows). Linear
+// interpolation between vertices blurs shadow boundaries and leaks light at contacts —
+// exactly what the discontinuity mesh is for — but wherever the light is smooth it matches
+// the offline renderer to within the interpolation error.
+//
+// The σ-aspect graph of every light is built here too, for its discontinuity curves (the
+// curves overlay), so that the cache holds them and a cached start needs no graph.
 #include "penumbra/viewer/lit_mesh.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <numbers>
 
+#include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/progress.hpp"
 
@@ -28,17 +37,89 @@ namespace {
 
 bool finite(Rgb c) { return std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b); }
 
+double max_channel(Rgb c) { return std::max({c.r, c.g, c.b}); }
+
+// Merges the uniform elements where the light is linear (LitMeshParams::tolerance).
+void coarsen(const Scene& scene, const LitMeshParams& params, const std::vector<TriangleGrid>& grids, LitMesh& lit) {
+  double brightest = 0;
+  for (size_t v = 0; v < lit.vertex_count(); ++v) {
+    if (scene.material(int(lit.mesh.vertex_face[v])).emissive()) continue;
+    brightest = std::max({brightest, max_channel(lit.front[v]), max_channel(lit.back[v])});
+  }
+  const double tol = params.tolerance, floor = 1e-3 * brightest;
+  const std::vector<Rgb>& front = lit.front;
+  const std::vector<Rgb>& back = lit.back;
+  auto close = [&](const std::vector<Rgb>& L, uint32_t v, uint32_t a, uint32_t b, uint32_t c, double wa, double wb,
+                   double wc) {
+    const Rgb x = L[v], A = L[a], B = L[b], C = L[c];
+    auto ok = [&](double xv, double av, double bv, double cv) {
+      return std::fabs(wa * av + wb * bv + wc * cv - xv) <= tol * std::max(std::fabs(xv), floor);
+    };
+    return ok(x.r, A.r, B.r, C.r) && ok(x.g, A.g, B.g, C.g) && ok(x.b, A.b, B.b, C.b);
+  };
+  const LinearEnough linear = [&](uint32_t v, uint32_t a, uint32_t b, uint32_t c, double wa, double wb, double wc) {
+    return close(front, v, a, b, c, wa, wb, wc) && close(back, v, a, b, c, wa, wb, wc);
+  };
+  std::vector<uint32_t> kept;
+  UniformMesh merged = coarsen_where_linear(lit.mesh, grids, linear, &kept);
+  std::vector<Rgb> f(kept.size()), bk(kept.size());
+  for (size_t v = 0; v < kept.size(); ++v) {
+    f[v] = front[kept[v]];
+    bk[v] = back[kept[v]];
+  }
+  lit.mesh = std::move(merged);
+  lit.front = std::move(f);
+  lit.back = std::move(bk);
+}
+
+// The discontinuity curves of every light's σ-aspect graph, one graph at a time.
+void build_curves(const Scene& scene, const LitMeshParams& params, LitMeshProgress* watcher, LitMesh& lit) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = int(scene.lights.size());
+  if (watcher) watcher->graphs_total = n;
+  Progress bar("σ-aspect graphs: " + std::to_string(n) + " light(s)", n, params.progress && n > 0);
+  for (int k = 0; k < n; ++k) {
+    if (watcher && watcher->cancel) return;
+    try {
+      const AspectGraph graph(scene.mesh, scene.lights[size_t(k)].polygon);
+      for (const Curve& c : graph.curves()) {
+        LitCurve out;
+        out.a = c.a;
+        out.b = c.b;
+        out.light = k;
+        out.face = c.face;
+        out.kind = c.kind;
+        out.order = c.order;
+        lit.curves.push_back(out);
+      }
+    } catch (const std::exception& e) {
+      // The light is still right; only this light's curves are missing from the overlay.
+      std::fprintf(stderr, "penumbra: warning: σ-aspect graph of light %d failed (%s): no curves for it\n", k,
+                   e.what());
+    }
+    bar.advance();
+    if (watcher) ++watcher->graphs_done;
+  }
+  bar.finish();
+  lit.graph_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMeshProgress* watcher) {
   const auto start = std::chrono::steady_clock::now();
   LitMesh lit;
   lit.max_edge = resolved_max_edge(scene, params);
-  lit.mesh = refine_uniformly(scene.mesh, lit.max_edge, params.max_level);
+  std::vector<TriangleGrid> grids;
+  lit.mesh = refine_uniformly(scene.mesh, lit.max_edge, params.max_level, params.tolerance > 0 ? &grids : nullptr);
+  lit.fine_triangles = lit.triangle_count();
   const size_t nv = lit.vertex_count();
   lit.front.assign(nv, Rgb{});
   lit.back.assign(nv, Rgb{});
-  if (watcher) watcher->total = (long long)nv;
+  if (watcher) {
+    watcher->total = (long long)nv;
+    watcher->graphs_total = params.curves ? int(scene.lights.size()) : 0;
+  }
   if (watcher && watcher->cancel) return lit;
 
   // Built once: every light's occluders, preprocessed (aspect/backprojection.hpp).
@@ -74,6 +155,9 @@ LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMes
   }, tbb::simple_partitioner());
   bar.finish();
   lit.nonfinite = nonfinite;
+  if (watcher && watcher->cancel) return lit;
+  if (params.tolerance > 0) coarsen(scene, params, grids, lit);
+  if (params.curves) build_curves(scene, params, watcher, lit);
   lit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return lit;
 }

@@ -15,7 +15,8 @@ namespace {
 constexpr char kMagic[8] = {'P', 'N', 'B', 'R', 'L', 'M', 'C', '\n'};
 // Bump when the layout or the meaning of the values changes (a different mesher or light
 // model must not be read back as if it were this one).
-constexpr uint32_t kVersion = 1;
+// 2: merged (adaptive) elements, the merge tolerance in the key, the curves.
+constexpr uint32_t kVersion = 2;
 constexpr uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -62,16 +63,19 @@ class Reader {
 
 void write_key(Writer& w, const LitMeshCacheKey& k) {
   w.pod(k.scene_size); w.pod(k.scene_mtime); w.pod(k.max_edge); w.pod(k.max_level);
-  w.pod(k.scene_faces); w.pod(k.scene_vertices);
+  w.pod(k.tolerance); w.pod(k.curves);
+  w.pod(k.scene_faces); w.pod(k.scene_vertices); w.pod(k.scene_lights);
 }
 
 bool read_key(Reader& r, LitMeshCacheKey& k) {
   return r.pod(k.scene_size) && r.pod(k.scene_mtime) && r.pod(k.max_edge) && r.pod(k.max_level) &&
-         r.pod(k.scene_faces) && r.pod(k.scene_vertices);
+         r.pod(k.tolerance) && r.pod(k.curves) && r.pod(k.scene_faces) && r.pod(k.scene_vertices) &&
+         r.pod(k.scene_lights);
 }
 
-// The mesh is self-consistent: indices in range, per-face tables monotone and closed.
-bool consistent(const LitMesh& m) {
+// The mesh is self-consistent: indices in range, per-face tables monotone and closed,
+// curves on existing faces and lights with known kinds and orders.
+bool consistent(const LitMesh& m, uint32_t lights) {
   const UniformMesh& u = m.mesh;
   const size_t nv = u.positions.size(), nf = u.face_level.size();
   if (u.vertex_face.size() != nv || m.front.size() != nv || m.back.size() != nv) return false;
@@ -85,6 +89,10 @@ bool consistent(const LitMesh& m) {
   for (const auto& t : u.triangles)
     for (uint32_t v : t)
       if (v >= nv) return false;
+  for (const LitCurve& c : m.curves)
+    if (c.face < 0 || size_t(c.face) >= nf || c.light < 0 || uint32_t(c.light) >= lights ||
+        c.kind > SurfaceKind::eee_scene || c.order > Order::d2)
+      return false;
   return true;
 }
 
@@ -110,8 +118,11 @@ LitMeshCacheKey lit_mesh_cache_key(const Scene& scene, const LitMeshParams& para
   if (ec) throw InputError(scene.path + ": cannot stat: " + ec.message());
   k.max_edge = resolved_max_edge(scene, params);
   k.max_level = params.max_level;
+  k.tolerance = params.tolerance;
+  k.curves = params.curves ? 1 : 0;
   k.scene_faces = uint32_t(scene.mesh.faces.size());
   k.scene_vertices = uint32_t(scene.mesh.vertices.size());
+  k.scene_lights = uint32_t(scene.lights.size());
   return k;
 }
 
@@ -141,23 +152,29 @@ CacheStatus load_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& 
   if (!read_key(r, stored)) return explain(CacheStatus::corrupt, "truncated header");
   if (stored.scene_size != key.scene_size || stored.scene_mtime != key.scene_mtime)
     return explain(CacheStatus::stale, "the scene file changed");
-  if (std::memcmp(&stored.max_edge, &key.max_edge, sizeof(double)) != 0 || stored.max_level != key.max_level)
+  if (std::memcmp(&stored.max_edge, &key.max_edge, sizeof(double)) != 0 || stored.max_level != key.max_level ||
+      std::memcmp(&stored.tolerance, &key.tolerance, sizeof(double)) != 0 || stored.curves != key.curves)
     return explain(CacheStatus::stale, "computed with other options (--max-edge " + std::to_string(stored.max_edge) +
-                                           ")");
-  if (stored.scene_faces != key.scene_faces || stored.scene_vertices != key.scene_vertices)
+                                           ", --tolerance " + std::to_string(stored.tolerance) +
+                                           (stored.curves ? "" : ", no curves") + ")");
+  if (stored.scene_faces != key.scene_faces || stored.scene_vertices != key.scene_vertices ||
+      stored.scene_lights != key.scene_lights)
     return explain(CacheStatus::stale, "the scene loads to another mesh");
 
   LitMesh m;
   m.max_edge = key.max_edge;
   int32_t capped = 0, nonfinite = 0;
+  uint64_t fine_triangles = 0;
   const bool ok = r.array(m.mesh.positions) && r.array(m.mesh.vertex_face, m.mesh.positions.size()) &&
                   r.array(m.front, m.mesh.positions.size()) && r.array(m.back, m.mesh.positions.size()) &&
-                  r.array(m.mesh.triangles) && r.array(m.mesh.face_level, key.scene_faces) &&
+                  r.array(m.mesh.triangles) && r.pod(fine_triangles) && r.array(m.curves) &&
+                  r.array(m.mesh.face_level, key.scene_faces) &&
                   r.array(m.mesh.face_first_vertex, uint64_t(key.scene_faces) + 1) &&
                   r.array(m.mesh.face_first_triangle, uint64_t(key.scene_faces) + 1) && r.pod(capped) &&
                   r.pod(nonfinite) && r.left() == 0;
   if (!ok) return explain(CacheStatus::corrupt, "truncated or malformed data");
-  if (!consistent(m)) return explain(CacheStatus::corrupt, "inconsistent mesh tables");
+  if (!consistent(m, key.scene_lights)) return explain(CacheStatus::corrupt, "inconsistent mesh tables");
+  m.fine_triangles = size_t(fine_triangles);
   m.mesh.capped_faces = capped;
   m.nonfinite = nonfinite;
   out = std::move(m);
@@ -174,7 +191,7 @@ void save_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& key, co
     w.pod(kMagic); w.pod(kVersion); w.pod(kByteOrder);
     write_key(w, key);
     w.array(m.mesh.positions); w.array(m.mesh.vertex_face); w.array(m.front); w.array(m.back);
-    w.array(m.mesh.triangles); w.array(m.mesh.face_level);
+    w.array(m.mesh.triangles); w.pod(uint64_t(m.fine_triangles)); w.array(m.curves); w.array(m.mesh.face_level);
     w.array(m.mesh.face_first_vertex); w.array(m.mesh.face_first_triangle);
     w.pod(int32_t(m.mesh.capped_faces)); w.pod(int32_t(m.nonfinite));
     out.close();

@@ -12,14 +12,33 @@ constexpr OverlayInfo kOverlays[] = {
     {Overlay::wireframe, "wireframe", "W", "element wireframe: every triangle edge of the lit mesh",
      {64 / 255.0, 96 / 255.0, 160 / 255.0}},
     {Overlay::outlines, "outlines", "E", "face outlines: the polygon loops, not triangle diagonals", {0, 1, 1}},
+    {Overlay::curves, "curves", "C", "discontinuity curves of every light's σ-aspect graph (colours below)", {1, 0, 1}},
     {Overlay::lights, "lights", "L", "light polygon outlines", {1, 1, 0}},
-    // {Overlay::curves, "curves", "C", "discontinuity curves by kind", ...} once aspect lands.
 };
 static_assert(std::size(kOverlays) == kOverlayCount);
 
 }  // namespace
 
 std::span<const OverlayInfo> overlay_table() { return kOverlays; }
+
+Rgb curve_colour(Order order, bool eee) {
+  Rgb c;
+  switch (order) {
+    case Order::d0: c = {1, 0, 1}; break;
+    case Order::d1: c = {1, 128 / 255.0, 0}; break;
+    case Order::d2: c = {0, 1, 0}; break;
+  }
+  if (eee) {   // halfway to white, on the 8-bit grid: 0 → 128, 128 → 192, 255 stays
+    auto lift = [](double v) { return v == 1 ? 1.0 : (v == 0 ? 128 / 255.0 : 192 / 255.0); };
+    c = {lift(c.r), lift(c.g), lift(c.b)};
+  }
+  return c;
+}
+
+std::string curve_legend() {
+  return "D0 (value) magenta, D1 (first derivative) orange, D2 (second derivative) green; "
+         "EV curves solid, EEE curves dashed and lighter";
+}
 
 const OverlayInfo& overlay_info(Overlay o) {
   for (const auto& info : kOverlays)
@@ -66,6 +85,29 @@ LineSet build_overlay(Overlay o, const Scene& scene, const LitMesh& lit) {
           for (size_t k = 0; k < loop.size(); ++k)
             lines.add(scene.mesh.vertices[loop[k]], scene.mesh.vertices[loop[(k + 1) % loop.size()]], colour);
       break;
+    case Overlay::curves: {
+      // An EEE curve is a polyline of pieces, one after another in the list: the dash runs on
+      // across a piece that starts where the previous one (of the same surface kind, light
+      // and face) ended.
+      double arc = 0;
+      const LitCurve* prev = nullptr;
+      for (const LitCurve& c : lit.curves) {
+        const bool eee = is_eee(c.kind);
+        const Rgb col = curve_colour(c.order, eee);
+        if (!eee) {
+          lines.add(c.a, c.b, col);
+        } else {
+          const bool continues = prev && is_eee(prev->kind) && prev->kind == c.kind && prev->order == c.order &&
+                                 prev->light == c.light && prev->face == c.face && prev->b == c.a;
+          if (!continues) arc = 0;
+          const double next = arc + length(c.b - c.a);
+          lines.add(c.a, c.b, col, arc, next);
+          arc = next;
+        }
+        prev = &c;
+      }
+      break;
+    }
     case Overlay::lights:
       for (const AreaLight& light : scene.lights)
         for (const auto& loop : light.polygon.loops)

@@ -21,10 +21,13 @@ struct MeshVertex {
 struct LineVertex {
   float position[3];
   float colour[3];
+  float dash;   // distance along a dashed curve, or −1 (solid)
 };
 
 void put(float* dst, Vec3 v) { dst[0] = float(v.x); dst[1] = float(v.y); dst[2] = float(v.z); }
 void put(float* dst, Rgb c) { dst[0] = float(c.r); dst[1] = float(c.g); dst[2] = float(c.b); }
+
+constexpr double kDashPixels = 6;
 
 void float_attribute(GLuint index, size_t stride, size_t offset) {
   glEnableVertexAttribArray(index);
@@ -39,7 +42,8 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
       line_program_("overlay lines", shaders::kLineVertex, shaders::kLineFragment),
       mesh_mvp_(mesh_program_.uniform("u_mvp")), mesh_shading_(mesh_program_.uniform("u_shading")),
       mesh_scale_(mesh_program_.uniform("u_scale")), line_mvp_(line_program_.uniform("u_mvp")),
-      line_eye_(line_program_.uniform("u_eye")), line_toward_eye_(line_program_.uniform("u_toward_eye")) {
+      line_eye_(line_program_.uniform("u_eye")), line_toward_eye_(line_program_.uniform("u_toward_eye")),
+      line_dash_(line_program_.uniform("u_dash_period")) {
   const UniformMesh& m = lit.mesh;
   std::vector<MeshVertex> vertices(m.positions.size());
   for (size_t v = 0; v < vertices.size(); ++v) {
@@ -87,6 +91,7 @@ void SceneRendererGl::build_overlay(Overlay o) {
   for (size_t i = 0; i < vertices.size(); ++i) {
     put(vertices[i].position, set.points[i] - origin_);
     put(vertices[i].colour, set.colours[i]);
+    vertices[i].dash = float(set.dash[i]);
   }
   auto lines = std::make_unique<Lines>();
   glGenVertexArrays(1, &lines->vao);
@@ -96,6 +101,8 @@ void SceneRendererGl::build_overlay(Overlay o) {
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(LineVertex)), vertices.data(), GL_STATIC_DRAW);
   float_attribute(0, sizeof(LineVertex), offsetof(LineVertex, position));
   float_attribute(1, sizeof(LineVertex), offsetof(LineVertex, colour));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<const void*>(offsetof(LineVertex, dash)));
   glBindVertexArray(0);
   lines->vertices = GLsizei(vertices.size());
   overlays_[size_t(o)] = std::move(lines);
@@ -135,6 +142,11 @@ void SceneRendererGl::draw(Framebuffer& target, const CameraFrame& camera, doubl
   glUniformMatrix4fv(line_mvp_, 1, GL_FALSE, mvp.data());
   glUniform3f(line_eye_, float(eye.x), float(eye.y), float(eye.z));
   glUniform1f(line_toward_eye_, float(toward_eye));
+  // Dashes of kDashPixels on and as many off, at the distance of the scene's centre (they
+  // are laid out along the curve in scene units, so nearer ones look longer).
+  const double centre_distance = std::max(1e-9, length(camera.eye - origin_));
+  const double dash_period = 2 * kDashPixels * 2 * std::tan(0.5 * yfov) * centre_distance / target.height();
+  glUniform1f(line_dash_, float(dash_period));
   for (const OverlayInfo& info : overlay_table()) {
     if (!s.overlays[size_t(info.id)]) continue;
     if (!overlays_[size_t(info.id)]) build_overlay(info.id);

@@ -73,20 +73,30 @@ void main() {
 inline constexpr const char* kLineVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_colour;
+layout(location = 2) in float a_dash;   // distance along a dashed curve (scene units), < 0: solid
 uniform mat4 u_mvp;
 uniform vec3 u_eye;            // in the same (scene-centred) coordinates as a_position
 uniform float u_toward_eye;    // fraction of the distance to the eye
 out vec3 v_colour;
+out float v_dash;
 void main() {
   gl_Position = u_mvp * vec4(mix(a_position, u_eye, u_toward_eye), 1.0);
   v_colour = a_colour;
+  v_dash = a_dash;
 }
 )";
 
+// Dashed lines (EEE curves) keep the first half of every dash period and drop the rest;
+// the distance is interpolated perspective-correctly, i.e. linearly along the 3D segment.
 inline constexpr const char* kLineFragment = R"(#version 330 core
 in vec3 v_colour;
+in float v_dash;
+uniform float u_dash_period;   // scene units
 out vec4 o_colour;
-void main() { o_colour = vec4(v_colour, 1.0); }
+void main() {
+  if (v_dash >= 0.0 && fract(v_dash / u_dash_period) >= 0.5) discard;
+  o_colour = vec4(v_colour, 1.0);
+}
 )";
 
 }  // namespace penumbra::shaders

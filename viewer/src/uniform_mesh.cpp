@@ -68,7 +68,7 @@ uint32_t grid_vertex(FaceVertices& fv, const Polyhedra& poly, const std::array<i
 
 }  // namespace
 
-UniformMesh refine_uniformly(const Polyhedra& poly, double max_edge, int max_level) {
+UniformMesh refine_uniformly(const Polyhedra& poly, double max_edge, int max_level, std::vector<TriangleGrid>* grids) {
   if (!(max_edge > 0)) throw std::invalid_argument("refine_uniformly: max_edge must be positive");
   UniformMesh out;
   const size_t nf = poly.faces.size();
@@ -93,9 +93,17 @@ UniformMesh refine_uniformly(const Polyhedra& poly, double max_edge, int max_lev
     FaceVertices fv(poly, uint32_t(f), n, out);
     std::vector<uint32_t> row0, row1;   // grid rows j and j + 1 of one triangle
     for (const auto& t : face.triangles) {
+      TriangleGrid* grid = nullptr;
+      if (grids) {
+        grid = &grids->emplace_back();
+        grid->face = uint32_t(f);
+        grid->n = n;
+        grid->ids.reserve(TriangleGrid::row_start(n, n + 1));
+      }
       auto row = [&](int j, std::vector<uint32_t>& r) {
         r.resize(size_t(n - j + 1));
         for (int i = 0; i <= n - j; ++i) r[size_t(i)] = grid_vertex(fv, poly, t, n, i, j);
+        if (grid) grid->ids.insert(grid->ids.end(), r.begin(), r.end());
       };
       row(0, row0);
       for (int j = 0; j < n; ++j) {
@@ -112,6 +120,188 @@ UniformMesh refine_uniformly(const Polyhedra& poly, double max_edge, int max_lev
   }
   out.face_first_vertex.push_back(uint32_t(out.positions.size()));
   out.face_first_triangle.push_back(uint32_t(out.triangles.size()));
+  return out;
+}
+
+namespace {
+
+// A node of one input triangle's quadtree: corners in grid coordinates, in the winding of
+// the input triangle, and its edge length in grid steps (a power of two).
+struct GridPoint {
+  int i = 0, j = 0;
+};
+GridPoint mid(GridPoint a, GridPoint b) { return {(a.i + b.i) / 2, (a.j + b.j) / 2}; }
+long long cross2(GridPoint o, GridPoint a, GridPoint b) {
+  return (long long)(a.i - o.i) * (b.j - o.j) - (long long)(a.j - o.j) * (b.i - o.i);
+}
+
+struct Node {
+  uint32_t grid = 0;
+  std::array<GridPoint, 3> c;
+  int size = 1;
+  // Midpoint subdivision: three corner children and the middle one, all in the parent's
+  // winding.
+  std::array<Node, 4> children() const {
+    const GridPoint ab = mid(c[0], c[1]), bc = mid(c[1], c[2]), ca = mid(c[2], c[0]);
+    const int h = size / 2;
+    return {Node{grid, {c[0], ab, ca}, h}, Node{grid, {ab, c[1], bc}, h}, Node{grid, {ca, bc, c[2]}, h},
+            Node{grid, {ab, bc, ca}, h}};
+  }
+};
+
+// Whether the node may stand for every fine grid vertex it covers (its closure).
+bool linear_over(const Node& nd, const TriangleGrid& g, const LinearEnough& ok) {
+  const GridPoint a = nd.c[0], b = nd.c[1], c = nd.c[2];
+  const long long area = cross2(a, b, c);   // > 0: grid triangles keep the input's winding
+  const uint32_t ia = g.at(a.i, a.j), ib = g.at(b.i, b.j), ic = g.at(c.i, c.j);
+  const int i0 = std::min({a.i, b.i, c.i}), i1 = std::max({a.i, b.i, c.i});
+  const int j0 = std::min({a.j, b.j, c.j}), j1 = std::max({a.j, b.j, c.j});
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const GridPoint p{i, j};
+      const long long wa = cross2(b, c, p), wb = cross2(c, a, p), wc = cross2(a, b, p);
+      if (wa < 0 || wb < 0 || wc < 0) continue;
+      if (wa == area || wb == area || wc == area) continue;   // a corner stands for itself
+      if (!ok(g.at(i, j), ia, ib, ic, double(wa) / double(area), double(wb) / double(area),
+              double(wc) / double(area)))
+        return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+UniformMesh coarsen_where_linear(const UniformMesh& fine, const std::vector<TriangleGrid>& grids,
+                                 const LinearEnough& ok, std::vector<uint32_t>* kept) {
+  const size_t nv = fine.positions.size();
+  std::vector<char> used(nv, 0);
+  auto id = [&](const Node& nd, GridPoint p) { return grids[nd.grid].at(p.i, p.j); };
+  auto use_corners = [&](const Node& nd) {
+    for (const GridPoint& p : nd.c) used[id(nd, p)] = 1;
+  };
+
+  // 1. Each input triangle's quadtree, split wherever its linear interpolation misses a
+  // fine vertex it covers.
+  std::vector<Node> leaves, stack;
+  for (uint32_t g = 0; g < grids.size(); ++g) {
+    const int n = grids[g].n;
+    stack.push_back(Node{g, {GridPoint{0, 0}, GridPoint{n, 0}, GridPoint{0, n}}, n});
+    while (!stack.empty()) {
+      const Node nd = stack.back();
+      stack.pop_back();
+      if (nd.size == 1 || linear_over(nd, grids[g], ok)) {
+        leaves.push_back(nd);
+        use_corners(nd);
+      } else {
+        for (const Node& ch : nd.children()) stack.push_back(ch);
+      }
+    }
+  }
+
+  // 2. Balance: a leaf whose edge has a used vertex at a quarter point has a neighbour two
+  // or more levels finer there; split it until no edge carries more than its midpoint.
+  // (A vertex strictly inside a leaf's edge can only be a corner of the leaves across it.)
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<Node> next;
+    next.reserve(leaves.size());
+    for (const Node& nd : leaves) {
+      bool split = false;
+      if (nd.size >= 4)
+        for (int e = 0; e < 3 && !split; ++e) {
+          const GridPoint p = nd.c[e], q = nd.c[(e + 1) % 3], m = mid(p, q);
+          split = used[id(nd, mid(p, m))] || used[id(nd, mid(m, q))];
+        }
+      if (!split) {
+        next.push_back(nd);
+        continue;
+      }
+      changed = true;
+      for (const Node& ch : nd.children()) {
+        next.push_back(ch);
+        use_corners(ch);
+      }
+    }
+    leaves.swap(next);
+  }
+
+  // 3. Closure: a leaf whose edges' midpoints are used by its neighbours is cut through
+  // them (one: two halves; two: a corner triangle and the rest in two; three: the four
+  // children), so every edge of the result is an edge on both of its sides.
+  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<uint32_t> triangle_face;
+  triangles.reserve(leaves.size() * 2);
+  for (const Node& nd : leaves) {
+    const uint32_t face = grids[nd.grid].face;
+    auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+      triangles.push_back({a, b, c});
+      triangle_face.push_back(face);
+    };
+    const uint32_t v[3] = {id(nd, nd.c[0]), id(nd, nd.c[1]), id(nd, nd.c[2])};
+    uint32_t m[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX};   // on edge e = (c[e], c[e+1])
+    int hanging = 0;
+    if (nd.size >= 2)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t w = id(nd, mid(nd.c[e], nd.c[(e + 1) % 3]));
+        if (used[w]) { m[e] = w; ++hanging; }
+      }
+    if (hanging == 0) {
+      emit(v[0], v[1], v[2]);
+    } else if (hanging == 3) {
+      emit(v[0], m[0], m[2]);
+      emit(m[0], v[1], m[1]);
+      emit(m[2], m[1], v[2]);
+      emit(m[0], m[1], m[2]);
+    } else if (hanging == 1) {
+      const int e = m[0] != UINT32_MAX ? 0 : (m[1] != UINT32_MAX ? 1 : 2);
+      const uint32_t p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
+      emit(p, m[e], r);
+      emit(m[e], q, r);
+    } else {
+      // Two: the edge without a midpoint is (c[e], c[e+1]); the other two meet at c[e+2].
+      const int e = m[0] == UINT32_MAX ? 0 : (m[1] == UINT32_MAX ? 1 : 2);
+      const uint32_t p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
+      const uint32_t mq = m[(e + 1) % 3], mr = m[(e + 2) % 3];   // on (q, r) and (r, p)
+      emit(mq, r, mr);   // the corner triangle at r
+      // The quadrilateral p, q, mq, mr, cut along its shorter diagonal.
+      const double d_pmq = length(fine.positions[mq] - fine.positions[p]);
+      const double d_qmr = length(fine.positions[mr] - fine.positions[q]);
+      if (d_pmq <= d_qmr) {
+        emit(p, q, mq);
+        emit(p, mq, mr);
+      } else {
+        emit(p, q, mr);
+        emit(q, mq, mr);
+      }
+    }
+  }
+
+  // 4. Keep the vertices in use, renumbered in order (so each face's stay contiguous).
+  UniformMesh out;
+  std::vector<uint32_t> renumber(nv, UINT32_MAX);
+  std::vector<uint32_t> old_of_new;
+  for (uint32_t v = 0; v < nv; ++v)
+    if (used[v]) {
+      renumber[v] = uint32_t(old_of_new.size());
+      old_of_new.push_back(v);
+      out.positions.push_back(fine.positions[v]);
+      out.vertex_face.push_back(fine.vertex_face[v]);
+    }
+  const size_t nf = fine.face_count();
+  out.face_level = fine.face_level;
+  out.capped_faces = fine.capped_faces;
+  out.face_first_vertex.assign(nf + 1, 0);
+  out.face_first_triangle.assign(nf + 1, 0);
+  for (uint32_t f : out.vertex_face) ++out.face_first_vertex[f + 1];
+  for (uint32_t f : triangle_face) ++out.face_first_triangle[f + 1];
+  for (size_t f = 0; f < nf; ++f) {
+    out.face_first_vertex[f + 1] += out.face_first_vertex[f];
+    out.face_first_triangle[f + 1] += out.face_first_triangle[f];
+  }
+  // Triangles come grid by grid, and grids face by face: already grouped by face.
+  out.triangles.reserve(triangles.size());
+  for (const auto& t : triangles) out.triangles.push_back({renumber[t[0]], renumber[t[1]], renumber[t[2]]});
+  if (kept) *kept = std::move(old_of_new);
   return out;
 }
 

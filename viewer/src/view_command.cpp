@@ -25,12 +25,14 @@ std::string view_usage() {
 Opens a window (OpenGL 3.3 core) on the lit mesh of SCENE (.gltf or .glb): every face
 refined into elements by midpoint subdivision until their edges are shorter than
 --max-edge, the exact direct irradiance E computed at each vertex (in parallel, with a
-progress bar), radiance = reflectance × E / π (emission on lights) interpolated linearly
-across elements, scaled by 2^exposure and shown in sRGB.
+progress bar), radiance = reflectance × E / π (emission on lights); elements merged back
+wherever the light over them is linear to --tolerance; the radiance interpolated linearly
+across elements, scaled by 2^exposure and shown in sRGB. The σ-aspect graph of every
+light is built too, for its discontinuity curves (key C).
 
 This lit mesh stands in for the radiosity solution until that lands: the light is direct
-only and the mesh uniform, so shadow boundaries blur over an element and there are no
-discontinuity curves to show yet.
+only and the mesh does not follow the discontinuity curves, so shadow boundaries blur over
+an element.
 
 The view starts at the scene's camera (or a default one framing the scene) with the
 offline renderer's projection: at exposure 0 a pixel where the light is smooth shows
@@ -39,9 +41,12 @@ what 'penumbra render ... --png' writes there.
 options:
   --max-edge L            element edges shorter than L, in scene units
                           (default: the scene's bounding-box diagonal / 64)
-  --cache FILE            reuse the lit mesh in FILE when it matches the scene file (size and
-                          modification time) and the options; otherwise compute it and
-                          write FILE
+  --tolerance T           merge elements where the radiance interpolated over the larger
+                          element is within T × the value (relative, per channel) at every
+                          vertex of the fine one (default 0.005; 0: keep the uniform mesh)
+  --cache FILE            reuse the lit mesh (and the curves) in FILE when it matches the scene
+                          file (size and modification time) and the options; otherwise
+                          compute it and write FILE
   --size WxH              window size (default 1280x720), or screenshot size (default 512x512)
   --shading MODE          lit (default), direct, reflectance or flat (as keys 1-4)
   --exposure STOPS        radiance × 2^STOPS before the sRGB encoding (default 0)
@@ -88,6 +93,14 @@ keys:
   H                       print this help on standard output
   Esc, Q                  quit
 
+curves (key C, --overlay curves): every discontinuity curve of every light's σ-aspect
+graph, coloured by order:
+  D0 (a jump in value)               magenta (255, 0, 255)
+  D1 (a jump in first derivative)    orange  (255, 128, 0)
+  D2 (a jump in second derivative)   green   (0, 255, 0)
+EV curves (a light or scene vertex and an edge) are solid; EEE curves (three edges) are
+dashed and halfway to white: (255, 128, 255), (255, 192, 128), (128, 255, 128).
+
 The window title shows the scene, the triangle and vertex counts, the frame time (ms to
 draw a frame, to completion) and the frames per second shown (vsync caps them at the
 display's refresh), the shading, the exposure and the picked face.
@@ -132,7 +145,8 @@ ViewOptions parse_options(int argc, char** argv) {
   // name → takes a value
   static const std::map<std::string, bool> known = {
       {"--screenshot", true}, {"--frames", true}, {"--size", true},     {"--overlay", true}, {"--exposure", true},
-      {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false}};
+      {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false},
+      {"--tolerance", true}};
   ViewOptions o;
   std::vector<std::string> positional;
   for (int i = 2; i < argc; ++i) {
@@ -166,8 +180,11 @@ ViewOptions parse_options(int argc, char** argv) {
       parse_size(value, o.width, o.height);
     } else if (s == "--overlay") {
       std::string bad;
-      if (!parse_overlay_list(value, o.settings.overlays, bad))
-        usage_error("unknown overlay '" + bad + "' (wireframe, outlines, lights)");
+      if (!parse_overlay_list(value, o.settings.overlays, bad)) {
+        std::string names;
+        for (const OverlayInfo& info : overlay_table()) names += std::string(names.empty() ? "" : ", ") + info.name;
+        usage_error("unknown overlay '" + bad + "' (" + names + ")");
+      }
     } else if (s == "--exposure") {
       o.settings.exposure = number_option(s, value);
     } else if (s == "--shading") {
@@ -176,6 +193,9 @@ ViewOptions parse_options(int argc, char** argv) {
     } else if (s == "--max-edge") {
       o.mesh.max_edge = number_option(s, value);
       if (!(o.mesh.max_edge > 0)) usage_error("--max-edge must be positive");
+    } else if (s == "--tolerance") {
+      o.mesh.tolerance = number_option(s, value);
+      if (!(o.mesh.tolerance >= 0)) usage_error("--tolerance must be zero or positive");
     } else if (s == "--cache") {
       if (value.empty()) usage_error("--cache needs a file name");
       o.cache = value;
@@ -205,8 +225,9 @@ LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgres
     const CacheStatus status = load_lit_mesh_cache(o.cache, key, cached, &why);
     if (status == CacheStatus::loaded) {
       if (!o.quiet)
-        std::fprintf(stderr, "penumbra: view: lit mesh from cache %s: %zu triangles, %zu vertices (%.3f s)\n",
-                     o.cache.c_str(), cached.triangle_count(), cached.vertex_count(),
+        std::fprintf(stderr,
+                     "penumbra: view: lit mesh from cache %s: %zu triangles, %zu vertices, %zu curves (%.3f s)\n",
+                     o.cache.c_str(), cached.triangle_count(), cached.vertex_count(), cached.curves.size(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       return cached;
     }
@@ -216,12 +237,16 @@ LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgres
   }
   LitMesh lit = compute_lit_mesh(scene, o.mesh, progress);
   if (progress && progress->cancel) return lit;   // incomplete: never cached
-  if (!o.quiet)
+  if (!o.quiet) {
     std::fprintf(stderr,
-                 "penumbra: view: lit mesh: %zu triangles, %zu vertices, max edge %.4g (%s), direct light "
-                 "in %.3f s\n",
-                 lit.triangle_count(), lit.vertex_count(), lit.max_edge,
+                 "penumbra: view: lit mesh: %zu triangles (%zu before merging where the light is linear to %g), "
+                 "%zu vertices, max edge %.4g (%s), in %.3f s\n",
+                 lit.triangle_count(), lit.fine_triangles, o.mesh.tolerance, lit.vertex_count(), lit.max_edge,
                  o.mesh.max_edge > 0 ? "--max-edge" : "diagonal / 64", lit.seconds);
+    if (o.mesh.curves)
+      std::fprintf(stderr, "penumbra: view: %zu discontinuity curves of %zu σ-aspect graph(s) in %.3f s\n",
+                   lit.curves.size(), scene.lights.size(), lit.graph_seconds);
+  }
   if (lit.mesh.capped_faces)
     std::fprintf(stderr, "penumbra: warning: %d face(s) reached %d subdivision levels with edges still longer than %g\n",
                  lit.mesh.capped_faces, o.mesh.max_level, lit.max_edge);

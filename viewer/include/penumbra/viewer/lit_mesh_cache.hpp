@@ -2,8 +2,10 @@
 //
 // Format (native byte order, checked by a marker): magic "PNBRLMC\n", format version,
 // then the key — scene file size and modification time, the resolved max edge, the max
-// level, the scene's face and vertex counts — then the arrays of LitMesh. A cache whose
-// key differs from the current one is stale and is recomputed, never trusted.
+// level, the merge tolerance, whether curves were built, the scene's face, vertex and
+// light counts — then the arrays of LitMesh, the discontinuity curves included (so a
+// cached start builds no σ-aspect graph). A cache whose key differs from the current one
+// is stale and is recomputed, never trusted.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -16,7 +18,9 @@ struct LitMeshCacheKey {
   int64_t scene_mtime = 0;     ///< std::filesystem::file_time_type ticks
   double max_edge = 0;         ///< compared bit for bit
   int32_t max_level = 0;
-  uint32_t scene_faces = 0, scene_vertices = 0;
+  double tolerance = 0;        ///< compared bit for bit
+  int32_t curves = 0;          ///< 1 if the σ-aspect graphs' curves are in the file
+  uint32_t scene_faces = 0, scene_vertices = 0, scene_lights = 0;
   bool operator==(const LitMeshCacheKey&) const = default;
 };
 
