@@ -114,6 +114,8 @@ enum class Mode {
   edge_then_vertex,    // ⟨e, v⟩: σ, e, v (generator = v = pivot)
   vertex_then_edge,    // ⟨e, v⟩: σ, v (pivot), e (generator)
   vertex_only,         // ⟨face plane, v⟩: σ, v (pivot, generator); no edge to cross
+  light_point_pair,    // ⟨g, e1 ∥ e2⟩: pivot = where σ's edge g pierces plane(e1, e2) (on σ),
+                       // then e1 and e2 in either order; generator = the farther of the two
 };
 
 struct Fan {
@@ -121,8 +123,9 @@ struct Fan {
   Frame frame;
   double phi0, phi1;
   Vec2 ea, eb;        // the scene edge's segment in the frame (modes with an edge)
-  Vec2 ga, gb;        // the light edge's segment (light_edge_vertex)
+  Vec2 ga, gb;        // the light edge's segment (light_edge_vertex), or e2 (light_point_pair)
   int edge = -1;      // scene edge whose tangency is tested, or -1
+  bool source_at_pivot = false;  // vertex_only with the vertex on σ itself
   std::vector<int> excluded_faces;
   Curve prototype;
 };
@@ -166,6 +169,13 @@ class Caster {
     tbb::parallel_for(0, nlv * nv, [&](int i) {
       light_edge_vertex(i / nv, i % nv, curves.local(), local_stats.local());
     });
+    // ⟨σ edge, e1 ∥ e2⟩: the D1 planes of parallel edge pairs, fanned from where σ's edges
+    // pierce them (with the EV fans from the pair's end points these bound the D1 strip).
+    tbb::parallel_for(0, ne, [&](int e1) {
+      for (int e2 = e1 + 1; e2 < ne; ++e2) parallel_pair(e1, e2, curves.local(), local_stats.local());
+    });
+    // Events in a receiver's own plane, where its horizon cuts σ.
+    tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { horizon_events(f, curves.local(), local_stats.local()); });
     // ⟨face plane, vertex⟩
     tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) {
       for (const auto& loop : mesh_.faces[f].loops)
@@ -335,11 +345,162 @@ class Caster {
     }
   }
 
+  void parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& st) {
+    const Edge& E1 = mesh_.edges[e1];
+    const Edge& E2 = mesh_.edges[e2];
+    if (E1.flat || E2.flat) return;
+    if (E1.v0 == E2.v0 || E1.v0 == E2.v1 || E1.v1 == E2.v0 || E1.v1 == E2.v1) return;
+    Vec3 a1, b1, a2, b2;
+    if (!front_edge(e1, a1, b1) || !front_edge(e2, a2, b2)) return;
+    const Vec3 d1 = b1 - a1;
+    if (!parallel(d1, b2 - a2)) return;
+    const Vec3 m = cross(d1, a2 - a1);  // plane(e1, e2); zero when collinear
+    if (length(m) <= eps_ * length(d1)) return;
+    const Vec3 mn = normalize(m);
+    if (!edge_tangent_in_plane(e1, m, d1) || !edge_tangent_in_plane(e2, m, b2 - a2)) return;
+    for (int g = 0; g < int(light_edges_.size()); ++g) {
+      const auto [G0, G1] = light_edges_[g];
+      const double s0 = dot(mn, G0 - a1), s1 = dot(mn, G1 - a1);
+      if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;  // g must pierce Π
+      ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+      const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
+      Fan fan;
+      fan.mode = Mode::light_point_pair;
+      fan.frame = make_frame(P, m, a1 - P);
+      fan.ea = fan.frame.to2(a1);
+      fan.eb = fan.frame.to2(b1);
+      fan.ga = fan.frame.to2(a2);
+      fan.gb = fan.frame.to2(b2);
+      const auto arc1 = arc_of(fan.ea, fan.eb), arc2 = arc_of(fan.ga, fan.gb);
+      const auto both = intersect_arcs(arc1, arc2);
+      if (!both) continue;
+      std::tie(fan.phi0, fan.phi1) = *both;
+      fan.excluded_faces = E1.faces;
+      fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
+      fan.prototype.kind = SurfaceKind::ev_light_vertex;
+      fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_edge, e1},
+                                  Feature{Feature::Type::scene_edge, e2}};
+      fan.prototype.generator_count = 3;
+      fan.prototype.order = Order::d1;
+      cast(fan, out, st);
+    }
+  }
+
+  // A face whose plane cuts σ sees σ ∩ its half-space, a polygon with fixed vertices q on the
+  // cut (the same for the whole face). The projection of a scene edge e from a point w of
+  // the face passes through q exactly when w, q and the point r where e pierces the face's
+  // plane are collinear: the curve is the ray from q through r, beyond r, inside the face.
+  // Likewise two pierce points r₁, r₂ whose line meets the cut: the projections of both
+  // edges and the horizon are concurrent. These lines lie in the receiver's plane, so no
+  // fan in another plane can produce them.
+  void horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
+    if (f == L_.face) return;
+    const Face& face = mesh_.faces[f];
+    struct Cut { Vec3 q; int g; };
+    std::vector<Cut> cut;
+    for (int g = 0; g < int(light_edges_.size()); ++g) {
+      const auto [a, b] = light_edges_[g];
+      const double da = dot(face.normal, a) - face.offset, db = dot(face.normal, b) - face.offset;
+      if ((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_)) cut.push_back({a + (da / (da - db)) * (b - a), g});
+    }
+    if (cut.size() < 2) return;
+    struct Pierce { Vec3 r; int e; };
+    std::vector<Pierce> pierces;
+    for (int e = 0; e < int(mesh_.edges.size()); ++e) {
+      const Edge& E = mesh_.edges[e];
+      if (E.flat || !edge_convex_[e]) continue;
+      if (std::find(E.faces.begin(), E.faces.end(), f) != E.faces.end()) continue;
+      const Vec3 a = mesh_.vertices[E.v0], b = mesh_.vertices[E.v1];
+      const double da = dot(face.normal, a) - face.offset, db = dot(face.normal, b) - face.offset;
+      if (!((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_))) continue;
+      const Vec3 r = a + (da / (da - db)) * (b - a);
+      if (L_.height(r) <= eps_) continue;
+      pierces.push_back({r, e});
+    }
+    // The face's polygon in its plane, for clipping rays (triangles: works for any face).
+    auto emit = [&](Vec3 from, Vec3 through, Curve proto, const std::vector<int>& edges) {
+      Vec3 d = through - from;
+      const double dl = length(d);
+      if (dl <= eps_) return;
+      d = d / dl;
+      for (int e : edges) {  // tangent at each pierced edge: the line must not enter its solid
+        const Edge& E = mesh_.edges[e];
+        if (E.faces.size() == 2 &&
+            dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return;
+      }
+      // Parameter range of the ray beyond `through` inside the face: union over triangles.
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& t : face.triangles) {
+        double t0 = 0, t1 = INFINITY;
+        for (int k = 0; k < 3 && t0 <= t1; ++k) {
+          const Vec3 a = mesh_.vertices[t[k]], b = mesh_.vertices[t[(k + 1) % 3]];
+          const Vec3 inward = cross(face.normal, b - a);
+          const double s0 = dot(inward, through - a), sd = dot(inward, d);
+          if (sd == 0) { if (s0 < 0) t0 = INFINITY; continue; }
+          const double tt = -s0 / sd;
+          if (sd > 0) t0 = std::max(t0, tt); else t1 = std::min(t1, tt);
+        }
+        if (t0 < t1) { lo = std::min(lo, t0); hi = std::max(hi, t1); }
+      }
+      if (!(hi > lo + eps_)) return;
+      Curve c = proto;
+      c.face = f;
+      c.a = through + lo * d;
+      c.b = through + hi * d;
+      out.push_back(c);
+      ++st.curves[int(c.kind)];
+      ++st.surfaces[int(c.kind)];
+    };
+    for (const Cut& q : cut)
+      for (const Pierce& p : pierces) {
+        ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+        Curve proto;
+        proto.kind = SurfaceKind::ev_light_vertex;
+        proto.generators = {Feature{Feature::Type::light_edge, q.g}, Feature{Feature::Type::scene_edge, p.e}, Feature{}};
+        emit(q.q, p.r, proto, {p.e});
+      }
+    const Vec3 q0 = cut[0].q, q1 = cut[1].q;
+    for (size_t i = 0; i < pierces.size(); ++i)
+      for (size_t j = i + 1; j < pierces.size(); ++j) {
+        // Does the line r_i r_j meet the cut [q0, q1], on the side of both pierces' σ?
+        const Vec3 ri = pierces[i].r, rj = pierces[j].r;
+        const Vec3 n = face.normal;
+        const double si = dot(cross(q1 - q0, ri - q0), n), sj = dot(cross(q1 - q0, rj - q0), n);
+        if (si * sj <= 0) continue;  // the cut must lie off the segment between them
+        const Vec3 d = rj - ri;
+        const double den = dot(cross(q1 - q0, d), n);
+        if (den == 0) continue;
+        const double u = dot(cross(ri - q0, d), n) / den;  // where the line meets q0 + u (q1 − q0)
+        if (u <= 0 || u >= 1) continue;
+        ++st.candidates[int(SurfaceKind::ev_scene)];
+        const bool i_first = std::fabs(si) < std::fabs(sj);  // nearer the cut = nearer σ
+        const Vec3 from = i_first ? ri : rj, through = i_first ? rj : ri;
+        Curve proto;
+        proto.kind = SurfaceKind::ev_scene;
+        proto.generators = {Feature{Feature::Type::scene_edge, pierces[i].e}, Feature{Feature::Type::scene_edge, pierces[j].e},
+                            Feature{}};
+        emit(from, through, proto, {pierces[i].e, pierces[j].e});
+      }
+  }
+
   void face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st) {
     if (f == L_.face) return;
     const Face& face = mesh_.faces[f];
     const Vec3 V = mesh_.vertices[v];
-    if (L_.height(V) <= eps_) return;
+    if (L_.height(V) < -eps_) return;
+    const bool on_sigma = L_.height(V) <= eps_;
+    if (on_sigma) {
+      // A vertex lying on σ (an occluder touching the light's plane inside σ) sends critical
+      // lines straight from σ: every direction of the face's plane into σ's front.
+      bool inside = false;
+      const Vec2 q = L_.to_2d(V);
+      for (const auto& loop : L_.loops_2d)
+        for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
+          if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
+              q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
+            inside = !inside;
+      if (!inside) return;
+    }
     bool pos = false, neg = false;
     for (const Vec3& s : L_.hull) {
       const double d = dot(face.normal, s) - face.offset;
@@ -360,6 +521,14 @@ class Caster {
     fan.prototype.kind = SurfaceKind::ev_scene;
     fan.prototype.generators = {Feature{Feature::Type::scene_face, f}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
     fan.prototype.order = Order::d2;
+    if (on_sigma) {
+      const double up = std::atan2(dot(L_.normal, frame.v), dot(L_.normal, frame.u));
+      fan.source_at_pivot = true;
+      fan.phi0 = up - 0.5 * kPi + 1e-12;
+      fan.phi1 = up + 0.5 * kPi - 1e-12;
+      cast(fan, out, st);
+      return;
+    }
     for (const auto& [c0, c1] : sigma_chords(frame)) {
       Fan fc = fan;
       std::tie(fc.phi0, fc.phi1) = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
@@ -412,6 +581,14 @@ class Caster {
         t_src = ray_line(d, fan.ga, fan.gb);
         t_gen = 0;
         break;
+      case Mode::light_point_pair: {
+        double t1, t2;
+        if (!ray_segment(d, fan.ea, fan.eb, t1) || !ray_segment(d, fan.ga, fan.gb, t2)) return ev;
+        if (!(t1 > eps_) || !(t2 > eps_)) return ev;
+        t_src = 0;
+        t_gen = std::max(t1, t2);
+        break;
+      }
       case Mode::edge_then_vertex:
       case Mode::vertex_then_edge:
       case Mode::vertex_only: {
@@ -422,7 +599,8 @@ class Caster {
         break;
       }
     }
-    if (!std::isfinite(t_src) || !std::isfinite(t_gen) || !(t_src < t_gen)) return ev;
+    if (fan.source_at_pivot) t_src = t_gen = 0;
+    else if (!std::isfinite(t_src) || !std::isfinite(t_gen) || !(t_src < t_gen)) return ev;
     auto excluded = [&](int face) {
       return std::find(fan.excluded_faces.begin(), fan.excluded_faces.end(), face) != fan.excluded_faces.end();
     };
@@ -484,8 +662,8 @@ class Caster {
     // endpoints, and of crossings between any two of them.
     std::vector<std::pair<Vec2, Vec2>> segs;
     for (const Trace& t : traces) segs.push_back({t.a, t.b});
-    if (fan.mode == Mode::light_edge_vertex) segs.push_back({fan.ga, fan.gb});
-    else if (fan.mode != Mode::vertex_only) segs.push_back({fan.ea, fan.eb});
+    if (fan.mode == Mode::light_edge_vertex || fan.mode == Mode::light_point_pair) segs.push_back({fan.ga, fan.gb});
+    if (fan.mode != Mode::light_edge_vertex && fan.mode != Mode::vertex_only) segs.push_back({fan.ea, fan.eb});
     std::vector<double> cuts = {fan.phi0, fan.phi1};
     auto add_point = [&](Vec2 q) {
       if (std::hypot(q.x, q.y) <= eps_) return;
