@@ -3,7 +3,8 @@
 # usage: render_compare.sh PENUMBRA OUT.exr REFERENCE.exr FAIL_THRESHOLD WIDTH HEIGHT -- RENDER_ARGS...
 # REFERENCE may itself be produced by a previous render (for method-vs-method checks).
 # The image size is checked first (idiff would only report a mismatch), then every pixel
-# must be within FAIL_THRESHOLD (absolute, linear radiance) of the reference.
+# must be within FAIL_THRESHOLD (absolute, linear radiance) of the reference. A threshold
+# starting with '-' is passed to idiff as its own options instead (e.g. a percentage).
 set -euo pipefail
 penumbra=$1 out=$2 ref=$3 threshold=$4 width=$5 height=$6
 shift 6
@@ -20,4 +21,13 @@ if ! oiiotool --stats "$out" | awk '/NanCount|InfCount/ { for (i = 3; i <= NF; i
   echo "FAIL: $out has NaN or infinite pixels" >&2
   exit 1
 fi
-idiff -fail "$threshold" -failpercent 0 "$ref" "$out"
+# idiff exits 0 for a match, 1 for differences within the allowed failure percentage
+# (a "WARNING"), 2 or more for a failure.
+rc=0
+if [[ "$threshold" == -* ]]; then
+  # shellcheck disable=SC2086  # the options are meant to split
+  idiff $threshold "$ref" "$out" || rc=$?
+else
+  idiff -fail "$threshold" -failpercent 0 "$ref" "$out" || rc=$?
+fi
+[ "$rc" -le 1 ] || exit "$rc"
