@@ -57,7 +57,7 @@ TEST(Eee, PolylineVerticesLieOnTheRuledQuadric) {
   ASSERT_LT(L.normal.y, 0);
   CastStats st;
   const EeeParams params;
-  const auto curves = cast_eee_light_edge_surfaces(fx.mesh, L, params, &st);
+  const auto curves = cast_eee_surfaces(fx.mesh, L, params, &st);
   ASSERT_GT(st.surfaces[int(SurfaceKind::eee_light_edge)], 0) << "the fixture must have EEE surfaces";
   std::vector<std::pair<Vec3, Vec3>> light_edges;
   for (const auto& loop : L.loops)
@@ -93,8 +93,8 @@ TEST(Eee, ChordsStayWithinTheStatedToleranceOfTheCurve) {
   const LightPolygon L = make_light_polygon(fx.mesh, fx.light);
   EeeParams coarse{8, 1e-3};
   EeeParams fine{800, 1e-9};
-  const auto a = cast_eee_light_edge_surfaces(fx.mesh, L, coarse);
-  const auto b = cast_eee_light_edge_surfaces(fx.mesh, L, fine);
+  const auto a = cast_eee_surfaces(fx.mesh, L, coarse);
+  const auto b = cast_eee_surfaces(fx.mesh, L, fine);
   ASSERT_GT(b.size(), a.size());
   const double tol = (coarse.chord_tolerance + fine.chord_tolerance) * fx.mesh.diagonal() + 1e-12;
   auto distance_to = [](Vec3 p, Vec3 s0, Vec3 s1) {

@@ -63,7 +63,7 @@ bool AspectGraph::lit(int face) const { return face >= 0 && face < int(faces_.si
 AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light) : mesh_(mesh), light_(light) {
   auto t0 = std::chrono::steady_clock::now();
   curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
-  const auto eee = cast_eee_light_edge_surfaces(mesh, light, {}, &stats_.cast);
+  const auto eee = cast_eee_surfaces(mesh, light, {}, &stats_.cast);
   curves_.insert(curves_.end(), eee.begin(), eee.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);

@@ -257,9 +257,17 @@ Backprojection OccluderSet::backprojection(Vec3 p, Vec3 n, int receiver, Backpro
       result.rings.push_back(std::move(ring));
       result.generators.push_back(std::move(gens));
     };
+    // Rings thinner than the rounding of the projections (area below 1e-12 of σ's) are
+    // dropped: they are slits between projections that meet in theory but were computed
+    // along different paths (a face clipped to the horizon beside σ's own horizon clip),
+    // and would make the structure depend on rounding.
+    const double min_area = 1e-12 * light_.area;
+    auto area_of = [](const Polygon2& poly) { return std::fabs(CGAL::to_double(poly.area())); };
     for (const auto& pwh : parts) {
+      if (area_of(pwh.outer_boundary()) < min_area) continue;
       add(pwh.outer_boundary());
-      for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) add(*h);
+      for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
+        if (area_of(*h) >= min_area) add(*h);
     }
   }
   if (stats) stats->add(local);

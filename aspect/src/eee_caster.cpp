@@ -43,6 +43,19 @@ class EeeCaster {
       const int g = i / ne, bi = i % ne;
       for (int ci = bi + 1; ci < ne; ++ci) triple(g, edges_[bi], edges_[ci], curves.local(), local.local());
     });
+    // Three scene edges: only pairs that pass the conservative σ-visibility cull.
+    std::vector<std::vector<char>> ok(ne, std::vector<char>(ne, 0));
+    tbb::parallel_for(0, ne, [&](int i) {
+      for (int j = i + 1; j < ne; ++j) ok[i][j] = ok[j][i] = pair_can_see_sigma(edges_[i], edges_[j]);
+    });
+    if (params_.scene_triples)
+      tbb::parallel_for(0, ne, [&](int ai) {
+        for (int bi = ai + 1; bi < ne; ++bi) {
+          if (!ok[ai][bi]) continue;
+          for (int ci = bi + 1; ci < ne; ++ci)
+            if (ok[ai][ci] && ok[bi][ci]) scene_triple(edges_[ai], edges_[bi], edges_[ci], curves.local(), local.local());
+        }
+      });
     curves.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
     local.combine_each([&](const CastStats& s) { stats.add(s); });
     std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
@@ -52,9 +65,9 @@ class EeeCaster {
 
  private:
   struct Triple {
-    Vec3 g0, g1, b0, b1, c0, c1;
-    int eb, ec;
-    std::vector<int> excluded;   // faces incident to e_b and e_c
+    Vec3 g0, g1, b0, b1, c0, c1;  // g: σ's edge, or the first scene edge e_a
+    int ea = -1, eb, ec;          // ea ≥ 0: three scene edges (the line must then hit σ)
+    std::vector<int> excluded;    // faces incident to the scene edges
   };
 
   // The critical line through x(t): its landing point, or invalid.
@@ -81,14 +94,23 @@ class EeeCaster {
     };
     double sb, ub, sc, uc;
     if (!meet(T.b0, db, sb, ub) || !meet(T.c0, dc, sc, uc)) return out;
-    if (ub < 0 || ub > 1 || uc < 0 || uc > 1 || sb <= eps_ || sc <= eps_) return out;
-    // Tangent at both edges: the line must not enter either solid (n₁·d, n₂·d of opposite signs).
-    for (int e : {T.eb, T.ec}) {
+    if (ub < 0 || ub > 1 || uc < 0 || uc > 1) return out;
+    // Where the line leaves σ: x itself on σ's edge, or (three scene edges) where it meets
+    // σ's plane, which must be inside σ.
+    double s_src = 0;
+    if (T.ea >= 0) {
+      s_src = -L_.height(x) / dot(L_.normal, d);
+      if (!inside_sigma(L_.to_2d(x + s_src * d))) return out;
+    }
+    if (sb <= s_src + eps_ || sc <= s_src + eps_ || (T.ea >= 0 && 0 <= s_src + eps_)) return out;
+    // Tangent at every scene edge: the line must not enter a solid (n₁·d, n₂·d of opposite signs).
+    for (int e : {T.ea, T.eb, T.ec}) {
+      if (e < 0) continue;
       const Edge& E = mesh_.edges[e];
       if (E.faces.size() != 2) continue;
       if (dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return out;
     }
-    const double s_gen = std::max(sb, sc);
+    const double s_gen = std::max({sb, sc, T.ea >= 0 ? 0.0 : -INFINITY});
     double best = INFINITY;
     int best_piece = -1;
     for (int i = 0; i < int(pieces_.size()); ++i) {
@@ -97,7 +119,7 @@ class EeeCaster {
       const double den = dot(p.normal, d);
       if (den == 0) continue;
       const double s = (p.offset - dot(p.normal, x)) / den;
-      if (!(s > eps_) || s >= best) continue;
+      if (!(s > s_src + eps_) || s >= best) continue;
       // Inside the convex piece (strictly, with the tolerance: a graze at its border passes).
       const Vec3 q = x + s * d;
       bool inside = true;
@@ -115,6 +137,44 @@ class EeeCaster {
     out.face = pieces_[best_piece].face;
     out.point = x + best * d;
     return out;
+  }
+
+  bool inside_sigma(Vec2 q) const {
+    bool inside = false;
+    for (const auto& loop : L_.loops_2d)
+      for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
+        if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
+            q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
+          inside = !inside;
+    return inside;
+  }
+
+  // Can some line from σ meet both scene edges? Conservative: when one edge lies wholly
+  // nearer σ than the other, the lines from σ through both land, on σ's plane, inside the
+  // convex hull of the four projections of the farther edge's end points through the
+  // nearer one's (central projection from a point maps a segment to a segment); that hull
+  // must reach σ's bounding box. Overlapping height ranges are kept.
+  bool pair_can_see_sigma(int e, int f) const {
+    Vec3 p0 = mesh_.vertices[mesh_.edges[e].v0], p1 = mesh_.vertices[mesh_.edges[e].v1];
+    Vec3 q0 = mesh_.vertices[mesh_.edges[f].v0], q1 = mesh_.vertices[mesh_.edges[f].v1];
+    double pl = std::min(L_.height(p0), L_.height(p1)), ph = std::max(L_.height(p0), L_.height(p1));
+    double ql = std::min(L_.height(q0), L_.height(q1)), qh = std::max(L_.height(q0), L_.height(q1));
+    if (ph > ql && qh > pl) return true;          // heights overlap: keep
+    if (pl >= qh) { std::swap(p0, q0); std::swap(p1, q1); std::swap(pl, ql); }  // p nearer σ
+    if (pl <= eps_) return true;
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (Vec3 near : {p0, p1})
+      for (Vec3 far : {q0, q1}) {
+        const double hn = L_.height(near), hf = L_.height(far);
+        const Vec2 s = L_.to_2d(near + (hn / (hf - hn)) * (near - far));
+        x0 = std::min(x0, s.x); x1 = std::max(x1, s.x); y0 = std::min(y0, s.y); y1 = std::max(y1, s.y);
+      }
+    double sx0 = INFINITY, sy0 = INFINITY, sx1 = -INFINITY, sy1 = -INFINITY;
+    for (const Vec2& h : L_.hull_2d) {
+      sx0 = std::min(sx0, h.x); sx1 = std::max(sx1, h.x); sy0 = std::min(sy0, h.y); sy1 = std::max(sy1, h.y);
+    }
+    const double pad = eps_;
+    return x0 <= sx1 + pad && sx0 <= x1 + pad && y0 <= sy1 + pad && sy0 <= y1 + pad;
   }
 
   bool same(const Landing& a, const Landing& b) const { return a.valid && b.valid && a.face == b.face; }
@@ -144,13 +204,28 @@ class EeeCaster {
     poly.push_back(l1.point);
   }
 
-  void triple(int g, int eb, int ec, std::vector<Curve>& out, CastStats& st) const {
+  void scene_triple(int ea, int eb, int ec, std::vector<Curve>& out, CastStats& st) const {
+    const Edge& A = mesh_.edges[ea];
+    for (int e : {eb, ec}) {
+      const Edge& E = mesh_.edges[e];
+      if (A.v0 == E.v0 || A.v0 == E.v1 || A.v1 == E.v0 || A.v1 == E.v1) return;  // an EV surface
+    }
+    triple(-1, eb, ec, out, st, ea);
+  }
+
+  void triple(int g, int eb, int ec, std::vector<Curve>& out, CastStats& st, int ea = -1) const {
     const Edge& B = mesh_.edges[eb];
     const Edge& C = mesh_.edges[ec];
     // Sharing a vertex: the lines meeting both pass through it — an EV surface ⟨g, v⟩.
     if (B.v0 == C.v0 || B.v0 == C.v1 || B.v1 == C.v0 || B.v1 == C.v1) return;
     Triple T;
-    std::tie(T.g0, T.g1) = light_edges_[g];
+    T.ea = ea;
+    if (ea >= 0) {
+      T.g0 = mesh_.vertices[mesh_.edges[ea].v0];
+      T.g1 = mesh_.vertices[mesh_.edges[ea].v1];
+    } else {
+      std::tie(T.g0, T.g1) = light_edges_[g];
+    }
     T.b0 = mesh_.vertices[B.v0]; T.b1 = mesh_.vertices[B.v1];
     T.c0 = mesh_.vertices[C.v0]; T.c1 = mesh_.vertices[C.v1];
     T.eb = eb; T.ec = ec;
@@ -162,9 +237,11 @@ class EeeCaster {
     if (std::fabs(side(T.b0, db, T.c0, dc)) <= 1e-12 * scale || std::fabs(side(T.g0, dg, T.b0, db)) <= 1e-12 * scale ||
         std::fabs(side(T.g0, dg, T.c0, dc)) <= 1e-12 * scale)
       return;
-    ++st.candidates[int(SurfaceKind::eee_light_edge)];
+    const SurfaceKind kind = ea >= 0 ? SurfaceKind::eee_scene : SurfaceKind::eee_light_edge;
+    ++st.candidates[int(kind)];
     T.excluded = B.faces;
     T.excluded.insert(T.excluded.end(), C.faces.begin(), C.faces.end());
+    if (ea >= 0) T.excluded.insert(T.excluded.end(), mesh_.edges[ea].faces.begin(), mesh_.edges[ea].faces.end());
     const int K = params_.samples;
     std::vector<Landing> samples(K + 1);
     bool any = false;
@@ -176,10 +253,10 @@ class EeeCaster {
     // (a surface narrower than 1/K of the light edge in t).
     if (!any) return;
     Curve proto;
-    proto.kind = SurfaceKind::eee_light_edge;
+    proto.kind = kind;
     proto.order = Order::d2;
-    proto.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_edge, eb},
-                        Feature{Feature::Type::scene_edge, ec}};
+    proto.generators = {ea >= 0 ? Feature{Feature::Type::scene_edge, ea} : Feature{Feature::Type::light_edge, g},
+                        Feature{Feature::Type::scene_edge, eb}, Feature{Feature::Type::scene_edge, ec}};
     proto.generator_count = 3;
     bool produced = false;
     int i = 0;
@@ -211,12 +288,12 @@ class EeeCaster {
         c.a = poly[k];
         c.b = poly[k + 1];
         out.push_back(c);
-        ++st.curves[int(SurfaceKind::eee_light_edge)];
+        ++st.curves[int(kind)];
         produced = true;
       }
       i = j + 1;
     }
-    if (produced) ++st.surfaces[int(SurfaceKind::eee_light_edge)];
+    if (produced) ++st.surfaces[int(kind)];
   }
 
   // Bisect between t_in (valid, landing `good`) and t_out (not the same); the boundary
@@ -244,7 +321,7 @@ class EeeCaster {
 
 }  // namespace
 
-std::vector<Curve> cast_eee_light_edge_surfaces(const Polyhedra& mesh, const LightPolygon& light,
+std::vector<Curve> cast_eee_surfaces(const Polyhedra& mesh, const LightPolygon& light,
                                                 const EeeParams& params, CastStats* stats) {
   std::vector<Curve> curves;
   CastStats st;

@@ -39,11 +39,13 @@ TEST(Overlays, ListsParse) {
   std::string bad;
   ASSERT_TRUE(parse_overlay_list("wireframe,outlines,lights", set, bad));
   EXPECT_EQ(to_string(set), "wireframe,outlines,lights");
+  ASSERT_TRUE(parse_overlay_list("lights,curves", set, bad));
+  EXPECT_EQ(to_string(set), "curves,lights");   // table order
   ASSERT_TRUE(parse_overlay_list("none", set, bad));
   EXPECT_EQ(to_string(set), "none");
   ASSERT_TRUE(parse_overlay_list("", set, bad));
-  EXPECT_FALSE(parse_overlay_list("outlines,curves", set, bad));   // no σ-aspect graph yet
-  EXPECT_EQ(bad, "curves");
+  EXPECT_FALSE(parse_overlay_list("outlines,bogus", set, bad));
+  EXPECT_EQ(bad, "bogus");
 }
 
 TEST(Overlays, ShadingModesParse) {

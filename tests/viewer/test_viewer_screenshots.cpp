@@ -362,7 +362,8 @@ TEST(ViewerCli, BadInputExitsWithTheToolsCodes) {
   const CommandResult garbage = penumbra_cmd(dir, "view '" + std::string(PENUMBRA_SOURCE_DIR) + "/scenes/README.md' --screenshot x.png");
   EXPECT_EQ(garbage.code, 1) << garbage.err;
   for (const std::string& args : std::vector<std::string>{"view", "view '" + kCornell + "' --shading bogus", "view '" + kCornell + "' --size 12",
-                                 "view '" + kCornell + "' --overlay curves", "view '" + kCornell + "' --bogus"}) {
+                                 "view '" + kCornell + "' --overlay bogus", "view '" + kCornell + "' --tolerance -1",
+                                 "view '" + kCornell + "' --bogus"}) {
     const CommandResult r = penumbra_cmd(dir, args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
   }

@@ -9,8 +9,11 @@
 // `chord_tolerance` × the scene's diagonal, and whose end points are located by bisection
 // in t to 1e-12.
 //
-// Not cast yet: EEE surfaces of three scene edges, and the D1 fans where two of the three
-// edges are parallel (their critical lines lie in the plane of the parallel pair).
+// Also ⟨e_a, e_b, e_c⟩ of three scene edges (parametrised along e_a; the line must then
+// meet σ's plane inside σ), over the pairs that pass a conservative cull (some line from σ
+// can meet both edges). Not cast: the D1 fans where two of three scene edges are parallel
+// (their critical lines lie in the pair's plane; with a light edge they are cast by
+// ev_caster.hpp).
 #pragma once
 #include <vector>
 #include "penumbra/aspect/discontinuity.hpp"
@@ -23,9 +26,10 @@ namespace penumbra {
 struct EeeParams {
   int samples = 48;                ///< initial samples of t along each light edge
   double chord_tolerance = 1e-5;   ///< × scene diagonal
+  bool scene_triples = true;       ///< also ⟨e_a, e_b, e_c⟩ of three scene edges
 };
 
-std::vector<Curve> cast_eee_light_edge_surfaces(const Polyhedra& mesh, const LightPolygon& light,
+std::vector<Curve> cast_eee_surfaces(const Polyhedra& mesh, const LightPolygon& light,
                                                 const EeeParams& params = {}, CastStats* stats = nullptr);
 
 }  // namespace penumbra
