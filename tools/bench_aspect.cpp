@@ -117,7 +117,7 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   const double mc_us = 1e6 * since(t1) / pts.size();
   std::printf("%-28s %6zu %6lld %6lld %6lld %6lld %6zu %7zu %7zu %8.3f %8.3f %8.3f %8.3f %6ld | %7.2f %7.2f %5.1f%% %9.2g | %7.2f %8.2g\n",
               name.c_str(), mesh.faces.size(), st.cast.surfaces[0], st.cast.surfaces[1], st.cast.surfaces[2],
-              st.cast.surfaces[3], st.curves,
+              st.cast.surfaces[3] + st.cast.surfaces[4], st.curves,
               st.regions, st.arrangement_vertices, st.seconds_cast, st.seconds_arrange, st.seconds_structures, build,
               peak_rss_mib(), bf_us, graph_us, 100.0 * agree / pts.size(), graph_err / std::max(sum, 1e-300), mc_us,
               mc_err / std::max(sum, 1e-300));
@@ -141,10 +141,9 @@ int main(int argc, char** argv) {
       root = argv[i];
     }
   }
-  std::printf("σ-aspect graph, reference construction (EV surfaces and EEE surfaces with a light edge; EEE of three\n"
-              "scene edges and D1 fans of parallel pairs not cast yet), light 0, 2 cores for the graph, one core for\n"
-              "queries. Surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩, SC = ⟨edge, vertex⟩ and\n"
-              "⟨face plane, vertex⟩, EEE = ⟨σ edge, edge, edge⟩. k = arrangement vertices. Queries: µs per point;\n"
+  std::printf("σ-aspect graph, reference construction (see aspect/README.md for what is cast), light 0, 2 cores\n"
+              "for the graph, one core for queries. Surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩, SC = ⟨edge, vertex⟩ and\n"
+              "⟨face plane, vertex⟩, EEE = ⟨σ edge, edge, edge⟩ + ⟨edge, edge, edge⟩. k = arrangement vertices. Queries: µs per point;\n"
               "'agree' = graph within 1e-9 of the brute force; errors are mean |F − F_exact| / mean F_exact.\n"
               "MC: 256 samples per point.\n\n");
   std::printf("%-28s %6s %6s %6s %6s %6s %6s %7s %7s %8s %8s %8s %8s %6s | %7s %7s %6s %9s | %7s %8s\n", "scene", "faces",

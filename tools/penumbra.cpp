@@ -320,9 +320,9 @@ const char* kMeshUsage = R"(usage: penumbra mesh SCENE [-o OUT.json] [--obj CURV
 
 Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on
 every face σ can light, and the regions of each face's arrangement with their
-backprojection structure. Reference construction: EV surfaces and EEE surfaces with a
-light edge (polylines within 1e-5 x diagonal of the exact conics); EEE surfaces of three
-scene edges and the D1 fans of parallel edge pairs are not cast yet.
+backprojection structure. Reference construction: EV surfaces (with their degenerate
+families) and EEE surfaces (polylines within 1e-5 x diagonal of the exact conics); see
+aspect/README.md for what is not cast yet.
 
 options:
   -o, --output OUT.json   the graph as JSON (default: standard output unless --obj or
@@ -385,10 +385,10 @@ int cmd_mesh(int argc, char** argv) {
       const AspectStats& st = graphs[i]->stats();
       std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges\n",
                    lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices, st.arrangement_edges);
-      for (int kind = 0; kind < 4; ++kind)
+      for (int kind = 0; kind < 5; ++kind)
         std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
                      to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);
-      std::fprintf(stderr, "    %-16s not cast yet (nor the D1 fans of parallel edge pairs)\n", "EEE scene");
+
       std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
                    st.seconds_arrange, st.seconds_structures);
     }
