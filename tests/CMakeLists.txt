@@ -43,4 +43,7 @@ add_test(NAME Regression.CornellAspectMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_aspect_64.exr
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr "-fail 1e-6 -failpercent 1 -hardfail 0.05" 64 64 --
           ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method aspect)
+add_test(NAME Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/irradiance_methods.sh $<TARGET_FILE:penumbra>
+          ${PROJECT_SOURCE_DIR}/scenes/single_occluder.gltf ${PROJECT_BINARY_DIR}/test-irradiance)
 add_subdirectory(viewer)
