@@ -37,6 +37,8 @@ find_program(XVFB_RUN xvfb-run)
 set(screenshot_cases
   ViewerScreenshot.MatchesOfflineRenderWhereTheLightIsSmooth
   ViewerScreenshot.OutlinesLieOnTheProjectedFaceEdges
+  ViewerScreenshot.CurvesLieOnTheProjectedDiscontinuityCurves
+  ViewerScreenshot.EeeCurvesAreDashed
   ViewerCli.HelpListsEveryKeyAndOption
   ViewerCli.WithoutADisplayExitsOneWithAClearMessage
   ViewerCli.BadInputExitsWithTheToolsCodes

@@ -1,6 +1,7 @@
 // Overlays: the table, the --overlay lists, and the geometry each one draws.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "penumbra/renderer/gltf_loader.hpp"
@@ -98,4 +99,61 @@ TEST(Overlays, LightsAreTheLightPolygonsAndWireframeTheElementEdges) {
   EXPECT_EQ(build_overlay(Overlay::lights, scene, lit).segments(), light_edges);
   EXPECT_EQ(light_edges, 4u + 3u);   // a square and a triangle
   EXPECT_EQ(build_overlay(Overlay::wireframe, scene, lit).segments(), element_edges(lit.mesh).size());
+}
+
+// Curves: one segment per curve piece of the lit mesh, coloured by order (a distinct colour
+// per order, lighter for EEE), EV solid, EEE dashed with the dash running on along a
+// polyline.
+TEST(Overlays, CurvesAreTheLitMeshCurvesColouredByOrderAndKind) {
+  const Scene scene = load_gltf(PENUMBRA_SOURCE_DIR "/scenes/hard/vertex_on_ev_plane.gltf");
+  const LitMesh lit = coarse_lit_mesh(scene);
+  ASSERT_GT(lit.curves.size(), 0u);
+  const LineSet lines = build_overlay(Overlay::curves, scene, lit);
+  ASSERT_EQ(lines.segments(), lit.curves.size());
+  ASSERT_EQ(lines.dash.size(), lines.points.size());
+  ASSERT_EQ(lines.priority.size(), lines.points.size());
+  std::set<std::array<double, 3>> colours;
+  int eee = 0, continued = 0;
+  for (size_t i = 0; i < lit.curves.size(); ++i) {
+    const LitCurve& c = lit.curves[i];
+    EXPECT_TRUE(lines.points[2 * i] == c.a && lines.points[2 * i + 1] == c.b);
+    const Rgb col = lines.colours[2 * i];
+    EXPECT_TRUE(col.r == curve_colour(c.order, is_eee(c.kind)).r && col.g == curve_colour(c.order, is_eee(c.kind)).g &&
+                col.b == curve_colour(c.order, is_eee(c.kind)).b);
+    colours.insert({col.r, col.g, col.b});
+    EXPECT_EQ(lines.priority[2 * i], curve_priority(c.order, is_eee(c.kind)));
+    if (!is_eee(c.kind)) {
+      EXPECT_EQ(lines.dash[2 * i], -1);
+      EXPECT_EQ(lines.dash[2 * i + 1], -1);
+      continue;
+    }
+    ++eee;
+    EXPECT_GE(lines.dash[2 * i], 0);
+    EXPECT_NEAR(lines.dash[2 * i + 1] - lines.dash[2 * i], length(c.b - c.a), 1e-12);
+    if (lines.dash[2 * i] > 0) {
+      ++continued;
+      EXPECT_EQ(lines.dash[2 * i], lines.dash[2 * i - 1]);   // runs on from the previous piece
+      EXPECT_TRUE(lit.curves[i - 1].b == c.a);
+    }
+  }
+  EXPECT_GT(eee, 0);
+  EXPECT_GT(continued, 0);
+  EXPECT_GE(colours.size(), 3u);   // this scene has D1 and D2 EV curves and EEE ones
+}
+
+TEST(Overlays, CurveColoursAreDistinctExactBytesAndNotTheOtherOverlays) {
+  std::set<std::array<int, 3>> seen;
+  for (const OverlayInfo& o : overlay_table())
+    if (o.id != Overlay::curves)
+      seen.insert({int(std::lround(o.colour.r * 255)), int(std::lround(o.colour.g * 255)), int(std::lround(o.colour.b * 255))});
+  for (Order order : {Order::d0, Order::d1, Order::d2})
+    for (bool eee : {false, true}) {
+      const Rgb c = curve_colour(order, eee);
+      for (double v : {c.r, c.g, c.b}) EXPECT_EQ(v * 255, std::round(v * 255)) << "not exact in 8 bits";
+      EXPECT_TRUE(seen.insert({int(std::lround(c.r * 255)), int(std::lround(c.g * 255)), int(std::lround(c.b * 255))}).second);
+    }
+  EXPECT_EQ(curve_colour(Order::d0, false).r, 1);
+  EXPECT_EQ(curve_colour(Order::d0, false).g, 0);   // magenta
+  EXPECT_GT(curve_priority(Order::d0, false), curve_priority(Order::d2, false));
+  EXPECT_GT(curve_priority(Order::d2, false), curve_priority(Order::d2, true));
 }

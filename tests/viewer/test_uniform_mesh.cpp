@@ -146,7 +146,9 @@ Checked coarsen_cornell(double max_edge, const LinearEnough& ok) {
   for (size_t v = 0; v < c.kept.size(); ++v) {
     EXPECT_TRUE(c.mesh.positions[v] == fine.positions[c.kept[v]]);
     EXPECT_EQ(c.mesh.vertex_face[v], fine.vertex_face[c.kept[v]]);
-    if (v > 0) EXPECT_LT(c.kept[v - 1], c.kept[v]);   // renumbered in order
+    if (v > 0) {
+      EXPECT_LT(c.kept[v - 1], c.kept[v]);   // renumbered in order
+    }
   }
   return c;
 }

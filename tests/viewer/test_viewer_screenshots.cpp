@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/image_io.hpp"
@@ -323,6 +324,187 @@ TEST(ViewerScreenshot, OutlinesLieOnTheProjectedFaceEdges) {
   EXPECT_GT(changed, 4 * N);
 }
 
+// 2b. The curves overlay draws every light's σ-aspect graph curves (built here with the
+// aspect module itself), projected with the offline camera, in the legend's colours: EV
+// curves solid, EEE curves dashed in a lighter shade — and nothing else.
+namespace {
+
+struct CurveCheck {
+  int ev_tested = 0, ev_on_floor = 0, eee_samples = 0, eee_coloured = 0;
+};
+
+void check_curves_overlay(const std::string& scene_path, const std::string& name, CurveCheck& out) {
+  const fs::path dir = workdir(name);
+  constexpr int N = 256;
+  const std::string common = "view '" + scene_path + "' --size 256x256 --cache lit.cache --quiet";
+  const CommandResult with = penumbra_cmd(dir, common + " --overlay curves --screenshot with.png");
+  ASSERT_EQ(with.code, 0) << with.err;
+  const CommandResult without = penumbra_cmd(dir, common + " --screenshot without.png");
+  ASSERT_EQ(without.code, 0) << without.err;
+  const Png a = read_png(dir / "with.png"), b = read_png(dir / "without.png");
+  ASSERT_EQ(a.width, N);
+  ASSERT_EQ(b.width, N);
+
+  // The legend (README, --help): by order D0 magenta, D1 orange, D2 green; EEE halfway to
+  // white.
+  auto legend = [](Order o, bool eee) -> std::array<uint8_t, 3> {
+    switch (o) {
+      case Order::d0: return eee ? std::array<uint8_t, 3>{255, 128, 255} : std::array<uint8_t, 3>{255, 0, 255};
+      case Order::d1: return eee ? std::array<uint8_t, 3>{255, 192, 128} : std::array<uint8_t, 3>{255, 128, 0};
+      case Order::d2: break;
+    }
+    return eee ? std::array<uint8_t, 3>{128, 255, 128} : std::array<uint8_t, 3>{0, 255, 0};
+  };
+  const Scene scene = load_gltf(scene_path);
+  ASSERT_FALSE(scene.lights.empty());
+  const Projector proj(scene.camera, N, N);
+  const RayTracer tracer(scene.mesh);
+  const Vec3 eye = scene.camera.position;
+  // Where curves coincide the more singular one shows (README): D0 over D1 over D2, EV over
+  // EEE.
+  struct Segment { double ax, ay, bx, by; Vec3 a, b; int face; bool eee; std::array<uint8_t, 3> colour; int rank; };
+  std::vector<Segment> segments;
+  int eee_pieces = 0;
+  for (const AreaLight& light : scene.lights) {
+    const AspectGraph graph(scene.mesh, light.polygon);
+    for (const Curve& c : graph.curves()) {
+      Segment s{};
+      s.a = c.a;
+      s.b = c.b;
+      s.face = c.face;
+      s.eee = c.kind == SurfaceKind::eee_light_edge || c.kind == SurfaceKind::eee_scene;
+      s.colour = legend(c.order, s.eee);
+      s.rank = 2 * (2 - int(c.order)) + (s.eee ? 0 : 1);
+      eee_pieces += s.eee;
+      ASSERT_TRUE(proj.project(s.a, s.ax, s.ay));   // all inside the box, in front of the camera
+      ASSERT_TRUE(proj.project(s.b, s.bx, s.by));
+      segments.push_back(s);
+    }
+  }
+  ASSERT_GT(segments.size(), 50u);
+
+  auto unoccluded = [&](double x, double y, double dist) {
+    const RayHit h = tracer.intersect(eye, proj.pinhole().direction(x, y));
+    return h.hit && h.t > dist - 0.05;
+  };
+  auto colour_near = [&](double x, double y, const std::array<uint8_t, 3>& c) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int px = int(std::floor(x)) + dx, py = int(std::floor(y)) + dy;
+        if (px >= 0 && py >= 0 && px < N && py < N && std::equal(c.begin(), c.end(), a.at(px, py))) return true;
+      }
+    return false;
+  };
+  // In plain view: nothing in front of the point itself (a curve need not lie on an edge, so
+  // unlike the outlines it gets no slack but 2 mm), nor of its surroundings 1.5 px across
+  // the segment beyond the 5 cm of the faces meeting at an edge.
+  auto in_view = [&](const Segment& s, Vec3 p, double px, double py) {
+    const double len = std::hypot(s.bx - s.ax, s.by - s.ay);
+    const double nx = -(s.by - s.ay) / len, ny = (s.bx - s.ax) / len;
+    const double dist = length(p - eye);
+    if (!(px > 3 && py > 3 && px < N - 3 && py < N - 3)) return false;
+    const RayHit h = tracer.intersect(eye, proj.pinhole().direction(px, py));
+    return h.hit && h.t > dist - 0.002 && unoccluded(px + 1.5 * nx, py + 1.5 * ny, dist) &&
+           unoccluded(px - 1.5 * nx, py - 1.5 * ny, dist);
+  };
+  // The colour expected near (x, y) on segment s: its own, or that of a curve of higher rank
+  // passing within a pixel there.
+  auto shows = [&](const Segment& s, double x, double y) {
+    if (colour_near(x, y, s.colour)) return true;
+    for (const Segment& o : segments)
+      if (o.rank > s.rank && distance_to_segment(x, y, o.ax, o.ay, o.bx, o.by) < 1 && colour_near(x, y, o.colour))
+        return true;
+    return false;
+  };
+
+  // EV curves: solid, so their colour is at (within 1 px of) every visible midpoint.
+  int tested = 0, found = 0, on_floor = 0;
+  int floor = -1;
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
+    if (scene.mesh.faces[f].normal.y > 0.999 && (floor < 0 || scene.mesh.faces[f].offset < scene.mesh.faces[floor].offset))
+      floor = f;
+  for (const Segment& s : segments) {
+    if (s.eee || std::hypot(s.bx - s.ax, s.by - s.ay) < 8) continue;
+    const Vec3 m = 0.5 * (s.a + s.b);
+    double mx, my;
+    proj.project(m, mx, my);
+    if (!in_view(s, m, mx, my)) continue;
+    ++tested;
+    on_floor += s.face == floor;
+    const bool hit = shows(s, mx, my);
+    found += hit;
+    EXPECT_TRUE(hit) << "no pixel of the curve's colour (" << int(s.colour[0]) << ", " << int(s.colour[1]) << ", "
+                     << int(s.colour[2]) << ") within 1 px of the projected midpoint (" << mx << ", " << my
+                     << ") of a curve on face " << s.face << " ('" << scene.material(s.face).name << "')";
+  }
+  std::printf("%d visible EV curves tested (%d on the floor), their colour found at %d projected midpoints\n", tested,
+              on_floor, found);
+  out.ev_tested = tested;
+  out.ev_on_floor = on_floor;
+
+  // EEE curves: dashed, so along the visible ones their colour shows on some stretches and
+  // not on others (sampled every half pixel).
+  int eee_samples = 0, eee_coloured = 0;
+  for (const Segment& s : segments) {
+    if (!s.eee) continue;
+    const int steps = int(std::ceil(2 * std::hypot(s.bx - s.ax, s.by - s.ay)));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = steps ? double(k) / steps : 0.5;
+      const Vec3 p = s.a + t * (s.b - s.a);
+      double px, py;
+      proj.project(p, px, py);
+      if (std::hypot(s.bx - s.ax, s.by - s.ay) < 1e-6 || !in_view(s, p, px, py)) continue;
+      ++eee_samples;
+      eee_coloured += colour_near(px, py, s.colour);
+    }
+  }
+  std::printf("%d EEE curve pieces; %d visible sample points along them, %d with the EEE colour within 1 px\n",
+              eee_pieces, eee_samples, eee_coloured);
+  out.eee_samples = eee_samples;
+  out.eee_coloured = eee_coloured;
+
+  // Pixels differ only along projected curves, and never far from them.
+  int far = 0, changed = 0, stray = 0;
+  for (int y = 0; y < N; ++y)
+    for (int x = 0; x < N; ++x) {
+      double d = INFINITY;
+      for (const Segment& s : segments) d = std::min(d, distance_to_segment(x + 0.5, y + 0.5, s.ax, s.ay, s.bx, s.by));
+      const bool differs = !std::equal(a.at(x, y), a.at(x, y) + 3, b.at(x, y));
+      changed += differs;
+      if (d > 3) {
+        ++far;
+        EXPECT_FALSE(differs) << "pixel (" << x << ", " << y << ") is " << d << " px from every curve but changed";
+      }
+      if (differs && d > 1.5) ++stray;
+    }
+  std::printf("%d pixels changed by the overlay; %d pixels farther than 3 px from every curve, unchanged\n", changed,
+              far);
+  EXPECT_EQ(stray, 0) << "pixels changed more than 1.5 px away from every projected curve";
+  EXPECT_GT(far, N * N / 2);
+  EXPECT_GT(changed, N);
+}
+
+}  // namespace
+
+TEST(ViewerScreenshot, CurvesLieOnTheProjectedDiscontinuityCurves) {
+  // The Cornell box: EV curves (its EEE ones are all hidden under the tall block here),
+  // many of them the long shadow lines on the floor.
+  CurveCheck c;
+  check_curves_overlay(kCornell, "curves", c);
+  EXPECT_GE(c.ev_tested, 10);
+  EXPECT_GE(c.ev_on_floor, 5);
+}
+
+TEST(ViewerScreenshot, EeeCurvesAreDashed) {
+  // A scene with EEE curves in view: their colour shows along them, with gaps.
+  CurveCheck c;
+  check_curves_overlay(PENUMBRA_SOURCE_DIR "/scenes/hard/vertex_on_ev_plane.gltf", "curves_eee", c);
+  EXPECT_GE(c.ev_tested, 1);
+  ASSERT_GE(c.eee_samples, 20) << "no EEE curve in view";
+  EXPECT_GT(c.eee_coloured, c.eee_samples / 5) << "EEE curves are not drawn";
+  EXPECT_LT(c.eee_coloured, c.eee_samples * 9 / 10) << "EEE curves are not dashed";
+}
+
 // 3. The command line: help, no display, bad input.
 TEST(ViewerCli, HelpListsEveryKeyAndOption) {
   const fs::path dir = workdir("help");
@@ -331,13 +513,14 @@ TEST(ViewerCli, HelpListsEveryKeyAndOption) {
   const auto keys_at = r.out.find("\nkeys:\n");
   ASSERT_NE(keys_at, std::string::npos) << r.out;
   const std::string keys = r.out.substr(keys_at);
-  for (const std::string key : {"W", "E", "L", "1", "2", "3", "4", "+", "-", "R", "P", "F12", "Esc", "Q"}) {
+  for (const std::string key : {"W", "E", "C", "L", "1", "2", "3", "4", "+", "-", "R", "P", "F12", "Esc", "Q"}) {
     // A key entry: at the start of a line (after the indent), possibly in a list "P, F12".
     const std::regex entry("\\n  (\\S+, )*" + std::regex_replace(key, std::regex("[+]"), "\\+") + "(,|\\s)");
     EXPECT_TRUE(std::regex_search(keys, entry)) << "key " << key << " missing from the help";
   }
   for (const std::string word : {"--screenshot", "--frames", "--size", "--overlay", "--exposure", "--shading",
-                                 "--max-edge", "--cache", "wireframe", "outlines", "lights", "reflectance", "flat",
+                                 "--max-edge", "--tolerance", "--no-curves", "--cache", "wireframe", "outlines", "curves", "lights",
+                                 "D0", "D1", "D2", "magenta", "orange", "green", "EV", "EEE", "dashed", "reflectance", "flat",
                                  "orbit", "pan", "zoom", "pick", "direct", "same as lit"})
     EXPECT_NE(r.out.find(word), std::string::npos) << word << " missing from the help";
 }

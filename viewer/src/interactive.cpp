@@ -65,7 +65,7 @@ class ViewerWindow {
   int run() {
     glfwSwapInterval(1);
     long long frames = 0, frames_since_title = 0;
-    double draw_ms_sum = 0;
+    double draw_ms = -1;
     auto title_time = Clock::now();
     update_title(-1, 0);
     while (!glfwWindowShouldClose(window_)) {
@@ -78,11 +78,16 @@ class ViewerWindow {
       fb_.resize(w, h);
       // The frame time is the draw to completion (glFinish): GPU timer queries are not
       // trustworthy on every driver (Mesa's llvmpipe reports a fraction of the work), and
-      // the time between swaps is the display's refresh when vsync holds the loop.
+      // the time between swaps is the display's refresh when vsync holds the loop. Only
+      // the first frame of each title period is timed so: a glFinish on every frame would
+      // keep the driver from overlapping one frame's submission with the last one's work.
+      const bool timed = frames_since_title == 0;
       const auto t0 = Clock::now();
       renderer_.draw(fb_, camera_.frame(), camera_.yfov(), settings_);
-      glFinish();
-      draw_ms_sum += 1e3 * std::chrono::duration<double>(Clock::now() - t0).count();
+      if (timed) {
+        glFinish();
+        draw_ms = 1e3 * std::chrono::duration<double>(Clock::now() - t0).count();
+      }
       if (screenshot_requested_) {
         screenshot_requested_ = false;
         const std::string path = next_screenshot_path(scene_.path);
@@ -100,10 +105,9 @@ class ViewerWindow {
       ++frames_since_title;
       const double elapsed = std::chrono::duration<double>(Clock::now() - title_time).count();
       if (elapsed >= 0.5) {
-        update_title(draw_ms_sum / double(frames_since_title), double(frames_since_title) / elapsed);
+        update_title(draw_ms, double(frames_since_title) / elapsed);
         title_time = Clock::now();
         frames_since_title = 0;
-        draw_ms_sum = 0;
       }
       if (options_.frames > 0 && frames >= options_.frames) break;
     }

@@ -12,7 +12,7 @@ constexpr OverlayInfo kOverlays[] = {
     {Overlay::wireframe, "wireframe", "W", "element wireframe: every triangle edge of the lit mesh",
      {64 / 255.0, 96 / 255.0, 160 / 255.0}},
     {Overlay::outlines, "outlines", "E", "face outlines: the polygon loops, not triangle diagonals", {0, 1, 1}},
-    {Overlay::curves, "curves", "C", "discontinuity curves of every light's σ-aspect graph (colours below)", {1, 0, 1}},
+    {Overlay::curves, "curves", "C", "discontinuity curves of the σ-aspect graphs (colours below)", {1, 0, 1}},
     {Overlay::lights, "lights", "L", "light polygon outlines", {1, 1, 0}},
 };
 static_assert(std::size(kOverlays) == kOverlayCount);
@@ -35,10 +35,8 @@ Rgb curve_colour(Order order, bool eee) {
   return c;
 }
 
-std::string curve_legend() {
-  return "D0 (value) magenta, D1 (first derivative) orange, D2 (second derivative) green; "
-         "EV curves solid, EEE curves dashed and lighter";
-}
+int curve_priority(Order order, bool eee) { return 2 * (2 - int(order)) + (eee ? 0 : 1); }
+
 
 const OverlayInfo& overlay_info(Overlay o) {
   for (const auto& info : kOverlays)
@@ -94,14 +92,15 @@ LineSet build_overlay(Overlay o, const Scene& scene, const LitMesh& lit) {
       for (const LitCurve& c : lit.curves) {
         const bool eee = is_eee(c.kind);
         const Rgb col = curve_colour(c.order, eee);
+        const int prio = curve_priority(c.order, eee);
         if (!eee) {
-          lines.add(c.a, c.b, col);
+          lines.add(c.a, c.b, col, -1, -1, prio);
         } else {
           const bool continues = prev && is_eee(prev->kind) && prev->kind == c.kind && prev->order == c.order &&
                                  prev->light == c.light && prev->face == c.face && prev->b == c.a;
           if (!continues) arc = 0;
           const double next = arc + length(c.b - c.a);
-          lines.add(c.a, c.b, col, arc, next);
+          lines.add(c.a, c.b, col, arc, next, prio);
           arc = next;
         }
         prev = &c;

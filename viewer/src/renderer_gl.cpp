@@ -16,12 +16,14 @@ struct MeshVertex {
   float back[3];
   float reflectance[3];
   uint32_t face;
+  float plane[4];   // the face's normal and offset, relative to the scene's centre
 };
 
 struct LineVertex {
   float position[3];
   float colour[3];
   float dash;   // distance along a dashed curve, or −1 (solid)
+  float priority;
 };
 
 void put(float* dst, Vec3 v) { dst[0] = float(v.x); dst[1] = float(v.y); dst[2] = float(v.z); }
@@ -41,7 +43,7 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
       mesh_program_("lit mesh", shaders::kMeshVertex, shaders::kMeshFragment),
       line_program_("overlay lines", shaders::kLineVertex, shaders::kLineFragment),
       mesh_mvp_(mesh_program_.uniform("u_mvp")), mesh_shading_(mesh_program_.uniform("u_shading")),
-      mesh_scale_(mesh_program_.uniform("u_scale")), line_mvp_(line_program_.uniform("u_mvp")),
+      mesh_scale_(mesh_program_.uniform("u_scale")), mesh_eye_(mesh_program_.uniform("u_eye")), line_mvp_(line_program_.uniform("u_mvp")),
       line_eye_(line_program_.uniform("u_eye")), line_toward_eye_(line_program_.uniform("u_toward_eye")),
       line_dash_(line_program_.uniform("u_dash_period")) {
   const UniformMesh& m = lit.mesh;
@@ -53,6 +55,9 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
     put(out.back, lit.back[v]);
     put(out.reflectance, scene.material(int(m.vertex_face[v])).reflectance);
     out.face = m.vertex_face[v];
+    const Face& face = scene.mesh.faces[m.vertex_face[v]];
+    put(out.plane, face.normal);
+    out.plane[3] = float(face.offset - dot(face.normal, origin_));
   }
   glGenVertexArrays(1, &mesh_vao_);
   glGenBuffers(1, &mesh_vbo_);
@@ -70,6 +75,8 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
   glEnableVertexAttribArray(4);
   glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, sizeof(MeshVertex),
                          reinterpret_cast<const void*>(offsetof(MeshVertex, face)));
+  glEnableVertexAttribArray(5);
+  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<const void*>(offsetof(MeshVertex, plane)));
   glBindVertexArray(0);
   mesh_indices_ = GLsizei(m.triangles.size() * 3);
 }
@@ -92,6 +99,7 @@ void SceneRendererGl::build_overlay(Overlay o) {
     put(vertices[i].position, set.points[i] - origin_);
     put(vertices[i].colour, set.colours[i]);
     vertices[i].dash = float(set.dash[i]);
+    vertices[i].priority = float(set.priority[i]);
   }
   auto lines = std::make_unique<Lines>();
   glGenVertexArrays(1, &lines->vao);
@@ -103,6 +111,9 @@ void SceneRendererGl::build_overlay(Overlay o) {
   float_attribute(1, sizeof(LineVertex), offsetof(LineVertex, colour));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<const void*>(offsetof(LineVertex, dash)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
+                        reinterpret_cast<const void*>(offsetof(LineVertex, priority)));
   glBindVertexArray(0);
   lines->vertices = GLsizei(vertices.size());
   overlays_[size_t(o)] = std::move(lines);
@@ -127,6 +138,8 @@ void SceneRendererGl::draw(Framebuffer& target, const CameraFrame& camera, doubl
   glUniformMatrix4fv(mesh_mvp_, 1, GL_FALSE, mvp.data());
   glUniform1i(mesh_shading_, int(s.shading));
   glUniform1f(mesh_scale_, float(std::exp2(s.exposure)));
+  const Vec3 eye = camera.eye - origin_;
+  glUniform3f(mesh_eye_, float(eye.x), float(eye.y), float(eye.z));
   glBindVertexArray(mesh_vao_);
   glDrawElements(GL_TRIANGLES, mesh_indices_, GL_UNSIGNED_INT, nullptr);
 
@@ -136,7 +149,6 @@ void SceneRendererGl::draw(Framebuffer& target, const CameraFrame& camera, doubl
   // between the line and the pixel centre. Clamped so that small images do not pull lines
   // through nearby geometry (clip_planes leaves 10% of room in front of the scene).
   const double toward_eye = std::min(0.05, 8 * std::tan(0.5 * yfov) / target.height());
-  const Vec3 eye = camera.eye - origin_;
   glDepthFunc(GL_LEQUAL);
   line_program_.use();
   glUniformMatrix4fv(line_mvp_, 1, GL_FALSE, mvp.data());

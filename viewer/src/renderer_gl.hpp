@@ -35,7 +35,7 @@ class SceneRendererGl {
   const LitMesh& lit_;
   Vec3 origin_;                  ///< vertices are uploaded relative to this point
   GlProgram mesh_program_, line_program_;
-  GLint mesh_mvp_, mesh_shading_, mesh_scale_, line_mvp_, line_eye_, line_toward_eye_, line_dash_;
+  GLint mesh_mvp_, mesh_shading_, mesh_scale_, mesh_eye_, line_mvp_, line_eye_, line_toward_eye_, line_dash_;
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ibo_ = 0;
   GLsizei mesh_indices_ = 0;
   std::array<std::unique_ptr<Lines>, kOverlayCount> overlays_;

@@ -198,82 +198,129 @@ UniformMesh coarsen_where_linear(const UniformMesh& fine, const std::vector<Tria
     }
   }
 
-  // 2. Balance: a leaf whose edge has a used vertex at a quarter point has a neighbour two
-  // or more levels finer there; split it until no edge carries more than its midpoint.
-  // (A vertex strictly inside a leaf's edge can only be a corner of the leaves across it.)
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::vector<Node> next;
-    next.reserve(leaves.size());
-    for (const Node& nd : leaves) {
-      bool split = false;
-      if (nd.size >= 4)
-        for (int e = 0; e < 3 && !split; ++e) {
-          const GridPoint p = nd.c[e], q = nd.c[(e + 1) % 3], m = mid(p, q);
-          split = used[id(nd, mid(p, m))] || used[id(nd, mid(m, q))];
+  // 2. Balance, close, check — until every element passes:
+  //  - balance: a leaf whose edge has a used vertex at a quarter point has a neighbour two
+  //    or more levels finer there; it is split until no edge carries more than its midpoint
+  //    (a vertex strictly inside a leaf's edge can only be a corner of the leaves across it);
+  //  - closure: a leaf whose edges' midpoints are used by its neighbours is cut through them
+  //    (one: two halves; two: a corner triangle and the rest in two; three: the four
+  //    children), so every edge of the result is an edge on both of its sides;
+  //  - check: a cut interpolates through the midpoints' own values, not the leaf's, so the
+  //    pieces are checked against `ok` again, and a leaf with a failing piece is split.
+  // Splitting only adds used vertices, and a leaf of one grid step always passes, so this
+  // ends.
+  std::vector<std::array<GridPoint, 3>> pieces;   // of every leaf, in leaf order
+  std::vector<uint32_t> piece_grid;
+  auto close = [&](const Node& nd, std::vector<std::array<GridPoint, 3>>& out) {
+    const GridPoint* v = nd.c.data();
+    GridPoint m[3];
+    bool has[3] = {false, false, false};
+    int hanging = 0;
+    if (nd.size >= 2)
+      for (int e = 0; e < 3; ++e) {
+        m[e] = mid(v[e], v[(e + 1) % 3]);
+        if (used[id(nd, m[e])]) { has[e] = true; ++hanging; }
+      }
+    if (hanging == 0) {
+      out.push_back({v[0], v[1], v[2]});
+    } else if (hanging == 3) {
+      out.push_back({v[0], m[0], m[2]});
+      out.push_back({m[0], v[1], m[1]});
+      out.push_back({m[2], m[1], v[2]});
+      out.push_back({m[0], m[1], m[2]});
+    } else if (hanging == 1) {
+      const int e = has[0] ? 0 : (has[1] ? 1 : 2);
+      const GridPoint p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
+      out.push_back({p, m[e], r});
+      out.push_back({m[e], q, r});
+    } else {
+      // Two: the edge without a midpoint is (c[e], c[e+1]); the other two meet at c[e+2].
+      const int e = !has[0] ? 0 : (!has[1] ? 1 : 2);
+      const GridPoint p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
+      const GridPoint mq = m[(e + 1) % 3], mr = m[(e + 2) % 3];   // on (q, r) and (r, p)
+      out.push_back({mq, r, mr});   // the corner triangle at r
+      // The quadrilateral p, q, mq, mr, cut along its shorter diagonal.
+      const Vec3 P = fine.positions[id(nd, p)], Q = fine.positions[id(nd, q)];
+      const Vec3 MQ = fine.positions[id(nd, mq)], MR = fine.positions[id(nd, mr)];
+      if (length(MQ - P) <= length(MR - Q)) {
+        out.push_back({p, q, mq});
+        out.push_back({p, mq, mr});
+      } else {
+        out.push_back({p, q, mr});
+        out.push_back({q, mq, mr});
+      }
+    }
+  };
+  for (;;) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      std::vector<Node> next;
+      next.reserve(leaves.size());
+      for (const Node& nd : leaves) {
+        bool split = false;
+        if (nd.size >= 4)
+          for (int e = 0; e < 3 && !split; ++e) {
+            const GridPoint p = nd.c[e], q = nd.c[(e + 1) % 3], m = mid(p, q);
+            split = used[id(nd, mid(p, m))] || used[id(nd, mid(m, q))];
+          }
+        if (!split) {
+          next.push_back(nd);
+          continue;
         }
-      if (!split) {
-        next.push_back(nd);
+        changed = true;
+        for (const Node& ch : nd.children()) {
+          next.push_back(ch);
+          use_corners(ch);
+        }
+      }
+      leaves.swap(next);
+    }
+    pieces.clear();
+    piece_grid.clear();
+    std::vector<size_t> failed;
+    std::vector<std::array<GridPoint, 3>> mine;
+    for (size_t l = 0; l < leaves.size(); ++l) {
+      const Node& nd = leaves[l];
+      mine.clear();
+      close(nd, mine);
+      // (Every piece, whole leaves too: a leaf made by a split was never checked itself.)
+      bool pass = true;
+      for (const auto& t : mine) pass = pass && linear_over(Node{nd.grid, t, nd.size}, grids[nd.grid], ok);
+      if (!pass && nd.size >= 2) {
+        failed.push_back(l);
         continue;
       }
-      changed = true;
-      for (const Node& ch : nd.children()) {
-        next.push_back(ch);
-        use_corners(ch);
+      for (const auto& t : mine) {
+        pieces.push_back(t);
+        piece_grid.push_back(nd.grid);
+      }
+    }
+    if (failed.empty()) break;
+    std::vector<Node> next;
+    next.reserve(leaves.size() + 3 * failed.size());
+    size_t k = 0;
+    for (size_t l = 0; l < leaves.size(); ++l) {
+      if (k < failed.size() && failed[k] == l) {
+        ++k;
+        for (const Node& ch : leaves[l].children()) {
+          next.push_back(ch);
+          use_corners(ch);
+        }
+      } else {
+        next.push_back(leaves[l]);
       }
     }
     leaves.swap(next);
   }
-
-  // 3. Closure: a leaf whose edges' midpoints are used by its neighbours is cut through
-  // them (one: two halves; two: a corner triangle and the rest in two; three: the four
-  // children), so every edge of the result is an edge on both of its sides.
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<uint32_t> triangle_face;
-  triangles.reserve(leaves.size() * 2);
-  for (const Node& nd : leaves) {
-    const uint32_t face = grids[nd.grid].face;
-    auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-      triangles.push_back({a, b, c});
-      triangle_face.push_back(face);
-    };
-    const uint32_t v[3] = {id(nd, nd.c[0]), id(nd, nd.c[1]), id(nd, nd.c[2])};
-    uint32_t m[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX};   // on edge e = (c[e], c[e+1])
-    int hanging = 0;
-    if (nd.size >= 2)
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t w = id(nd, mid(nd.c[e], nd.c[(e + 1) % 3]));
-        if (used[w]) { m[e] = w; ++hanging; }
-      }
-    if (hanging == 0) {
-      emit(v[0], v[1], v[2]);
-    } else if (hanging == 3) {
-      emit(v[0], m[0], m[2]);
-      emit(m[0], v[1], m[1]);
-      emit(m[2], m[1], v[2]);
-      emit(m[0], m[1], m[2]);
-    } else if (hanging == 1) {
-      const int e = m[0] != UINT32_MAX ? 0 : (m[1] != UINT32_MAX ? 1 : 2);
-      const uint32_t p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
-      emit(p, m[e], r);
-      emit(m[e], q, r);
-    } else {
-      // Two: the edge without a midpoint is (c[e], c[e+1]); the other two meet at c[e+2].
-      const int e = m[0] == UINT32_MAX ? 0 : (m[1] == UINT32_MAX ? 1 : 2);
-      const uint32_t p = v[e], q = v[(e + 1) % 3], r = v[(e + 2) % 3];
-      const uint32_t mq = m[(e + 1) % 3], mr = m[(e + 2) % 3];   // on (q, r) and (r, p)
-      emit(mq, r, mr);   // the corner triangle at r
-      // The quadrilateral p, q, mq, mr, cut along its shorter diagonal.
-      const double d_pmq = length(fine.positions[mq] - fine.positions[p]);
-      const double d_qmr = length(fine.positions[mr] - fine.positions[q]);
-      if (d_pmq <= d_qmr) {
-        emit(p, q, mq);
-        emit(p, mq, mr);
-      } else {
-        emit(p, q, mr);
-        emit(q, mq, mr);
-      }
-    }
+  triangles.reserve(pieces.size());
+  triangle_face.reserve(pieces.size());
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const TriangleGrid& g = grids[piece_grid[i]];
+    const auto& t = pieces[i];
+    triangles.push_back({g.at(t[0].i, t[0].j), g.at(t[1].i, t[1].j), g.at(t[2].i, t[2].j)});
+    triangle_face.push_back(g.face);
   }
 
   // 4. Keep the vertices in use, renumbered in order (so each face's stay contiguous).

@@ -41,9 +41,12 @@ what 'penumbra render ... --png' writes there.
 options:
   --max-edge L            element edges shorter than L, in scene units
                           (default: the scene's bounding-box diagonal / 64)
-  --tolerance T           merge elements where the radiance interpolated over the larger
-                          element is within T × the value (relative, per channel) at every
-                          vertex of the fine one (default 0.005; 0: keep the uniform mesh)
+  --tolerance T           merge elements back where the radiance interpolated over the larger
+                          element is within T × the exact value (relative, per channel) at
+                          every vertex of the uniform refinement it covers (default 0.005;
+                          0: keep the uniform mesh)
+  --no-curves             do not build the σ-aspect graphs (the curves overlay stays empty):
+                          for scenes whose graph takes long (skew_bars: ~20 s)
   --cache FILE            reuse the lit mesh (and the curves) in FILE when it matches the scene
                           file (size and modification time) and the options; otherwise
                           compute it and write FILE
@@ -102,8 +105,9 @@ EV curves (a light or scene vertex and an edge) are solid; EEE curves (three edg
 dashed and halfway to white: (255, 128, 255), (255, 192, 128), (128, 255, 128).
 
 The window title shows the scene, the triangle and vertex counts, the frame time (ms to
-draw a frame, to completion) and the frames per second shown (vsync caps them at the
-display's refresh), the shading, the exposure and the picked face.
+draw a frame to completion, one frame timed every half second) and the frames per second
+shown (vsync caps them at the display's refresh), the shading, the exposure and the picked
+face.
 
 exit status: 0 on success; 1 for a bad scene, no display or no OpenGL 3.3; 2 for a usage
 error.
@@ -146,7 +150,7 @@ ViewOptions parse_options(int argc, char** argv) {
   static const std::map<std::string, bool> known = {
       {"--screenshot", true}, {"--frames", true}, {"--size", true},     {"--overlay", true}, {"--exposure", true},
       {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false},
-      {"--tolerance", true}};
+      {"--tolerance", true},  {"--no-curves", false}};
   ViewOptions o;
   std::vector<std::string> positional;
   for (int i = 2; i < argc; ++i) {
@@ -199,6 +203,8 @@ ViewOptions parse_options(int argc, char** argv) {
     } else if (s == "--cache") {
       if (value.empty()) usage_error("--cache needs a file name");
       o.cache = value;
+    } else if (s == "--no-curves") {
+      o.mesh.curves = false;
     } else if (s == "--quiet") {
       o.quiet = true;
     }
@@ -278,6 +284,8 @@ int run_view_command(int argc, char** argv) {
                            "reflectance, or key 3)\n",
                    o.scene_path.c_str());
   }
+  if (!o.mesh.curves && o.settings.overlays[size_t(Overlay::curves)])
+    std::fprintf(stderr, "penumbra: warning: --overlay curves with --no-curves: there are no curves to show\n");
   const LitMeshSource source = [&](LitMeshProgress* p) { return obtain_lit_mesh(scene, o, p); };
   return o.screenshot.empty() ? run_interactive(o, scene, source) : run_headless(o, scene, source);
 }

@@ -32,8 +32,6 @@ struct OverlayInfo {
 /// ((255, 128, 255), (255, 192, 128), (128, 255, 128)) and dashed.
 Rgb curve_colour(Order order, bool eee);
 
-/// The legend of the curves overlay, one line, for the help.
-std::string curve_legend();
 
 /// The overlays in drawing order (later ones win where lines coincide).
 std::span<const OverlayInfo> overlay_table();
@@ -46,17 +44,24 @@ std::string to_string(const OverlaySet& set);
 
 /// Line segments: points[2i], points[2i+1] with colours alike. `dash` is, per point, the
 /// distance along its curve from the curve's start (scene units) for dashed lines, or −1
-/// for solid ones.
+/// for solid ones. `priority` (per point, 0–5) decides between lines that coincide: a
+/// higher one is drawn a little nearer the eye, so it shows.
 struct LineSet {
   std::vector<Vec3> points;
   std::vector<Rgb> colours;
   std::vector<double> dash;
-  void add(Vec3 a, Vec3 b, Rgb c, double dash_a = -1, double dash_b = -1) {
+  std::vector<int> priority;
+  void add(Vec3 a, Vec3 b, Rgb c, double dash_a = -1, double dash_b = -1, int prio = 0) {
     points.push_back(a); points.push_back(b); colours.push_back(c); colours.push_back(c);
     dash.push_back(dash_a); dash.push_back(dash_b);
+    priority.push_back(prio); priority.push_back(prio);
   }
   size_t segments() const { return points.size() / 2; }
 };
+
+/// Where curves coincide (a contact edge is a D0 curve and often a D2 one too), the more
+/// singular shows: D0 over D1 over D2, and EV over EEE at the same order.
+int curve_priority(Order order, bool eee);
 
 /// The segments of one overlay:
 /// - wireframe: every element edge of the lit mesh;
