@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -352,14 +353,26 @@ int cmd_mesh(int argc, char** argv) {
   }
   std::vector<std::unique_ptr<AspectGraph>> owned;
   std::vector<const AspectGraph*> graphs;
-  Progress progress("σ-aspect graph", (long long)lights.size(), !quiet && lights.size() > 1);
   const auto t0 = std::chrono::steady_clock::now();
   for (int k : lights) {
-    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon));
+    // One bar per stage that has many steps (arrangements per face, structures per region).
+    std::unique_ptr<Progress> bar;
+    std::string stage;
+    std::mutex mutex;
+    auto progress = [&](const char* s, long long done, long long total) {
+      if (quiet || total < 2) return;
+      std::lock_guard lock(mutex);
+      if (stage != s) {
+        if (bar) bar->finish();
+        stage = s;
+        bar = std::make_unique<Progress>("light " + std::to_string(k) + ": " + s, total);
+      }
+      bar->advance();
+    };
+    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, progress));
+    if (bar) bar->finish();
     graphs.push_back(owned.back().get());
-    progress.advance();
   }
-  progress.finish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool want_json = a.options.count("--output") || (!a.options.count("--obj") && !has_flag(a, "--stats"));
   if (want_json) {

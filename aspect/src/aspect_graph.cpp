@@ -9,6 +9,7 @@
 #include <CGAL/Snap_rounding_traits_2.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <list>
@@ -60,13 +61,19 @@ AspectGraph::~AspectGraph() = default;
 
 bool AspectGraph::lit(int face) const { return face >= 0 && face < int(faces_.size()) && faces_[face]; }
 
-AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light) : mesh_(mesh), light_(light) {
+AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const ProgressCallback& progress)
+    : mesh_(mesh), light_(light) {
+  auto report = [&](const char* stage, long long done, long long total) {
+    if (progress) progress(stage, done, total);
+  };
+  report("cast", 0, 1);
   auto t0 = std::chrono::steady_clock::now();
   curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
   const auto eee = cast_eee_surfaces(mesh, light, {}, &stats_.cast);
   curves_.insert(curves_.end(), eee.begin(), eee.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
+  report("cast", 1, 1);
 
   // Faces σ can light: not σ, some part in front of σ's plane, facing some point of σ.
   t0 = std::chrono::steady_clock::now();
@@ -106,8 +113,13 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light) : mes
   // Arrangements (aggregated insertion), then one region per arrangement face inside the
   // scene face, with a sample point found next to one of its edges.
   std::vector<std::vector<Region>> face_regions(mesh.faces.size());
+  std::atomic<long long> faces_done{0};
   const double pixel = 1e-9 * std::max(mesh.diagonal(), 1e-300);
   tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
+    struct Done {  // counts every face, whichever way the body returns
+      std::atomic<long long>& n; const decltype(report)& r; long long total;
+      ~Done() { r("arrangements", ++n, total); }
+    } done{faces_done, report, (long long)mesh.faces.size()};
     if (!faces_[f]) return;
     FaceArrangement& fa = *faces_[f];
     // The curves' end points are computed in floating point, so curves that meet in theory
@@ -185,9 +197,11 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light) : mes
   // (the Gigus–Canny–Seidel traversal will replace this).
   t0 = std::chrono::steady_clock::now();
   const OccluderSet occluders(mesh, light);
+  std::atomic<long long> structures_done{0};
   tbb::parallel_for(size_t(0), regions_.size(), [&](size_t i) {
     Region& r = regions_[i];
     r.structure = structure_of(occluders.backprojection(r.sample, mesh.faces[r.face].normal, r.face));
+    report("structures", ++structures_done, (long long)regions_.size());
   });
   stats_.seconds_structures = seconds_since(t0);
 }

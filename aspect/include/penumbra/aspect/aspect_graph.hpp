@@ -9,6 +9,7 @@
 // inside a region bounded by such a missing curve the structure can differ from the brute
 // force (tests and bench_aspect measure how often).
 #pragma once
+#include <functional>
 #include <memory>
 #include <vector>
 #include "penumbra/aspect/backprojection.hpp"
@@ -33,7 +34,11 @@ struct AspectStats {
 
 class AspectGraph {
  public:
-  AspectGraph(const Polyhedra& mesh, const LightPolygon& light);
+  /// Reports progress as (stage, done, total) — stages "cast", "arrangements",
+  /// "structures" — from any thread; may be empty.
+  using ProgressCallback = std::function<void(const char* stage, long long done, long long total)>;
+
+  AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const ProgressCallback& progress = {});
   ~AspectGraph();
   AspectGraph(AspectGraph&&) noexcept;
 

@@ -1,5 +1,6 @@
 // A progress bar on stderr for long work: redrawn in place on a terminal, a line every
-// 10% otherwise (so CI logs stay readable). Thread-safe.
+// 10% otherwise (so CI logs stay readable); nothing for work done within half a second.
+// Thread-safe.
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -19,7 +20,7 @@ class Progress {
   void draw(long long done, bool final);
   std::string label_;
   long long total_;
-  bool enabled_, tty_, finished_ = false;
+  bool enabled_, tty_, finished_ = false, drawn_ = false;
   std::atomic<long long> done_{0};
   int last_decile_ = -1;
   std::chrono::steady_clock::time_point start_, last_draw_;
