@@ -116,6 +116,8 @@ enum class Mode {
   vertex_only,         // ⟨face plane, v⟩: σ, v (pivot, generator); no edge to cross
   light_point_pair,    // ⟨g, e1 ∥ e2⟩: pivot = where σ's edge g pierces plane(e1, e2) (on σ),
                        // then e1 and e2 in either order; generator = the farther of the two
+  scene_point_pair,    // ⟨e3, e1 ∥ e2⟩: pivot = where scene edge e3 pierces plane(e1, e2);
+                       // the line leaves σ, then meets e1, e2 and the pivot in height order
 };
 
 struct Fan {
@@ -126,6 +128,7 @@ struct Fan {
   Vec2 ga, gb;        // the light edge's segment (light_edge_vertex), or e2 (light_point_pair)
   int edge = -1;      // scene edge whose tangency is tested, or -1
   bool source_at_pivot = false;  // vertex_only with the vertex on σ itself
+  std::vector<std::pair<Vec2, Vec2>> chords;  // σ ∩ Π, for breakpoints (scene_point_pair)
   std::vector<int> excluded_faces;
   Curve prototype;
 };
@@ -358,6 +361,47 @@ class Caster {
     if (length(m) <= eps_ * length(d1)) return;
     const Vec3 mn = normalize(m);
     if (!edge_tangent_in_plane(e1, m, d1) || !edge_tangent_in_plane(e2, m, b2 - a2)) return;
+    // Π must reach σ for any line of it to leave σ.
+    bool pos = false, neg = false;
+    for (const Vec3& s : L_.hull) {
+      const double d = dot(mn, s - a1);
+      pos |= d >= -eps_;
+      neg |= d <= eps_;
+    }
+    if (!pos || !neg) return;
+    // Scene edges piercing Π: lines through the pierce point crossing both edges.
+    for (int e3 = 0; e3 < int(mesh_.edges.size()); ++e3) {
+      if (e3 == e1 || e3 == e2 || mesh_.edges[e3].flat || !edge_convex_[e3]) continue;
+      const Edge& E3 = mesh_.edges[e3];
+      const Vec3 p = mesh_.vertices[E3.v0], q = mesh_.vertices[E3.v1];
+      const double s0 = dot(mn, p - a1), s1 = dot(mn, q - a1);
+      if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;
+      const Vec3 P = p + (s0 / (s0 - s1)) * (q - p);
+      if (L_.height(P) <= eps_) continue;
+      ++st.candidates[int(SurfaceKind::ev_scene)];
+      Fan fan;
+      fan.mode = Mode::scene_point_pair;
+      fan.frame = make_frame(P, m, a1 - P);
+      fan.chords = sigma_chords(fan.frame);
+      if (fan.chords.empty()) continue;
+      fan.ea = fan.frame.to2(a1);
+      fan.eb = fan.frame.to2(b1);
+      fan.ga = fan.frame.to2(a2);
+      fan.gb = fan.frame.to2(b2);
+      const double up = std::atan2(dot(L_.normal, fan.frame.v), dot(L_.normal, fan.frame.u));
+      fan.phi0 = up - 0.5 * kPi + 1e-12;
+      fan.phi1 = up + 0.5 * kPi - 1e-12;
+      fan.edge = e3;
+      fan.excluded_faces = E1.faces;
+      fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
+      fan.excluded_faces.insert(fan.excluded_faces.end(), E3.faces.begin(), E3.faces.end());
+      fan.prototype.kind = SurfaceKind::ev_scene;
+      fan.prototype.generators = {Feature{Feature::Type::scene_edge, e3}, Feature{Feature::Type::scene_edge, e1},
+                                  Feature{Feature::Type::scene_edge, e2}};
+      fan.prototype.generator_count = 3;
+      fan.prototype.order = Order::d1;
+      cast(fan, out, st);
+    }
     for (int g = 0; g < int(light_edges_.size()); ++g) {
       const auto [G0, G1] = light_edges_[g];
       const double s0 = dot(mn, G0 - a1), s1 = dot(mn, G1 - a1);
@@ -536,6 +580,17 @@ class Caster {
     }
   }
 
+  bool inside_sigma(Vec3 x) const {
+    const Vec2 q = L_.to_2d(x);
+    bool inside = false;
+    for (const auto& loop : L_.loops_2d)
+      for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
+        if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
+            q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
+          inside = !inside;
+    return inside;
+  }
+
   // The pieces of σ (all loops, holes removed) on the line where Π meets σ's plane.
   std::vector<std::pair<Vec2, Vec2>> sigma_chords(const Frame& frame) const {
     // Line ℓ = Π ∩ plane(σ): points x with h(x) = 0 in Π. Parametrise ℓ by s along its
@@ -581,6 +636,22 @@ class Caster {
         t_src = ray_line(d, fan.ga, fan.gb);
         t_gen = 0;
         break;
+      case Mode::scene_point_pair: {
+        double t1, t2;
+        if (!ray_segment(d, fan.ea, fan.eb, t1) || !ray_segment(d, fan.ga, fan.gb, t2)) return ev;
+        const double nd = dot(L_.normal, d3);
+        if (!(nd > 0)) return ev;
+        t_src = -L_.height(fan.frame.origin) / nd;
+        if (!(t_src < std::min({t1, t2, 0.0}) - eps_)) return ev;
+        if (!inside_sigma(fan.frame.origin + t_src * d3)) return ev;
+        // Tangent where the line crosses e3 at the pivot.
+        const Edge& E3 = mesh_.edges[fan.edge];
+        if (E3.faces.size() == 2 &&
+            dot(mesh_.faces[E3.faces[0]].normal, d3) * dot(mesh_.faces[E3.faces[1]].normal, d3) > 0)
+          return ev;
+        t_gen = std::max({t1, t2, 0.0});
+        break;
+      }
       case Mode::light_point_pair: {
         double t1, t2;
         if (!ray_segment(d, fan.ea, fan.eb, t1) || !ray_segment(d, fan.ga, fan.gb, t2)) return ev;
@@ -662,7 +733,9 @@ class Caster {
     // endpoints, and of crossings between any two of them.
     std::vector<std::pair<Vec2, Vec2>> segs;
     for (const Trace& t : traces) segs.push_back({t.a, t.b});
-    if (fan.mode == Mode::light_edge_vertex || fan.mode == Mode::light_point_pair) segs.push_back({fan.ga, fan.gb});
+    if (fan.mode == Mode::light_edge_vertex || fan.mode == Mode::light_point_pair || fan.mode == Mode::scene_point_pair)
+      segs.push_back({fan.ga, fan.gb});
+    for (const auto& c : fan.chords) segs.push_back(c);
     if (fan.mode != Mode::light_edge_vertex && fan.mode != Mode::vertex_only) segs.push_back({fan.ea, fan.eb});
     std::vector<double> cuts = {fan.phi0, fan.phi1};
     auto add_point = [&](Vec2 q) {

@@ -4,10 +4,9 @@
 // the visible part of σ at any point follows in closed form (structure.hpp).
 //
 // This is the reference construction: curves come from casting every candidate surface
-// (ev_caster.hpp, eee_caster.hpp). The D1 fans of parallel scene-edge pairs pierced by a
-// third scene edge are not cast yet, nor EEE surfaces narrower than one initial sample, so
-// inside a region bounded by such a missing curve the structure can differ from the brute
-// force (tests and bench_aspect measure how often).
+// (ev_caster.hpp, eee_caster.hpp). EEE surfaces narrower than one initial sample are
+// missed, so inside a region bounded by such a missing curve the structure can differ from
+// the brute force (tests and bench_aspect measure how often).
 #pragma once
 #include <functional>
 #include <memory>

@@ -11,9 +11,8 @@
 //
 // Also ⟨e_a, e_b, e_c⟩ of three scene edges (parametrised along e_a; the line must then
 // meet σ's plane inside σ), over the pairs that pass a conservative cull (some line from σ
-// can meet both edges). Not cast: the D1 fans where two of three scene edges are parallel
-// (their critical lines lie in the pair's plane; with a light edge they are cast by
-// ev_caster.hpp).
+// can meet both edges). Triples with a parallel pair are planar D1 fans, cast by
+// ev_caster.hpp.
 #pragma once
 #include <vector>
 #include "penumbra/aspect/discontinuity.hpp"
