@@ -36,12 +36,11 @@ add_test(NAME Regression.CornellMonteCarloMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_mc_64.exr
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 5e-3 64 64 --
           ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method mc --light-samples 256)
-# The σ-aspect graph's render against the brute force: exact (1e-6) on all but 1% of the
-# pixels, none off by more than 0.05. Measured: 17 of 4096 pixels (0.4%) differ, by at most
-# 0.022 — regions bounded by the EEE surfaces of three scene edges, not cast yet.
+# The σ-aspect graph's render against the brute force: every pixel within 1e-6 (measured:
+# identical to 1e-12 — the Cornell box's graph is complete).
 add_test(NAME Regression.CornellAspectMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_aspect_64.exr
-          ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr "-fail 1e-6 -failpercent 1 -hardfail 0.05" 64 64 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 1e-6 64 64 --
           ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method aspect)
 add_test(NAME Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/irradiance_methods.sh $<TARGET_FILE:penumbra>

@@ -164,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, EvOnlyScene,
                          ::testing::Values("single_occluder.gltf", "two_lights.gltf", "hard/edge_in_light_plane.gltf",
                                            "hard/offset_1e4.gltf", "hard/receiver_coplanar_with_light.gltf",
                                            "hard/sliver.gltf", "hard/t_junctions.gltf", "hard/parallel_edges.gltf",
-                                           "hard/touching_light_plane.gltf"),
+                                           "hard/touching_light_plane.gltf", "cornell.gltf", "boxes_on_floor.glb"),
                          [](const auto& info) {
                            std::string n = fs::path(info.param).stem().string();
                            return info.param.find("hard/") == 0 ? "hard_" + n : n;

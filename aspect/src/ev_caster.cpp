@@ -118,6 +118,8 @@ enum class Mode {
                        // then e1 and e2 in either order; generator = the farther of the two
   scene_point_pair,    // ⟨e3, e1 ∥ e2⟩: pivot = where scene edge e3 pierces plane(e1, e2);
                        // the line leaves σ, then meets e1, e2 and the pivot in height order
+  light_point_face,    // ⟨g, face⟩: pivot = where σ's edge g pierces a face's plane (on σ); the
+                       // line grazes across the (convex) face; generator = where it leaves it
 };
 
 struct Fan {
@@ -129,6 +131,7 @@ struct Fan {
   int edge = -1;      // scene edge whose tangency is tested, or -1
   bool source_at_pivot = false;  // vertex_only with the vertex on σ itself
   std::vector<std::pair<Vec2, Vec2>> chords;  // σ ∩ Π, for breakpoints (scene_point_pair)
+  std::vector<Vec2> polygon;                  // the grazed face (light_point_face), CCW
   std::vector<int> excluded_faces;
   Curve prototype;
 };
@@ -177,6 +180,8 @@ class Caster {
     tbb::parallel_for(0, ne, [&](int e1) {
       for (int e2 = e1 + 1; e2 < ne; ++e2) parallel_pair(e1, e2, curves.local(), local_stats.local());
     });
+    // ⟨σ edge, face⟩: lines grazing across a face from where σ's edges pierce its plane.
+    tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { light_point_face(f, curves.local(), local_stats.local()); });
     // Events in a receiver's own plane, where its horizon cuts σ.
     tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { horizon_events(f, curves.local(), local_stats.local()); });
     // ⟨face plane, vertex⟩
@@ -527,6 +532,53 @@ class Caster {
       }
   }
 
+  // A convex face seen edge-on: the silhouette passes from one of its edges to another where
+  // the receiver point crosses its plane, over the stretch where lines of that plane from σ
+  // graze across the face. Those lines leave σ on the chord σ ∩ plane; with the fans through
+  // the face's vertices, the fans from the chord's end points (where σ's edges pierce the
+  // plane) bound the stretch.
+  void light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
+    if (f == L_.face) return;
+    const Face& face = mesh_.faces[f];
+    if (!face.convex) return;
+    std::vector<Vec3> pts;
+    for (int v : face.loops[0]) pts.push_back(mesh_.vertices[v]);
+    for (const Vec3& p : pts)
+      if (L_.height(p) <= eps_) return;
+    for (int g = 0; g < int(light_edges_.size()); ++g) {
+      const auto [G0, G1] = light_edges_[g];
+      const double s0 = dot(face.normal, G0) - face.offset, s1 = dot(face.normal, G1) - face.offset;
+      if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;
+      ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+      const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
+      Fan fan;
+      fan.mode = Mode::light_point_face;
+      fan.frame = make_frame(P, face.normal, pts[0] - P);
+      for (const Vec3& p : pts) fan.polygon.push_back(fan.frame.to2(p));
+      // Directions from P over the polygon: the arc between its extreme vertices.
+      double lo = INFINITY, hi = -INFINITY;
+      const double ref = std::atan2(fan.polygon[0].y, fan.polygon[0].x);
+      for (const Vec2& q : fan.polygon) {
+        double a = std::atan2(q.y, q.x) - ref;
+        while (a > kPi) a -= 2 * kPi;
+        while (a < -kPi) a += 2 * kPi;
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+      }
+      if (!(hi - lo < kPi)) continue;  // P inside or on the face's outline: degenerate
+      fan.phi0 = ref + lo;
+      fan.phi1 = ref + hi;
+      fan.excluded_faces = {f};
+      for (int v : face.loops[0])
+        fan.excluded_faces.insert(fan.excluded_faces.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+      fan.prototype.kind = SurfaceKind::ev_light_vertex;
+      fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_face, f}, Feature{}};
+      fan.prototype.generator_count = 2;
+      fan.prototype.order = Order::d2;
+      cast(fan, out, st);
+    }
+  }
+
   void face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st) {
     if (f == L_.face) return;
     const Face& face = mesh_.faces[f];
@@ -652,6 +704,23 @@ class Caster {
         t_gen = std::max({t1, t2, 0.0});
         break;
       }
+      case Mode::light_point_face: {
+        // Where the line crosses the convex polygon: [t_in, t_out] by half-plane clipping.
+        double t_in = -INFINITY, t_out = INFINITY;
+        const size_t m = fan.polygon.size();
+        for (size_t k = 0; k < m; ++k) {
+          const Vec2 a = fan.polygon[k], b = fan.polygon[(k + 1) % m];
+          const Vec2 e = sub2(b, a);
+          const double s0 = cross2(e, {-a.x, -a.y}), sd = cross2(e, d);  // inside: ≥ 0
+          if (sd == 0) { if (s0 < 0) return ev; continue; }
+          const double t = -s0 / sd;
+          if (sd > 0) t_in = std::max(t_in, t); else t_out = std::min(t_out, t);
+        }
+        if (!(t_out > t_in + eps_) || !(t_in > eps_)) return ev;
+        t_src = 0;
+        t_gen = t_out;
+        break;
+      }
       case Mode::light_point_pair: {
         double t1, t2;
         if (!ray_segment(d, fan.ea, fan.eb, t1) || !ray_segment(d, fan.ga, fan.gb, t2)) return ev;
@@ -736,6 +805,7 @@ class Caster {
     if (fan.mode == Mode::light_edge_vertex || fan.mode == Mode::light_point_pair || fan.mode == Mode::scene_point_pair)
       segs.push_back({fan.ga, fan.gb});
     for (const auto& c : fan.chords) segs.push_back(c);
+    for (size_t k = 0; k < fan.polygon.size(); ++k) segs.push_back({fan.polygon[k], fan.polygon[(k + 1) % fan.polygon.size()]});
     if (fan.mode != Mode::light_edge_vertex && fan.mode != Mode::vertex_only) segs.push_back({fan.ea, fan.eb});
     std::vector<double> cuts = {fan.phi0, fan.phi1};
     auto add_point = [&](Vec2 q) {
