@@ -100,7 +100,7 @@ class EeeCaster {
     double s_src = 0;
     if (T.ea >= 0) {
       s_src = -L_.height(x) / dot(L_.normal, d);
-      if (!inside_sigma(L_.to_2d(x + s_src * d))) return out;
+      if (!L_.contains(L_.to_2d(x + s_src * d))) return out;
     }
     if (sb <= s_src + eps_ || sc <= s_src + eps_ || (T.ea >= 0 && 0 <= s_src + eps_)) return out;
     // Tangent at every scene edge: the line must not enter a solid (n₁·d, n₂·d of opposite signs).
@@ -137,16 +137,6 @@ class EeeCaster {
     out.face = pieces_[best_piece].face;
     out.point = x + best * d;
     return out;
-  }
-
-  bool inside_sigma(Vec2 q) const {
-    bool inside = false;
-    for (const auto& loop : L_.loops_2d)
-      for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
-        if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
-            q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
-          inside = !inside;
-    return inside;
   }
 
   // Can some line from σ meet both scene edges? Conservative: when one edge lies wholly

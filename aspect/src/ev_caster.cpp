@@ -588,14 +588,7 @@ class Caster {
     if (on_sigma) {
       // A vertex lying on σ (an occluder touching the light's plane inside σ) sends critical
       // lines straight from σ: every direction of the face's plane into σ's front.
-      bool inside = false;
-      const Vec2 q = L_.to_2d(V);
-      for (const auto& loop : L_.loops_2d)
-        for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
-          if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
-              q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
-            inside = !inside;
-      if (!inside) return;
+      if (!L_.contains(L_.to_2d(V))) return;
     }
     bool pos = false, neg = false;
     for (const Vec3& s : L_.hull) {
@@ -630,17 +623,6 @@ class Caster {
       std::tie(fc.phi0, fc.phi1) = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
       cast(fc, out, st);
     }
-  }
-
-  bool inside_sigma(Vec3 x) const {
-    const Vec2 q = L_.to_2d(x);
-    bool inside = false;
-    for (const auto& loop : L_.loops_2d)
-      for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
-        if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
-            q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
-          inside = !inside;
-    return inside;
   }
 
   // The pieces of σ (all loops, holes removed) on the line where Π meets σ's plane.
@@ -695,7 +677,7 @@ class Caster {
         if (!(nd > 0)) return ev;
         t_src = -L_.height(fan.frame.origin) / nd;
         if (!(t_src < std::min({t1, t2, 0.0}) - eps_)) return ev;
-        if (!inside_sigma(fan.frame.origin + t_src * d3)) return ev;
+        if (!L_.contains(L_.to_2d(fan.frame.origin + t_src * d3))) return ev;
         // Tangent where the line crosses e3 at the pivot.
         const Edge& E3 = mesh_.edges[fan.edge];
         if (E3.faces.size() == 2 &&

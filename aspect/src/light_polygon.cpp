@@ -50,4 +50,14 @@ LightPolygon make_light_polygon(const Polyhedra& mesh, int face) {
   return L;
 }
 
+bool LightPolygon::contains(Vec2 q) const {
+  bool inside = false;
+  for (const auto& loop : loops_2d)
+    for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
+      if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
+          q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
+        inside = !inside;
+  return inside;
+}
+
 }  // namespace penumbra

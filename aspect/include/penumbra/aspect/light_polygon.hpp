@@ -28,6 +28,9 @@ struct LightPolygon {
   double height(Vec3 x) const { return dot(normal, x - origin); }
   Vec2 to_2d(Vec3 x) const { Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
   Vec3 to_3d(Vec2 q) const { return origin + q.x * u + q.y * v; }
+  /// Whether a point of σ's plane frame lies inside σ (even-odd over all loops, so holes
+  /// are outside).
+  bool contains(Vec2 q) const;
 };
 
 /// σ from face `face` of `mesh`.
