@@ -3,6 +3,9 @@ add_library(penumbra_radiosity
   src/lambert.cpp
   src/direct_irradiance.cpp
   src/aspect_irradiance.cpp
+  src/backprojection_traversal.cpp
+  src/discontinuity_mesh.cpp
+  src/radiosity_solver.cpp
 )
 target_include_directories(penumbra_radiosity PUBLIC include)
 target_link_libraries(penumbra_radiosity PUBLIC penumbra_aspect)

@@ -9,6 +9,7 @@ add_library(penumbra_renderer
   src/image_io.cpp
   src/progress.cpp
   src/aspect_export.cpp
+  src/path_tracer.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

@@ -19,6 +19,10 @@ penumbra_test(test_oracle)
 penumbra_test(test_structure)
 penumbra_test(test_aspect_graph)
 penumbra_test(test_eee)
+penumbra_test(test_traversal)
+penumbra_test(test_discontinuity_mesh)
+penumbra_test(test_path_tracer)
+penumbra_test(test_radiosity)
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only

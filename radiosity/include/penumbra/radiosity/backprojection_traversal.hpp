@@ -1,0 +1,2 @@
+// Gigus–Canny–Seidel retrieval of every region's backprojection structure (work in progress).
+#pragma once

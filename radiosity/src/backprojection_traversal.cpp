@@ -1,0 +1,1 @@
+#include "penumbra/radiosity/backprojection_traversal.hpp"

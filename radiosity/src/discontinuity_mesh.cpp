@@ -1,0 +1,1 @@
+#include "penumbra/radiosity/discontinuity_mesh.hpp"

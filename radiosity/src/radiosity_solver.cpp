@@ -1,0 +1,1 @@
+#include "penumbra/radiosity/radiosity_solver.hpp"

@@ -1,0 +1,2 @@
+// A Monte Carlo path tracer (work in progress).
+#pragma once

@@ -1,0 +1,1 @@
+#include "penumbra/renderer/path_tracer.hpp"
