@@ -9,9 +9,8 @@ namespace {
 // Σ Θᵢ n·ĉᵢ over a ring already above the horizon. Θ/|c| is evaluated as atan2(|c|, r·r')
 // over |c|: accurate for tiny angles; a zero cross product (collinear with p, or a
 // zero-length edge) contributes exactly zero.
-double lambert_sum(Vec3 p, Vec3 n, const std::vector<Vec3>& ring) {
+double lambert_sum(Vec3 p, Vec3 n, const Vec3* ring, size_t m) {
   double sum = 0;
-  const size_t m = ring.size();
   for (size_t i = 0; i < m; ++i) {
     const Vec3 r0 = ring[i] - p, r1 = ring[(i + 1) % m] - p;
     const Vec3 c = cross(r0, r1);
@@ -36,7 +35,7 @@ double form_factor(Vec3 p, Vec3 n, const std::vector<Vec3>& ring) {
     any_above |= h > 0;
   }
   if (!any_above) return 0;
-  if (all_above) return -lambert_sum(p, n, ring) / (2 * std::numbers::pi);
+  if (all_above) return -lambert_sum(p, n, ring.data(), ring.size()) / (2 * std::numbers::pi);
   std::vector<Vec3> clipped;
   const size_t m = ring.size();
   for (size_t i = 0; i < m; ++i) {
@@ -45,7 +44,22 @@ double form_factor(Vec3 p, Vec3 n, const std::vector<Vec3>& ring) {
     if (ha >= 0) clipped.push_back(a);
     if ((ha >= 0) != (hb >= 0)) clipped.push_back(a + (ha / (ha - hb)) * (b - a));
   }
-  return -lambert_sum(p, n, clipped) / (2 * std::numbers::pi);
+  return -lambert_sum(p, n, clipped.data(), clipped.size()) / (2 * std::numbers::pi);
+}
+
+double form_factor(Vec3 p, Vec3 n, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 tri[3] = {a, b, c};
+  const double h[3] = {dot(n, a - p), dot(n, b - p), dot(n, c - p)};
+  if (h[0] <= 0 && h[1] <= 0 && h[2] <= 0) return 0;
+  if (h[0] >= 0 && h[1] >= 0 && h[2] >= 0) return -lambert_sum(p, n, tri, 3) / (2 * std::numbers::pi);
+  Vec3 clipped[4];  // a triangle cut by a plane keeps at most four vertices
+  size_t m = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    if (h[i] >= 0) clipped[m++] = tri[i];
+    if ((h[i] >= 0) != (h[j] >= 0)) clipped[m++] = tri[i] + (h[i] / (h[i] - h[j])) * (tri[j] - tri[i]);
+  }
+  return -lambert_sum(p, n, clipped, m) / (2 * std::numbers::pi);
 }
 
 double form_factor(Vec3 p, Vec3 n, const std::vector<std::vector<Vec3>>& rings) {

@@ -1,1 +1,267 @@
 #include "penumbra/radiosity/radiosity_solver.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "penumbra/radiosity/lambert.hpp"
+
+namespace penumbra {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double max_channel(Rgb c) { return std::max({std::fabs(c.r), std::fabs(c.g), std::fabs(c.b)}); }
+
+// Stratified points on a triangle: the centroids of its 4^level midpoint subdivisions
+// (1, 4 or 16 points), each standing for an equal share of the area.
+void stratified_points(Vec3 a, Vec3 b, Vec3 c, int level, Vec3* out, int& count) {
+  if (level == 0) {
+    out[count++] = (1.0 / 3) * (a + b + c);
+    return;
+  }
+  const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+  stratified_points(a, ab, ca, level - 1, out, count);
+  stratified_points(ab, b, bc, level - 1, out, count);
+  stratified_points(ca, bc, c, level - 1, out, count);
+  stratified_points(ab, bc, ca, level - 1, out, count);
+}
+
+// Shadow rays start this far off the receiver and end this far in front of the element:
+// Embree works in float (about 1e-7 of the scene), and a ray from a node near a corner to
+// an element of the adjacent wall runs a hair above that wall all the way.
+double ray_offset(const Polyhedra& p) { return 1e-6 * p.diagonal(); }
+double target_lift(const Polyhedra& p) { return 1e-5 * p.diagonal(); }
+
+// The share of the point kernel cos θ cos θ' / r² that stratified point y of an element
+// carries as seen from x: the visibility fraction is weighted by it, so that a partly
+// hidden element near x counts the hidden part by how much light it would have sent
+// (an unweighted fraction is biased on coarse elements: 30–50% reciprocity errors).
+double kernel_weight(Vec3 x, Vec3 n, Vec3 y, Vec3 ny) {
+  const Vec3 d = y - x;
+  const double r2 = dot(d, d);
+  const double c = std::max(dot(n, d), 0.0) * std::max(-dot(ny, d), 0.0);
+  return r2 > 0 ? c / (r2 * r2) : 0;
+}
+
+int subdivision_level(int samples) { return samples >= 16 ? 2 : samples >= 4 ? 1 : 0; }
+
+// One row of the gather: the elements node x sees, with F·V. The visibility rays of a row
+// go out in packets of up to 16 (Embree's stream), flushed as they fill.
+struct RowBuilder {
+  Vec3 x, n, origin;
+  double lift;
+  const DiscontinuityMesh& mesh;
+  const Polyhedra& polyhedra;
+  const Visibility& visibility;
+  int level;
+  std::vector<std::pair<int, float>>& row;
+  long long rays = 0, examined = 0;
+
+  void build(int own_face) {
+    Vec3 targets[16];
+    int owner[16];       // which pending pair a target belongs to
+    float seen[16];
+    double weight[16];
+    std::vector<std::pair<int, double>> pending;  // element, unoccluded F, over the batch
+    std::vector<double> seen_weight, total_weight;
+    int batch = 0;
+    auto flush = [&]() {
+      if (batch == 0 && pending.empty()) return;
+      if (batch > 0) visibility.visible(origin, targets, batch, seen);
+      rays += batch;
+      seen_weight.assign(pending.size(), 0);
+      total_weight.assign(pending.size(), 0);
+      for (int i = 0; i < batch; ++i) {
+        total_weight[owner[i]] += weight[i];
+        if (seen[i] > 0.5f) seen_weight[owner[i]] += weight[i];
+      }
+      for (size_t k = 0; k < pending.size(); ++k) {
+        const double fraction = total_weight[k] > 0 ? seen_weight[k] / total_weight[k] : 1.0;
+        if (fraction > 0) row.push_back({pending[k].first, float(pending[k].second * fraction)});
+      }
+      pending.clear();
+      batch = 0;
+    };
+    for (int e = 0; e < int(mesh.elements.size()); ++e) {
+      const MeshElement& el = mesh.elements[e];
+      if (el.face == own_face) continue;  // a planar face does not see itself
+      ++examined;
+      const Vec3 a = mesh.nodes[el.nodes[0]].position, b = mesh.nodes[el.nodes[1]].position,
+                 c = mesh.nodes[el.nodes[2]].position;
+      const Vec3 ne = polyhedra.faces[el.face].normal;
+      // One-sided: x must be in front of the element, and the element above x's horizon.
+      if (dot(ne, x - a) <= 0) continue;
+      const double ha = dot(n, a - x), hb = dot(n, b - x), hc = dot(n, c - x);
+      if (ha <= 0 && hb <= 0 && hc <= 0) continue;
+      const double f = form_factor(x, n, a, b, c);
+      if (!(f > 0)) continue;
+      if (level < 0) {  // no occlusion
+        row.push_back({e, float(f)});
+        continue;
+      }
+      if (batch + (1 << (2 * level)) > 16) flush();
+      int count = 0;
+      stratified_points(a, b, c, level, targets + batch, count);
+      for (int i = 0; i < count; ++i) {
+        weight[batch + i] = kernel_weight(x, n, targets[batch + i], ne);
+        targets[batch + i] += lift * ne;
+        owner[batch + i] = int(pending.size());
+      }
+      batch += count;
+      pending.push_back({e, f});
+    }
+    flush();
+  }
+};
+
+}  // namespace
+
+std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
+  std::vector<Vec3> points(mesh.nodes.size());
+  std::vector<char> done(mesh.nodes.size(), 0);
+  for (const MeshElement& e : mesh.elements) {
+    const Vec3 centroid = (1.0 / 3) * (mesh.nodes[e.nodes[0]].position + mesh.nodes[e.nodes[1]].position +
+                                       mesh.nodes[e.nodes[2]].position);
+    for (int v : e.nodes) {
+      if (done[v]) continue;
+      done[v] = 1;
+      points[v] = mesh.nodes[v].position + 1e-4 * (centroid - mesh.nodes[v].position);
+    }
+  }
+  for (size_t v = 0; v < points.size(); ++v)
+    if (!done[v]) points[v] = mesh.nodes[v].position;
+  return points;
+}
+
+double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const Polyhedra& polyhedra,
+                           int element, const Visibility& visibility, int visibility_samples) {
+  const MeshElement& el = mesh.elements[element];
+  const Vec3 a = mesh.nodes[el.nodes[0]].position, b = mesh.nodes[el.nodes[1]].position,
+             c = mesh.nodes[el.nodes[2]].position;
+  if (dot(polyhedra.faces[el.face].normal, x - a) <= 0) return 0;
+  const double f = form_factor(x, n, a, b, c);
+  if (!(f > 0) || visibility_samples <= 0) return std::max(f, 0.0);
+  const int level = subdivision_level(visibility_samples);
+  Vec3 targets[16];
+  float seen[16];
+  int count = 0;
+  stratified_points(a, b, c, level, targets, count);
+  const Vec3 ne = polyhedra.faces[el.face].normal;
+  double weight[16], total = 0, visible = 0;
+  for (int i = 0; i < count; ++i) {
+    weight[i] = kernel_weight(x, n, targets[i], ne);
+    targets[i] += target_lift(polyhedra) * ne;
+  }
+  const Vec3 origin = x + ray_offset(polyhedra) * n;
+  visibility.visible(origin, targets, count, seen);
+  for (int i = 0; i < count; ++i) {
+    total += weight[i];
+    if (seen[i] > 0.5f) visible += weight[i];
+  }
+  return total > 0 ? f * visible / total : f;
+}
+
+RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
+                                  const DiscontinuityMesh& mesh,
+                                  const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
+                                  const Visibility& visibility, const RadiosityParams& params) {
+  RadiositySolution sol;
+  RadiosityStats& st = sol.stats;
+  const size_t N = mesh.nodes.size(), M = mesh.elements.size();
+  st.nodes = N;
+  st.elements = M;
+  const std::vector<Vec3> points = node_evaluation_points(mesh);
+  auto normal = [&](size_t v) { return polyhedra.faces[mesh.nodes[v].face].normal; };
+  auto rho = [&](size_t v) { return materials[mesh.nodes[v].face].reflectance; };
+
+  // Direct light at every node, exact.
+  auto t0 = std::chrono::steady_clock::now();
+  sol.direct.assign(N, Rgb{});
+  tbb::parallel_for(size_t(0), N, [&](size_t v) { sol.direct[v] = direct(mesh.nodes[v].face, points[v], normal(v)); });
+  st.seconds_direct = seconds_since(t0);
+
+  // The gather matrix, one compressed row per node.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<std::vector<std::pair<int, float>>> rows(N);
+  const int level = params.visibility_samples <= 0 ? -1 : subdivision_level(params.visibility_samples);
+  const double offset = ray_offset(polyhedra);
+  std::atomic<long long> rays{0}, examined{0}, done{0};
+  if (params.bounces != 0)
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 16), [&](const tbb::blocked_range<size_t>& r) {
+      long long local_rays = 0, local_examined = 0;
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const Vec3 n = normal(v);
+        RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), mesh, polyhedra, visibility, level, rows[v]};
+        rb.build(mesh.nodes[v].face);
+        local_rays += rb.rays;
+        local_examined += rb.examined;
+      }
+      rays += local_rays;
+      examined += local_examined;
+      const long long d = done += (long long)(r.end() - r.begin());
+      if (params.progress) params.progress(d, (long long)N);
+    });
+  st.shadow_rays = rays;
+  st.pairs_examined = examined;
+  for (const auto& row : rows) st.pairs_kept += (long long)row.size();
+  st.matrix_bytes = size_t(st.pairs_kept) * sizeof(std::pair<int, float>);
+  st.seconds_form_factors = seconds_since(t0);
+
+  // Jacobi sweeps on the reflected exitance R = ρ (E_d + Σ F V R̄).
+  t0 = std::chrono::steady_clock::now();
+  std::vector<Rgb> R(N), element_mean(M);
+  for (size_t v = 0; v < N; ++v) R[v] = rho(v) * sol.direct[v];
+  sol.indirect.assign(N, Rgb{});
+  const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    for (size_t e = 0; e < M; ++e) {
+      const auto& nd = mesh.elements[e].nodes;
+      element_mean[e] = (1.0 / 3) * (R[nd[0]] + R[nd[1]] + R[nd[2]]);
+    }
+    std::vector<Rgb> next(N);
+    tbb::parallel_for(size_t(0), N, [&](size_t v) {
+      Rgb gathered;
+      for (const auto& [e, f] : rows[v]) gathered += double(f) * element_mean[e];
+      sol.indirect[v] = gathered;
+      next[v] = rho(v) * (sol.direct[v] + gathered);
+    });
+    double change = 0, scale = 0;
+    for (size_t v = 0; v < N; ++v) {
+      change = std::max(change, max_channel(Rgb{next[v].r - R[v].r, next[v].g - R[v].g, next[v].b - R[v].b}));
+      scale = std::max(scale, max_channel(next[v]));
+    }
+    R.swap(next);
+    st.iterations = sweep + 1;
+    st.residual = scale > 0 ? change / scale : 0;
+    if (params.bounces < 0 && st.residual <= params.tolerance) break;
+  }
+  st.seconds_solve = seconds_since(t0);
+
+  sol.radiosity.resize(N);
+  for (size_t v = 0; v < N; ++v)
+    sol.radiosity[v] = std::numbers::pi * materials[mesh.nodes[v].face].emission + R[v];
+
+  // Power balance over the linear interpolant: each element's mean is its nodes' mean.
+  for (const MeshElement& e : mesh.elements) {
+    const SurfaceMaterial& m = materials[e.face];
+    Rgb total, refl;
+    for (int v : e.nodes) {
+      total += (1.0 / 3) * (sol.direct[v] + sol.indirect[v]);
+      refl += (1.0 / 3) * R[v];
+    }
+    st.emitted_power += (std::numbers::pi * e.area) * m.emission;
+    st.absorbed_power += e.area * (Rgb{1 - m.reflectance.r, 1 - m.reflectance.g, 1 - m.reflectance.b} * total);
+    st.reflected_power += e.area * refl;
+  }
+  return sol;
+}
+
+}  // namespace penumbra

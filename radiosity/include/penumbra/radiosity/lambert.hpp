@@ -19,6 +19,10 @@ double form_factor(Vec3 p, Vec3 n, const std::vector<std::vector<Vec3>>& rings);
 /// The same for one ring.
 double form_factor(Vec3 p, Vec3 n, const std::vector<Vec3>& ring);
 
+/// The same for the triangle a, b, c (CCW about the emitter's normal), without allocating:
+/// the inner loop of the radiosity gather.
+double form_factor(Vec3 p, Vec3 n, Vec3 a, Vec3 b, Vec3 c);
+
 /// Analytic form factor from a point to a parallel a × b rectangle at height c, the
 /// point's normal through one corner of it (MATH.md): the closed form tests check against.
 double corner_rectangle_form_factor(double a, double b, double c);

@@ -1,1 +1,94 @@
+// Diffuse interreflection on a mesh (discontinuity_mesh.hpp) by point collocation: the
+// radiosity is linear over each element, known at its nodes, and at every node
+//
+//   R(x) = ρ(x) · (E_d(x) + E_i(x)),   E_i(x) = Σ_E  F(x → E) · V(x, E) · R̄(E)
+//
+// where R is the reflected exitance, E_d the exact direct irradiance from the lights (the
+// σ-aspect graph or the brute force, supplied by the caller), R̄(E) the mean of R over
+// element E (the mean of its three nodes: exact for the linear interpolant), F(x → E) the
+// exact point-to-triangle form factor (Lambert's closed form, lambert.hpp, horizon-clipped)
+// and V(x, E) the fraction of stratified points on E that x sees (Embree shadow rays,
+// through the Visibility interface). The emitters' own emission is not gathered: it reaches
+// every node exactly through E_d. Jacobi iteration, so that after N sweeps the solution
+// holds exactly N indirect bounces; iterated to a stated residual by default.
+//
+// Approximations (stated, measured in the tests): R constant at its element mean inside
+// the gather integral (error O(h·|∇R|)); visibility as a sample fraction times the
+// unoccluded form factor; faces lit from their front side only.
 #pragma once
+#include <functional>
+#include <vector>
+#include "penumbra/aspect/polyhedra.hpp"
+#include "penumbra/radiosity/discontinuity_mesh.hpp"
+
+namespace penumbra {
+
+/// Whether segments are unblocked: for each of `count` (≤ 16) targets, writes 1 when nothing
+/// lies strictly between origin and the target, else 0. Implemented with Embree by the
+/// renderer; must be thread-safe.
+class Visibility {
+ public:
+  virtual ~Visibility() = default;
+  virtual void visible(Vec3 origin, const Vec3* targets, int count, float* out) const = 0;
+};
+
+/// Per polyhedra face: its diffuse reflectance and emitted radiance.
+struct SurfaceMaterial {
+  Rgb reflectance;
+  Rgb emission;
+};
+
+struct RadiosityParams {
+  int bounces = -1;             ///< -1: to convergence; 0: direct light only; N: N indirect bounces
+  double tolerance = 1e-4;      ///< converged when no node's R changes by more than this × max R
+  int max_iterations = 500;
+  int visibility_samples = 4;   ///< shadow rays per node–element pair: 1, 4 or 16 (0: no occlusion)
+  /// Reports (done, total) nodes of the form-factor stage, from any thread; may be empty.
+  std::function<void(long long done, long long total)> progress;
+};
+
+struct RadiosityStats {
+  size_t nodes = 0, elements = 0;
+  long long pairs_examined = 0, pairs_kept = 0, shadow_rays = 0;
+  size_t matrix_bytes = 0;
+  int iterations = 0;
+  double residual = 0;          ///< the last sweep's max change over max R
+  double seconds_direct = 0, seconds_form_factors = 0, seconds_solve = 0;
+  Rgb emitted_power;            ///< Σ over emitting elements of π·Le·A
+  Rgb absorbed_power;           ///< Σ over elements of (1 − ρ)·Ē_total·A
+  Rgb reflected_power;          ///< Σ over elements of R̄·A
+};
+
+struct RadiositySolution {
+  std::vector<Rgb> direct;      ///< per node: direct irradiance E_d
+  std::vector<Rgb> indirect;    ///< per node: indirect irradiance E_i
+  std::vector<Rgb> radiosity;   ///< per node: exitance B = π·Le + ρ·(E_d + E_i)
+  RadiosityStats stats;
+
+  /// A per-node quantity interpolated linearly at barycentric coordinates in an element.
+  static Rgb interpolate(const std::vector<Rgb>& values, const MeshElement& e, const std::array<double, 3>& b) {
+    return b[0] * values[e.nodes[0]] + b[1] * values[e.nodes[1]] + b[2] * values[e.nodes[2]];
+  }
+};
+
+/// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
+/// the way) towards the centroid of one of its elements. On a face's boundary the limit
+/// from inside differs from the value on the boundary line (a point on the line where a
+/// wall meets the floor sees the wall edge-on, F = 0, while every point of the floor next
+/// to it sees the wall with F → ½), and across a D0 curve each duplicated node takes its
+/// own side's limit.
+std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh);
+
+/// F(x → E)·V(x, E) from point x (normal n) to element e of `mesh`, with the visibility
+/// sampling of `visibility_samples`.
+double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const Polyhedra& polyhedra,
+                           int element, const Visibility& visibility, int visibility_samples);
+
+/// Solves the interreflection. `direct(face, p, n)` is the exact direct irradiance (called
+/// in parallel, once per node, at node_evaluation_points).
+RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
+                                  const DiscontinuityMesh& mesh,
+                                  const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
+                                  const Visibility& visibility, const RadiosityParams& params);
+
+}  // namespace penumbra
