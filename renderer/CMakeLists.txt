@@ -10,6 +10,8 @@ add_library(penumbra_renderer
   src/progress.cpp
   src/aspect_export.cpp
   src/path_tracer.cpp
+  src/global_illumination.cpp
+  src/lit_ply.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

@@ -1,4 +1,4 @@
-// penumbra: the command-line front end. Subcommands: render, irradiance, info.
+// penumbra: the command-line front end. Subcommands: render, irradiance, info, mesh, bake, view.
 #include <tbb/parallel_for.h>
 
 #include <chrono>
@@ -18,7 +18,9 @@
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/aspect_export.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/progress.hpp"
@@ -35,11 +37,13 @@ const char* kUsage = R"(penumbra — exact soft shadows from polygonal area ligh
 usage: penumbra <command> [options]
 
 commands:
-  render SCENE -o OUT.exr     render the scene's direct light to a linear float EXR
+  render SCENE -o OUT.exr     render the scene (direct + interreflected light) to a float EXR
   irradiance SCENE --points IN.csv
                               direct irradiance at points on the scene's faces
   info SCENE                  faces, edges, vertices, lights, bounds after welding/merging
   mesh SCENE [-o OUT.json]    the σ-aspect graph: curves and regions per face (JSON, OBJ)
+  bake SCENE -o LIT.ply       the radiosity solution on the discontinuity mesh, as a PLY
+                              with vertex colours (any viewer; 'penumbra view --lit')
   view SCENE                  interactive OpenGL view of the lit mesh (--screenshot: headless)
 
 Run 'penumbra <command> --help' for a command's options.
@@ -48,19 +52,37 @@ Run 'penumbra <command> --help' for a command's options.
 const char* kRenderUsage = R"(usage: penumbra render SCENE -o OUT.exr [options]
 
 Renders SCENE (.gltf or .glb) through its camera (or a default one framing the scene):
-pixel = emitted radiance where a light is seen, else reflectance × E / π, where E is the
-direct irradiance from every area light. Writes linear float RGB OpenEXR.
+pixel = emitted radiance where a light is seen, plus reflectance × E / π, E the irradiance
+(direct from every area light, and indirect from interreflection). Linear float RGB EXR.
 
 options:
   -o, --output OUT.exr    output image (required)
   --width W               image width in pixels (default 256)
   --height H              image height (default: from the camera's aspect ratio, else W)
   --spp S                 stratified camera samples per pixel, box filter (default 4)
-  --method M              bruteforce: exact visible light per shading point (default)
-                          aspect: through the σ-aspect graph (exact where every surface is
-                            cast: see 'penumbra mesh --help')
-                          mc: Monte Carlo, stratified light samples + Embree shadow rays
-  --light-samples N       samples per light per shading point for mc (default 64)
+  --method M              exact (default): direct light exact per sample from the σ-aspect
+                            graph, indirect from the radiosity solution on the
+                            discontinuity mesh
+                          radiosity: the radiosity solution alone, interpolated (as the
+                            viewer shows it)
+                          mc: Monte Carlo path tracing with next-event estimation on every
+                            light (the reference; --spp paths per pixel)
+                          aspect: direct light only, through the σ-aspect graph
+                          bruteforce: direct light only, exact visible light per point
+  --bounces N             indirect bounces: 0 = direct light only, -1 = to convergence
+                          (default -1; exact, radiosity, mc)
+  --elements N            element budget of the shading mesh (default: 4000 for exact,
+                          where it carries only the smooth indirect light; 20000 for
+                          radiosity)
+  --solve-elements N      element budget of the mesh the interreflection is solved on
+                          (default 4000); a finer shading mesh gets one final gather
+  --mesh-tolerance T      refine the mesh until linear interpolation of the direct light
+                          is within T of its maximum (default 0.02)
+  --uniform-mesh          a uniform mesh of the same budget instead of the discontinuity
+                          mesh (for comparison)
+  --visibility-samples N  shadow rays per node-element pair in the form factors: 1, 4, 16
+                          (default 4)
+  --light-samples N       mc: light samples per light at every path vertex (default 1)
   --seed N                random seed (default 1)
   --png PREVIEW.png       also write an sRGB 8-bit preview (clamped, no tone mapping)
   --quiet                 no progress bar or statistics
@@ -148,6 +170,18 @@ long long int_option(const Args& a, const std::string& name, long long def, long
   return v;
 }
 
+double double_option(const Args& a, const std::string& name, double def, double lo, double hi, const char* usage) {
+  auto it = a.options.find(name);
+  if (it == a.options.end()) return def;
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || *end != 0 || !(v >= lo && v <= hi))
+    usage_error(name + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" +
+                    it->second + "'",
+                usage);
+  return v;
+}
+
 std::string scene_arg(const Args& a, const char* usage) {
   if (a.positional.size() != 1) usage_error(a.positional.empty() ? "missing SCENE" : "expected one SCENE", usage);
   return a.positional[0];
@@ -164,6 +198,8 @@ int cmd_render(int argc, char** argv) {
   const Args a = parse(argc, argv,
                        {{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
                         {"--method", true}, {"--light-samples", true}, {"--seed", true},
+                        {"--bounces", true}, {"--elements", true}, {"--mesh-tolerance", true},
+                        {"--uniform-mesh", false}, {"--visibility-samples", true}, {"--solve-elements", true},
                         {"--png", true}, {"--quiet", false}},
                        kRenderUsage);
   const std::string path = scene_arg(a, kRenderUsage);
@@ -172,10 +208,19 @@ int cmd_render(int argc, char** argv) {
   p.width = int(int_option(a, "--width", 256, 1, 16384, kRenderUsage));
   p.height = int(int_option(a, "--height", 0, 1, 16384, kRenderUsage));
   p.spp = int(int_option(a, "--spp", 4, 1, 65536, kRenderUsage));
-  p.light_samples = int(int_option(a, "--light-samples", 64, 1, 1 << 24, kRenderUsage));
+  p.light_samples = int(int_option(a, "--light-samples", 1, 1, 1 << 24, kRenderUsage));
   p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
-  if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), p.method))
-    usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce, aspect or mc)", kRenderUsage);
+  p.bounces = int(int_option(a, "--bounces", -1, -1, 1000, kRenderUsage));
+  p.elements = size_t(int_option(a, "--elements", 0, 10, 10000000, kRenderUsage));
+  p.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, kRenderUsage));
+  p.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kRenderUsage));
+  if (p.visibility_samples != 1 && p.visibility_samples != 4 && p.visibility_samples != 16)
+    usage_error("--visibility-samples must be 1, 4 or 16", kRenderUsage);
+  p.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.02, 1e-6, 1.0, kRenderUsage);
+  p.uniform_mesh = has_flag(a, "--uniform-mesh");
+  if (a.options.count("--method") && !parse_render_method(a.options.at("--method"), p.method))
+    usage_error("unknown --method '" + a.options.at("--method") + "' (exact, radiosity, mc, aspect or bruteforce)",
+                kRenderUsage);
   const bool quiet = has_flag(a, "--quiet");
   p.progress = !quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -194,16 +239,28 @@ int cmd_render(int argc, char** argv) {
                  a.options.at("--output").c_str(), img.width, img.height, p.spp, to_string(p.method),
                  scene.camera.source.c_str(), load_s, st.seconds, 1e6 * st.seconds / pixels,
                  st.shading_points ? 1e6 * st.seconds / st.shading_points : 0.0, st.shading_points);
-    if (p.method == DirectMethod::mc)
-      std::fprintf(stderr, ", shadow rays %lld (%d per light per point)\n", st.shadow_rays, p.light_samples);
-    else if (p.method == DirectMethod::aspect)
-      std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions, included in the render time)\n",
-                   st.seconds_graph, st.curves, st.regions);
-    else
+    if (p.method == RenderMethod::mc) {
+      std::fprintf(stderr, ", paths %lld, rays %lld + shadow rays %lld (%d per light per vertex), %s bounces\n",
+                   st.paths, st.path_rays, st.shadow_rays, p.light_samples,
+                   p.bounces < 0 ? "unbounded (Russian roulette)" : std::to_string(p.bounces).c_str());
+    } else if (p.method == RenderMethod::bruteforce) {
       std::fprintf(stderr, ", occluder faces per point-light: %.2f tested, %.2f projected; %.1f%% needed Booleans\n",
                    double(st.backprojection.faces_tested) / std::max(1LL, st.backprojection.queries),
                    double(st.backprojection.faces_projected) / std::max(1LL, st.backprojection.queries),
                    100.0 * st.backprojection.boolean_queries / std::max(1LL, st.backprojection.queries));
+    } else {
+      std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions)\n", st.seconds_graph, st.curves,
+                   st.regions);
+      if (st.elements)
+        std::fprintf(stderr,
+                     "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "
+                     "power emitted %.4g, absorbed %.4g (green)\n",
+                     p.uniform_mesh ? "uniform" : "discontinuity", st.seconds_mesh, st.elements, st.nodes,
+                     st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
+                                       : "",
+                     st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
+      std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
+    }
   }
   return 0;
 }
@@ -450,6 +507,88 @@ int cmd_info(int argc, char** argv) {
 
 }  // namespace
 
+const char* kBakeUsage = R"(usage: penumbra bake SCENE -o LIT.ply [options]
+
+Computes the σ-aspect graph of every light, the discontinuity mesh of every face, the exact
+direct light at its nodes and the diffuse interreflection (radiosity/README.md), and writes
+the lit mesh as ASCII PLY: per vertex its position, normal, sRGB colour (clamped, no tone
+mapping), linear radiance and face; per element three vertex indices. Vertices are
+duplicated across contact (D0) curves so shadows stay sharp with per-vertex colours.
+'penumbra view SCENE --lit LIT.ply' shows the file without recomputing.
+
+options:
+  -o, --output LIT.ply    output file (required)
+  --bounces N             indirect bounces: 0 = direct only, -1 = to convergence (default)
+  --elements N            element budget of the baked mesh (default 20000)
+  --solve-elements N      element budget of the mesh the interreflection is solved on
+                          (default 4000; the baked mesh gets one final gather from it)
+  --mesh-tolerance T      refinement tolerance, relative to the brightest direct light
+                          (default 0.02)
+  --uniform-mesh          a uniform mesh of the same budget instead
+  --visibility-samples N  shadow rays per node-element pair: 1, 4 or 16 (default 4)
+  --quiet                 no progress bar or statistics
+)";
+
+int cmd_bake(int argc, char** argv) {
+  const Args a = parse(argc, argv,
+                       {{"--output", true}, {"--bounces", true}, {"--elements", true}, {"--mesh-tolerance", true},
+                        {"--uniform-mesh", false}, {"--visibility-samples", true}, {"--solve-elements", true},
+                        {"--quiet", false}},
+                       kBakeUsage);
+  const std::string path = scene_arg(a, kBakeUsage);
+  if (!a.options.count("--output")) usage_error("missing -o LIT.ply", kBakeUsage);
+  GlobalIlluminationParams gp;
+  gp.solve.bounces = int(int_option(a, "--bounces", -1, -1, 1000, kBakeUsage));
+  gp.mesh.max_elements = size_t(int_option(a, "--elements", 20000, 10, 10000000, kBakeUsage));
+  gp.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, kBakeUsage));
+  gp.mesh.tolerance = double_option(a, "--mesh-tolerance", 0.02, 1e-6, 1.0, kBakeUsage);
+  gp.uniform_mesh = has_flag(a, "--uniform-mesh");
+  gp.solve.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kBakeUsage));
+  if (gp.solve.visibility_samples != 1 && gp.solve.visibility_samples != 4 && gp.solve.visibility_samples != 16)
+    usage_error("--visibility-samples must be 1, 4 or 16", kBakeUsage);
+  const bool quiet = has_flag(a, "--quiet");
+  gp.progress = !quiet;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(path, quiet);
+  if (scene.lights.empty()) throw InputError(path + ": the scene has no emissive material, so nothing is lit");
+  const RayTracer tracer(scene.mesh);
+  const auto tg = std::chrono::steady_clock::now();
+  const AspectIrradiance direct(scene.mesh, scene.lights);
+  const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tg).count();
+  const GlobalIllumination gi(scene, tracer, direct, gp);
+  const DiscontinuityMesh& dm = gi.mesh();
+  LitPly lit;
+  lit.comments.push_back("penumbra bake " + path);
+  lit.comments.push_back(std::to_string(dm.elements.size()) + " elements, " + std::to_string(dm.nodes.size()) +
+                         " nodes, " + (gp.uniform_mesh ? "uniform" : "discontinuity") + " mesh, bounces " +
+                         (gp.solve.bounces < 0 ? std::string("to convergence") : std::to_string(gp.solve.bounces)));
+  for (size_t v = 0; v < dm.nodes.size(); ++v) {
+    const int f = dm.nodes[v].face;
+    lit.positions.push_back(dm.nodes[v].position);
+    lit.normals.push_back(scene.mesh.faces[f].normal);
+    lit.radiance.push_back((1.0 / M_PI) * gi.solution().radiosity[v]);
+    lit.face.push_back(f);
+  }
+  for (const MeshElement& e : dm.elements) lit.triangles.push_back(e.nodes);
+  write_lit_ply(a.options.at("--output"), lit);
+  if (!quiet) {
+    const GlobalIlluminationStats& st = gi.stats();
+    std::fprintf(stderr,
+                 "penumbra: %s: %zu elements, %zu nodes (%zu duplicated across D0 curves)\n"
+                 "  graph %.3f s, meshes %.3f s; solved on %zu elements: direct at nodes %.3f s, form factors %.3f s "
+                 "(%lld pairs kept, %lld shadow rays, %.1f MB), %d sweeps %.3f s (residual %.1e); final gather "
+                 "%.3f s\n"
+                 "  power emitted %.4g, absorbed %.4g (green channel), total %.3f s\n",
+                 a.options.at("--output").c_str(), dm.elements.size(), dm.nodes.size(), st.mesh.d0_duplicated_nodes,
+                 graph_s, st.seconds_mesh, st.two_pass ? st.solve_mesh.elements : st.mesh.elements,
+                 st.solve.seconds_direct, st.solve.seconds_form_factors, st.solve.pairs_kept, st.solve.shadow_rays,
+                 st.solve.matrix_bytes / 1e6, st.solve.iterations, st.solve.seconds_solve, st.solve.residual,
+                 st.seconds_final_gather, st.solve.emitted_power.g, st.solve.absorbed_power.g,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "help")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
@@ -461,6 +600,7 @@ int main(int argc, char** argv) {
     if (cmd == "irradiance") return cmd_irradiance(argc, argv);
     if (cmd == "info") return cmd_info(argc, argv);
     if (cmd == "mesh") return cmd_mesh(argc, argv);
+    if (cmd == "bake") return cmd_bake(argc, argv);
     if (cmd == "view") return run_view_command(argc, argv);
     usage_error("unknown command '" + cmd + "'", kUsage);
   } catch (const InputError& e) {

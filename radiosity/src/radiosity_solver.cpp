@@ -62,9 +62,12 @@ struct RowBuilder {
   const Polyhedra& polyhedra;
   const Visibility& visibility;
   int level;
+  double far_form_factor;
   std::vector<std::pair<int, float>>& row;
   long long rays = 0, examined = 0;
 
+  /// Row of a node of `mesh` itself (own_face: its face) or of any point (own_face: the face
+  /// it lies on, whose elements are skipped as coplanar).
   void build(int own_face) {
     Vec3 targets[16];
     int owner[16];       // which pending pair a target belongs to
@@ -107,9 +110,12 @@ struct RowBuilder {
         row.push_back({e, float(f)});
         continue;
       }
-      if (batch + (1 << (2 * level)) > 16) flush();
+      // Elements that send little (F below far_form_factor) get one ray at their centroid:
+      // their visibility errors average out over the many of them, and they are most pairs.
+      const int pair_level = f < far_form_factor ? 0 : level;
+      if (batch + (1 << (2 * pair_level)) > 16) flush();
       int count = 0;
-      stratified_points(a, b, c, level, targets + batch, count);
+      stratified_points(a, b, c, pair_level, targets + batch, count);
       for (int i = 0; i < count; ++i) {
         weight[batch + i] = kernel_weight(x, n, targets[batch + i], ne);
         targets[batch + i] += lift * ne;
@@ -199,7 +205,7 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
       long long local_rays = 0, local_examined = 0;
       for (size_t v = r.begin(); v < r.end(); ++v) {
         const Vec3 n = normal(v);
-        RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), mesh, polyhedra, visibility, level, rows[v]};
+        RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), mesh, polyhedra, visibility, level, params.far_form_factor, rows[v]};
         rb.build(mesh.nodes[v].face);
         local_rays += rb.rays;
         local_examined += rb.examined;
@@ -262,6 +268,41 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
     st.reflected_power += e.area * refl;
   }
   return sol;
+}
+
+std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
+                                 const DiscontinuityMesh& source, const RadiositySolution& solution,
+                                 const DiscontinuityMesh& target, const Visibility& visibility,
+                                 const RadiosityParams& params) {
+  std::vector<Rgb> element_mean(source.elements.size());
+  for (size_t e = 0; e < source.elements.size(); ++e) {
+    const auto& nd = source.elements[e].nodes;
+    const Rgb emitted = std::numbers::pi * materials[source.elements[e].face].emission;
+    Rgb sum;
+    for (int v : nd) sum += solution.radiosity[v];
+    element_mean[e] = (1.0 / 3) * sum + (-1.0) * emitted;  // reflected exitance only
+  }
+  const std::vector<Vec3> points = node_evaluation_points(target);
+  const int level = params.visibility_samples <= 0 ? -1 : subdivision_level(params.visibility_samples);
+  const double offset = ray_offset(polyhedra);
+  std::vector<Rgb> out(target.nodes.size());
+  std::atomic<long long> done{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, target.nodes.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<std::pair<int, float>> row;
+    for (size_t v = r.begin(); v < r.end(); ++v) {
+      const Vec3 n = polyhedra.faces[target.nodes[v].face].normal;
+      row.clear();
+      RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), source, polyhedra, visibility,
+                    level, params.far_form_factor, row};
+      rb.build(target.nodes[v].face);
+      Rgb gathered;
+      for (const auto& [e, f] : row) gathered += double(f) * element_mean[e];
+      out[v] = gathered;
+    }
+    const long long d = done += (long long)(r.end() - r.begin());
+    if (params.progress) params.progress(d, (long long)target.nodes.size());
+  });
+  return out;
 }
 
 }  // namespace penumbra

@@ -14,8 +14,10 @@
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/camera.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 
@@ -34,6 +36,24 @@ bool parse_direct_method(const std::string& s, DirectMethod& out) {
   if (s == "bruteforce") { out = DirectMethod::bruteforce; return true; }
   if (s == "mc") { out = DirectMethod::mc; return true; }
   if (s == "aspect") { out = DirectMethod::aspect; return true; }
+  return false;
+}
+
+const char* to_string(RenderMethod m) {
+  switch (m) {
+    case RenderMethod::exact: return "exact";
+    case RenderMethod::radiosity: return "radiosity";
+    case RenderMethod::mc: return "mc";
+    case RenderMethod::aspect: return "aspect";
+    case RenderMethod::bruteforce: return "bruteforce";
+  }
+  return "?";
+}
+
+bool parse_render_method(const std::string& s, RenderMethod& out) {
+  for (RenderMethod m : {RenderMethod::exact, RenderMethod::radiosity, RenderMethod::mc, RenderMethod::aspect,
+                         RenderMethod::bruteforce})
+    if (s == to_string(m)) { out = m; return true; }
   return false;
 }
 
@@ -59,33 +79,52 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const RayTracer tracer(scene.mesh);
   const PinholeCamera camera(scene.camera, width, height);
   std::unique_ptr<DirectIrradianceOracle> oracle;
-  std::unique_ptr<MonteCarloDirect> mc;
   std::unique_ptr<AspectIrradiance> aspect;
+  std::unique_ptr<GlobalIllumination> gi;
+  std::unique_ptr<PathTracer> tracer_mc;
   double seconds_graph = 0;
-  if (params.method == DirectMethod::bruteforce) {
+  const RenderMethod method = params.method;
+  const bool needs_graph =
+      method == RenderMethod::aspect || method == RenderMethod::exact || method == RenderMethod::radiosity;
+  if (method == RenderMethod::bruteforce || needs_graph) {
+    // The graphs cover the front sides of faces; a double-sided face's back is lit by the
+    // brute force.
     oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
-  } else if (params.method == DirectMethod::aspect) {
+  }
+  if (needs_graph) {
     const auto t0 = std::chrono::steady_clock::now();
     aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
-    // The graph covers the front sides of faces; a double-sided face's back is lit through
-    // the brute force.
-    oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
     seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  } else {
-    mc = std::make_unique<MonteCarloDirect>(scene, tracer);
   }
+  if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {
+    GlobalIlluminationParams gp;
+    gp.mesh.max_elements = params.elements ? params.elements : method == RenderMethod::exact ? 4000 : 20000;
+    gp.solve_elements = params.solve_elements;
+    gp.mesh.tolerance = params.mesh_tolerance;
+    gp.uniform_mesh = params.uniform_mesh;
+    gp.solve.bounces = params.bounces;
+    gp.solve.visibility_samples = params.visibility_samples;
+    gp.progress = params.progress;
+    gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
+  }
+  PathParams path_params;
+  path_params.max_bounces = params.bounces;
+  path_params.light_samples = std::max(1, params.light_samples);
+  if (method == RenderMethod::mc) tracer_mc = std::make_unique<PathTracer>(scene, tracer);
 
   const int spp = std::max(1, params.spp);
   const int side = int(std::lround(std::sqrt(double(spp))));
   const bool square = side * side == spp;
   std::atomic<long long> shading_points{0}, shadow_rays{0};
   tbb::combinable<BackprojectionStats> bp_stats;
+  tbb::combinable<PathStats> path_stats;
   Progress progress("render " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                        to_string(params.method),
+                        to_string(method),
                     height, params.progress);
 
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& rows) {
     BackprojectionStats& local = bp_stats.local();
+    PathStats& local_paths = path_stats.local();
     long long points = 0, rays = 0;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
@@ -110,29 +149,37 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
             jy = (perm[s] + rng.uniform()) / spp;
           }
           const Vec3 dir = camera.direction(x + jx, y + jy);
+          if (tracer_mc) {
+            sum += tracer_mc->radiance(camera.position(), dir, path_params, light_rng, &local_paths);
+            continue;
+          }
           const RayHit hit = tracer.intersect(camera.position(), dir);
           if (!hit.hit) continue;
           const Face& face = scene.mesh.faces[hit.face];
           const Material& mat = scene.materials[face.group];
           Vec3 n = face.normal;
-          if (dot(dir, n) > 0) {
+          const bool front = dot(dir, n) <= 0;
+          if (!front) {
             if (!mat.double_sided) continue;  // the inside of a one-sided face is black
             n = -n;
-          } else if (mat.emissive()) {
-            sum += mat.emission;
           }
           // The shading point on the face's plane (Embree's hit is float-precise only).
           const Vec3 p = hit.point - (dot(face.normal, hit.point) - face.offset) * face.normal;
           ++points;
+          if (method == RenderMethod::radiosity && front) {
+            // Exitance B = π·Le + ρ·E, interpolated over the mesh: radiance B/π.
+            sum += (1.0 / std::numbers::pi) * gi->radiosity(hit.face, p);
+            continue;
+          }
+          if (front && mat.emissive()) sum += mat.emission;
           Rgb e;
-          if (aspect && dot(n, face.normal) > 0) {
+          if (aspect && front) {
             e = aspect->irradiance(p, n, hit.face);
-          } else if (oracle) {
-            e = oracle->irradiance(p, n, hit.face, &local);
+            if (gi) e += gi->indirect(hit.face, p);
           } else {
-            const RgbEstimate est = mc->irradiance(p, n, hit.face, params.light_samples, light_rng);
-            e = est.value;
-            rays += est.rays;
+            // Brute force; also the back of a double-sided face, which the graph and the mesh
+            // do not cover (direct light only there).
+            e = oracle->irradiance(p, n, hit.face, &local);
           }
           sum += (1.0 / std::numbers::pi) * (mat.reflectance * e);
         }
@@ -151,6 +198,24 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     stats->shadow_rays = shadow_rays;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
     stats->seconds_graph = seconds_graph;
+    path_stats.combine_each([&](const PathStats& ps) {
+      stats->paths += ps.paths;
+      stats->path_rays += ps.rays;
+      stats->shadow_rays += ps.shadow_rays;
+    });
+    if (gi) {
+      const GlobalIlluminationStats& g = gi->stats();
+      stats->seconds_mesh = g.seconds_mesh;
+      stats->seconds_solve =
+          g.solve.seconds_direct + g.solve.seconds_form_factors + g.solve.seconds_solve + g.seconds_final_gather;
+      stats->solve_elements = g.two_pass ? g.solve_mesh.elements : 0;
+      stats->elements = g.mesh.elements;
+      stats->nodes = g.mesh.nodes;
+      stats->iterations = g.solve.iterations;
+      stats->residual = g.solve.residual;
+      stats->emitted_power = g.solve.emitted_power;
+      stats->absorbed_power = g.solve.absorbed_power;
+    }
     if (aspect)
       for (size_t k = 0; k < aspect->light_count(); ++k) {
         stats->regions += aspect->graph(k).regions().size();

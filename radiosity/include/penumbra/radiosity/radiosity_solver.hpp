@@ -14,7 +14,8 @@
 //
 // Approximations (stated, measured in the tests): R constant at its element mean inside
 // the gather integral (error O(h·|∇R|)); visibility as a sample fraction times the
-// unoccluded form factor; faces lit from their front side only.
+// unoccluded form factor (one ray for pairs with F < far_form_factor); faces lit from
+// their front side only.
 #pragma once
 #include <functional>
 #include <vector>
@@ -43,6 +44,9 @@ struct RadiosityParams {
   double tolerance = 1e-4;      ///< converged when no node's R changes by more than this × max R
   int max_iterations = 500;
   int visibility_samples = 4;   ///< shadow rays per node–element pair: 1, 4 or 16 (0: no occlusion)
+  /// Pairs whose unoccluded form factor is below this get a single ray (at the element's
+  /// centroid) instead of visibility_samples; 0 gives every pair the full count.
+  double far_form_factor = 1e-3;
   /// Reports (done, total) nodes of the form-factor stage, from any thread; may be empty.
   std::function<void(long long done, long long total)> progress;
 };
@@ -90,5 +94,14 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
                                   const DiscontinuityMesh& mesh,
                                   const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
                                   const Visibility& visibility, const RadiosityParams& params);
+
+/// A final gather (two-pass radiosity): the indirect irradiance at every node of `target`
+/// from the converged reflected exitance that `solution` holds on `source` — so that a fine
+/// mesh is shaded from a coarse solve at the cost of one N_target × M_source pass instead
+/// of iterating N_target × M_target. Same form factors and visibility as the solve.
+std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
+                                 const DiscontinuityMesh& source, const RadiositySolution& solution,
+                                 const DiscontinuityMesh& target, const Visibility& visibility,
+                                 const RadiosityParams& params);
 
 }  // namespace penumbra

@@ -1,5 +1,6 @@
 // Offline rendering: camera rays through Embree, stratified pixel samples with a box
-// filter, pixel = emitted radiance where a light is seen, else reflectance × E / π.
+// filter, pixel = emitted radiance where a light is seen, plus reflectance × E / π where
+// E is the irradiance, by one of the methods below.
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
@@ -8,16 +9,37 @@
 
 namespace penumbra {
 
+/// Direct light only (`penumbra irradiance`): exact by brute force, through the σ-aspect
+/// graph, or Monte Carlo light samples.
 enum class DirectMethod { bruteforce, mc, aspect };
 const char* to_string(DirectMethod m);
 bool parse_direct_method(const std::string& s, DirectMethod& out);
+
+/// What a render computes per camera sample:
+/// - exact: direct light exact at the sample (σ-aspect graph), indirect interpolated from
+///   the radiosity solution on the discontinuity mesh — shadow edges exact at any size;
+/// - radiosity: the radiosity solution alone, interpolated (what the viewer shows);
+/// - mc: a Monte Carlo path tracer (next-event estimation on σ), the reference;
+/// - aspect, bruteforce: exact direct light only (no interreflection), through the graph
+///   or by the per-point oracle.
+enum class RenderMethod { exact, radiosity, mc, aspect, bruteforce };
+const char* to_string(RenderMethod m);
+bool parse_render_method(const std::string& s, RenderMethod& out);
 
 struct RenderParams {
   int width = 256;
   int height = 0;              ///< 0: from the camera's aspect ratio, else square
   int spp = 4;                 ///< samples per pixel (stratified)
-  DirectMethod method = DirectMethod::bruteforce;
-  int light_samples = 64;      ///< Monte Carlo samples per light per shading point
+  RenderMethod method = RenderMethod::exact;
+  int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
+  int light_samples = 1;       ///< mc: light samples per light at every path vertex
+  /// exact/radiosity: element budget of the shading mesh; 0: 4000 for exact (the mesh only
+  /// carries the smooth indirect light there), 20000 for radiosity (it carries everything)
+  size_t elements = 0;
+  size_t solve_elements = 4000;///< exact/radiosity: budget of the mesh the interreflection is solved on
+  double mesh_tolerance = 0.02;///< exact/radiosity: refinement tolerance (relative light error)
+  bool uniform_mesh = false;   ///< exact/radiosity: a uniform mesh instead (for comparison)
+  int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
   uint64_t seed = 1;
   bool progress = true;
 };
@@ -28,11 +50,18 @@ struct RenderStats {
   long long shading_points = 0;
   long long shadow_rays = 0;
   BackprojectionStats backprojection;
-  double seconds_graph = 0;     ///< building the σ-aspect graphs (method aspect)
+  double seconds_graph = 0;     ///< building the σ-aspect graphs (methods exact, radiosity, aspect)
   size_t regions = 0, curves = 0;
+  double seconds_mesh = 0, seconds_solve = 0;  ///< exact, radiosity: meshing; direct at nodes + form factors + sweeps
+  size_t elements = 0, nodes = 0;
+  size_t solve_elements = 0;   ///< two passes: the elements solved on (0: one pass)
+  int iterations = 0;
+  double residual = 0;
+  Rgb emitted_power, absorbed_power;
+  long long paths = 0, path_rays = 0;          ///< mc
 };
 
-/// Renders the direct light of the scene. Throws InputError if the scene has no light.
+/// Renders the scene. Throws InputError if the scene has no light.
 Image render(const Scene& scene, const RenderParams& params, RenderStats* stats = nullptr);
 
 }  // namespace penumbra

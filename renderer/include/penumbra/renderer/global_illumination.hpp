@@ -1,0 +1,65 @@
+// The scene's diffuse interreflection, ready to shade with: the discontinuity mesh of every
+// face (curves from all lights' σ-aspect graphs), exact direct light at its nodes from the
+// graphs, the radiosity solution (radiosity_solver.hpp) and point location into it.
+// `render --method exact` takes only the indirect part from here (direct stays exact per
+// pixel sample); `--method radiosity` and the viewer shade with the whole interpolant.
+#pragma once
+#include <functional>
+#include <memory>
+#include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/discontinuity_mesh.hpp"
+#include "penumbra/radiosity/radiosity_solver.hpp"
+#include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/scene.hpp"
+
+namespace penumbra {
+
+/// Two passes when mesh.max_elements > solve_elements: interreflection solved on a mesh of
+/// solve_elements (indirect light is smooth), then one final gather onto the finer mesh,
+/// whose nodes get exact direct light — the shading mesh resolves the shadows without the
+/// cost of iterating on it.
+struct GlobalIlluminationParams {
+  MeshParams mesh;                ///< element budget (of the shading mesh) and refinement tolerance
+  size_t solve_elements = 4000;   ///< element budget of the mesh the interreflection is solved on
+  RadiosityParams solve;          ///< bounces, residual, visibility samples
+  bool uniform_mesh = false;      ///< a uniform mesh of mesh.max_elements instead (for comparison)
+  bool progress = true;
+};
+
+struct GlobalIlluminationStats {
+  double seconds_mesh = 0;        ///< both meshes
+  MeshStats mesh;                 ///< the shading mesh
+  MeshStats solve_mesh;           ///< the mesh solved on (the same as `mesh` in one pass)
+  RadiosityStats solve;
+  bool two_pass = false;
+  double seconds_final_gather = 0;  ///< direct light at the shading nodes + the gather
+};
+
+class GlobalIllumination {
+ public:
+  /// `direct` supplies the σ-aspect graphs (curves) and the exact direct light at nodes.
+  GlobalIllumination(const Scene& scene, const RayTracer& tracer, const AspectIrradiance& direct,
+                     const GlobalIlluminationParams& params);
+  ~GlobalIllumination();
+
+  /// Indirect irradiance at p on `face`, interpolated linearly over its element.
+  Rgb indirect(int face, Vec3 p) const;
+  /// Exitance B (emitted + reflected, W/m² per unit radiance) interpolated at p.
+  Rgb radiosity(int face, Vec3 p) const;
+
+  const DiscontinuityMesh& mesh() const { return mesh_; }
+  const RadiositySolution& solution() const { return solution_; }
+  const GlobalIlluminationStats& stats() const { return stats_; }
+
+ private:
+  Rgb interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const;
+  DiscontinuityMesh mesh_, solve_mesh_;
+  std::unique_ptr<MeshLocator> locator_;
+  RadiositySolution solution_;
+  GlobalIlluminationStats stats_;
+};
+
+/// Per-face surface properties for the solver from the scene's materials.
+std::vector<SurfaceMaterial> surface_materials(const Scene& scene);
+
+}  // namespace penumbra

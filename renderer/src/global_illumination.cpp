@@ -1,0 +1,115 @@
+#include "penumbra/renderer/global_illumination.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "penumbra/renderer/progress.hpp"
+#include "penumbra/renderer/ray_visibility.hpp"
+
+namespace penumbra {
+
+std::vector<SurfaceMaterial> surface_materials(const Scene& scene) {
+  std::vector<SurfaceMaterial> m;
+  m.reserve(scene.mesh.faces.size());
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
+    m.push_back({scene.material(f).reflectance, scene.material(f).emission});
+  return m;
+}
+
+GlobalIllumination::~GlobalIllumination() = default;
+
+GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& tracer, const AspectIrradiance& direct,
+                                       const GlobalIlluminationParams& params) {
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<Curve> curves;
+  for (size_t k = 0; k < direct.light_count(); ++k)
+    curves.insert(curves.end(), direct.graph(k).curves().begin(), direct.graph(k).curves().end());
+  // Refinement follows the luminance of the exact direct light.
+  auto light = [&](int face, Vec3 p) {
+    const Rgb e = direct.irradiance(p, scene.mesh.faces[face].normal, face);
+    return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b;
+  };
+  auto build = [&](size_t budget) {
+    if (params.uniform_mesh) return build_uniform_mesh(scene.mesh, budget);
+    MeshParams mp = params.mesh;
+    mp.max_elements = budget;
+    return build_discontinuity_mesh(scene.mesh, curves, light, mp);
+  };
+  const bool two_pass = params.mesh.max_elements > params.solve_elements;
+  stats_.two_pass = two_pass;
+  solve_mesh_ = build(two_pass ? params.solve_elements : params.mesh.max_elements);
+  if (two_pass) mesh_ = build(params.mesh.max_elements);
+  stats_.seconds_mesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.solve_mesh = solve_mesh_.stats;
+
+  RadiosityParams solve = params.solve;
+  const std::vector<SurfaceMaterial> materials = surface_materials(scene);
+  const RayVisibility visibility(tracer);
+  auto direct_at = [&](int face, Vec3 p, Vec3 n) { return direct.irradiance(p, n, face); };
+  {
+    Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
+                      params.progress && solve.bounces != 0);
+    long long last = 0;
+    std::mutex m;
+    solve.progress = [&](long long done, long long) {
+      std::lock_guard<std::mutex> lock(m);
+      if (done > last) { progress.advance(done - last); last = done; }
+    };
+    solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
+    progress.finish();
+  }
+  stats_.solve = solution_.stats;
+  if (!two_pass) {
+    mesh_ = std::move(solve_mesh_);
+    solve_mesh_ = {};
+  } else {
+    // The shading mesh: exact direct light at its nodes, indirect by one gather from the
+    // solution, then B = π·Le + ρ·(E_d + E_i).
+    t0 = std::chrono::steady_clock::now();
+    RadiositySolution fine;
+    const std::vector<Vec3> points = node_evaluation_points(mesh_);
+    fine.direct.resize(mesh_.nodes.size());
+    tbb::parallel_for(size_t(0), mesh_.nodes.size(), [&](size_t v) {
+      const int f = mesh_.nodes[v].face;
+      fine.direct[v] = direct_at(f, points[v], scene.mesh.faces[f].normal);
+    });
+    if (solve.bounces != 0) {
+      Progress progress("radiosity final gather", (long long)mesh_.nodes.size(), params.progress);
+      long long last = 0;
+      std::mutex m;
+      solve.progress = [&](long long done, long long) {
+        std::lock_guard<std::mutex> lock(m);
+        if (done > last) { progress.advance(done - last); last = done; }
+      };
+      fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
+      progress.finish();
+    } else {
+      fine.indirect.assign(mesh_.nodes.size(), Rgb{});
+    }
+    fine.radiosity.resize(mesh_.nodes.size());
+    for (size_t v = 0; v < mesh_.nodes.size(); ++v) {
+      const SurfaceMaterial& m = materials[mesh_.nodes[v].face];
+      fine.radiosity[v] = M_PI * m.emission + m.reflectance * (fine.direct[v] + fine.indirect[v]);
+    }
+    fine.stats = solution_.stats;
+    solution_ = std::move(fine);
+    stats_.seconds_final_gather = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  stats_.mesh = mesh_.stats;
+  locator_ = std::make_unique<MeshLocator>(scene.mesh, mesh_);
+}
+
+Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const {
+  std::array<double, 3> b;
+  const int e = locator_->locate(face, p, b);
+  if (e < 0) return {};
+  return RadiositySolution::interpolate(values, mesh_.elements[e], b);
+}
+
+Rgb GlobalIllumination::indirect(int face, Vec3 p) const { return interpolate(solution_.indirect, face, p); }
+Rgb GlobalIllumination::radiosity(int face, Vec3 p) const { return interpolate(solution_.radiosity, face, p); }
+
+}  // namespace penumbra
