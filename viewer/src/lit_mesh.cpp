@@ -1,11 +1,10 @@
-// STAND-IN for the radiosity solution: until the radiosity module delivers its
-// discontinuity-conforming mesh and interreflection solve, the viewer lights a uniform
-// refinement with exact *direct* light at its vertices, then merges elements back wherever
-// the light over them is linear to a tolerance (so the mesh is fine only near shadows and
-// other changes of the light, which is what the rasteriser's time follows). Linear
-// interpolation between vertices blurs shadow boundaries and leaks light at contacts —
-// exactly what the discontinuity mesh is for — but wherever the light is smooth it matches
-// the offline renderer to within the interpolation error.
+// The viewer lights a uniform refinement with exact direct light at its vertices plus the
+// indirect light of the radiosity solution (what `render --method exact` shades with),
+// then merges elements back wherever the light over them is linear to a tolerance (so the
+// mesh is fine only near shadows and other changes of the light, which is what the
+// rasteriser's time follows). Linear interpolation between vertices blurs shadow
+// boundaries a little inside an element; wherever the light is smooth it matches the
+// offline renderer to within the interpolation error.
 //
 // The σ-aspect graph of every light is built here too, for its discontinuity curves (the
 // curves overlay), so that the cache holds them and a cached start needs no graph.
@@ -25,7 +24,9 @@
 
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/progress.hpp"
+#include "penumbra/renderer/ray_tracer.hpp"
 
 namespace penumbra {
 
@@ -62,17 +63,35 @@ void coarsen(const Scene& scene, const LitMeshParams& params, const std::vector<
   };
   std::vector<uint32_t> kept;
   UniformMesh merged = coarsen_where_linear(lit.mesh, grids, linear, &kept);
-  std::vector<Rgb> f(kept.size()), bk(kept.size());
+  std::vector<Rgb> f(kept.size()), bk(kept.size()), d(kept.size());
   for (size_t v = 0; v < kept.size(); ++v) {
     f[v] = front[kept[v]];
     bk[v] = back[kept[v]];
+    d[v] = lit.direct[kept[v]];
   }
   lit.mesh = std::move(merged);
   lit.front = std::move(f);
   lit.back = std::move(bk);
+  lit.direct = std::move(d);
 }
 
-// The discontinuity curves of every light's σ-aspect graph, one graph at a time.
+// The discontinuity curves of every light's σ-aspect graph.
+void collect_curves(const AspectIrradiance& graphs, LitMesh& lit) {
+  for (size_t k = 0; k < graphs.light_count(); ++k)
+    for (const Curve& c : graphs.graph(k).curves()) {
+      LitCurve out;
+      out.a = c.a;
+      out.b = c.b;
+      out.light = int32_t(k);
+      out.face = c.face;
+      out.kind = c.kind;
+      out.order = c.order;
+      lit.curves.push_back(out);
+    }
+}
+
+// The discontinuity curves of every light's σ-aspect graph, one graph at a time (when no
+// radiosity solution needs the graphs as a whole).
 void build_curves(const Scene& scene, const LitMeshParams& params, LitMeshProgress* watcher, LitMesh& lit) {
   const auto start = std::chrono::steady_clock::now();
   const int n = int(scene.lights.size());
@@ -124,6 +143,29 @@ LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMes
 
   // Built once: every light's occluders, preprocessed (aspect/backprojection.hpp).
   const DirectIrradianceOracle oracle(scene.mesh, scene.lights);
+  // The indirect light: the σ-aspect graphs (also the curves overlay), the mesh and the
+  // radiosity solve, as `render --method exact` has them.
+  std::unique_ptr<AspectIrradiance> graphs;
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<GlobalIllumination> gi;
+  if (params.bounces != 0 && !scene.lights.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    graphs = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    lit.graph_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (watcher) watcher->graphs_done = int(scene.lights.size());
+    if (watcher && watcher->cancel) return lit;
+    const auto t1 = std::chrono::steady_clock::now();
+    tracer = std::make_unique<RayTracer>(scene.mesh);
+    GlobalIlluminationParams gp;
+    gp.mesh.max_elements = params.gi_elements;
+    gp.solve_elements = params.gi_elements;
+    gp.solve.bounces = params.bounces;
+    gp.progress = params.progress;
+    gi = std::make_unique<GlobalIllumination>(scene, *tracer, *graphs, gp);
+    lit.gi_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    lit.gi_elements = gi->mesh().elements.size();
+  }
+  lit.direct.assign(nv, Rgb{});
   Progress bar("lit mesh: " + std::to_string(nv) + " vertices", (long long)nv, params.progress);
   std::atomic<int> nonfinite{0};
   const double inv_pi = 1.0 / std::numbers::pi;
@@ -142,6 +184,8 @@ LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMes
       const Vec3 p = q - (dot(face.normal, q) - face.offset) * face.normal;
       Rgb e = scene.lights.empty() ? Rgb{} : oracle.irradiance(p, face.normal, f);
       if (!finite(e)) { e = {}; ++nonfinite; }
+      lit.direct[v] = inv_pi * (mat.reflectance * e);
+      if (gi) e += gi->indirect(f, p);
       lit.front[v] = inv_pi * (mat.reflectance * e);
       if (mat.emissive()) lit.front[v] += mat.emission;   // emission leaves the front only
       if (mat.double_sided && !scene.lights.empty()) {
@@ -157,7 +201,10 @@ LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMes
   lit.nonfinite = nonfinite;
   if (watcher && watcher->cancel) return lit;
   if (params.tolerance > 0) coarsen(scene, params, grids, lit);
-  if (params.curves) build_curves(scene, params, watcher, lit);
+  if (params.curves) {
+    if (graphs) collect_curves(*graphs, lit);
+    else build_curves(scene, params, watcher, lit);
+  }
   lit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return lit;
 }

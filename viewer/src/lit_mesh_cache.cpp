@@ -16,7 +16,8 @@ constexpr char kMagic[8] = {'P', 'N', 'B', 'R', 'L', 'M', 'C', '\n'};
 // Bump when the layout or the meaning of the values changes (a different mesher or light
 // model must not be read back as if it were this one).
 // 2: merged (adaptive) elements, the merge tolerance in the key, the curves.
-constexpr uint32_t kVersion = 2;
+// 3: indirect light (bounces and the radiosity budget in the key), the direct part per vertex.
+constexpr uint32_t kVersion = 3;
 constexpr uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -63,13 +64,13 @@ class Reader {
 
 void write_key(Writer& w, const LitMeshCacheKey& k) {
   w.pod(k.scene_size); w.pod(k.scene_mtime); w.pod(k.max_edge); w.pod(k.max_level);
-  w.pod(k.tolerance); w.pod(k.curves);
+  w.pod(k.tolerance); w.pod(k.curves); w.pod(k.bounces); w.pod(k.gi_elements);
   w.pod(k.scene_faces); w.pod(k.scene_vertices); w.pod(k.scene_lights);
 }
 
 bool read_key(Reader& r, LitMeshCacheKey& k) {
   return r.pod(k.scene_size) && r.pod(k.scene_mtime) && r.pod(k.max_edge) && r.pod(k.max_level) &&
-         r.pod(k.tolerance) && r.pod(k.curves) && r.pod(k.scene_faces) && r.pod(k.scene_vertices) &&
+         r.pod(k.tolerance) && r.pod(k.curves) && r.pod(k.bounces) && r.pod(k.gi_elements) && r.pod(k.scene_faces) && r.pod(k.scene_vertices) &&
          r.pod(k.scene_lights);
 }
 
@@ -120,6 +121,8 @@ LitMeshCacheKey lit_mesh_cache_key(const Scene& scene, const LitMeshParams& para
   k.max_level = params.max_level;
   k.tolerance = params.tolerance;
   k.curves = params.curves ? 1 : 0;
+  k.bounces = params.bounces;
+  k.gi_elements = params.gi_elements;
   k.scene_faces = uint32_t(scene.mesh.faces.size());
   k.scene_vertices = uint32_t(scene.mesh.vertices.size());
   k.scene_lights = uint32_t(scene.lights.size());
@@ -153,7 +156,8 @@ CacheStatus load_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& 
   if (stored.scene_size != key.scene_size || stored.scene_mtime != key.scene_mtime)
     return explain(CacheStatus::stale, "the scene file changed");
   if (std::memcmp(&stored.max_edge, &key.max_edge, sizeof(double)) != 0 || stored.max_level != key.max_level ||
-      std::memcmp(&stored.tolerance, &key.tolerance, sizeof(double)) != 0 || stored.curves != key.curves)
+      std::memcmp(&stored.tolerance, &key.tolerance, sizeof(double)) != 0 || stored.curves != key.curves ||
+      stored.bounces != key.bounces || stored.gi_elements != key.gi_elements)
     return explain(CacheStatus::stale, "computed with other options (--max-edge " + std::to_string(stored.max_edge) +
                                            ", --tolerance " + std::to_string(stored.tolerance) +
                                            (stored.curves ? "" : ", no curves") + ")");
@@ -167,6 +171,7 @@ CacheStatus load_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& 
   uint64_t fine_triangles = 0;
   const bool ok = r.array(m.mesh.positions) && r.array(m.mesh.vertex_face, m.mesh.positions.size()) &&
                   r.array(m.front, m.mesh.positions.size()) && r.array(m.back, m.mesh.positions.size()) &&
+                  r.array(m.direct, m.mesh.positions.size()) &&
                   r.array(m.mesh.triangles) && r.pod(fine_triangles) && r.array(m.curves) &&
                   r.array(m.mesh.face_level, key.scene_faces) &&
                   r.array(m.mesh.face_first_vertex, uint64_t(key.scene_faces) + 1) &&
@@ -190,7 +195,7 @@ void save_lit_mesh_cache(const std::string& path, const LitMeshCacheKey& key, co
     Writer w(out);
     w.pod(kMagic); w.pod(kVersion); w.pod(kByteOrder);
     write_key(w, key);
-    w.array(m.mesh.positions); w.array(m.mesh.vertex_face); w.array(m.front); w.array(m.back);
+    w.array(m.mesh.positions); w.array(m.mesh.vertex_face); w.array(m.front); w.array(m.back); w.array(m.direct);
     w.array(m.mesh.triangles); w.pod(uint64_t(m.fine_triangles)); w.array(m.curves); w.array(m.mesh.face_level);
     w.array(m.mesh.face_first_vertex); w.array(m.mesh.face_first_triangle);
     w.pod(int32_t(m.mesh.capped_faces)); w.pod(int32_t(m.nonfinite));

@@ -14,6 +14,7 @@ struct MeshVertex {
   float position[3];
   float front[3];
   float back[3];
+  float direct[3];
   float reflectance[3];
   uint32_t face;
   float plane[4];   // the face's normal and offset, relative to the scene's centre
@@ -53,6 +54,7 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
     put(out.position, m.positions[v] - origin_);
     put(out.front, lit.front[v]);
     put(out.back, lit.back[v]);
+    put(out.direct, lit.direct.empty() ? lit.front[v] : lit.direct[v]);
     put(out.reflectance, scene.material(int(m.vertex_face[v])).reflectance);
     out.face = m.vertex_face[v];
     const Face& face = scene.mesh.faces[m.vertex_face[v]];
@@ -77,6 +79,7 @@ SceneRendererGl::SceneRendererGl(const Scene& scene, const LitMesh& lit)
                          reinterpret_cast<const void*>(offsetof(MeshVertex, face)));
   glEnableVertexAttribArray(5);
   glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<const void*>(offsetof(MeshVertex, plane)));
+  float_attribute(6, sizeof(MeshVertex), offsetof(MeshVertex, direct));
   glBindVertexArray(0);
   mesh_indices_ = GLsizei(m.triangles.size() * 3);
 }

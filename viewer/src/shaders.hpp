@@ -20,6 +20,7 @@ layout(location = 2) in vec3 a_back;         // linear radiance, back side
 layout(location = 3) in vec3 a_reflectance;
 layout(location = 4) in uint a_face;
 layout(location = 5) in vec4 a_plane;        // the face's plane: normal, offset (scene-centred)
+layout(location = 6) in vec3 a_direct;       // linear radiance of the direct light, front side
 uniform mat4 u_mvp;
 uniform vec3 u_eye;         // scene-centred
 uniform int u_shading;      // 0 lit, 1 direct, 2 reflectance, 3 flat (view_settings.hpp)
@@ -37,8 +38,9 @@ void main() {
   gl_Position = u_mvp * vec4(a_position, 1.0);
   bool front = dot(a_plane.xyz, u_eye) > a_plane.w;
   if (u_shading <= 1) {
-    // The back of a one-sided face is black, as in the offline renderer.
-    v_colour = (front ? a_front : a_back) * u_scale;
+    // The back of a one-sided face is black, as in the offline renderer. (A double-sided
+    // face's back gets direct light only: the radiosity mesh covers front sides.)
+    v_colour = (front ? (u_shading == 0 ? a_front : a_direct) : a_back) * u_scale;
   } else {
     // Unlit modes: backs are dimmed so one sees which side faces the camera.
     v_colour = (u_shading == 2 ? a_reflectance : face_colour(a_face)) * (front ? 1.0 : 0.25);

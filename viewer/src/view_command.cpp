@@ -14,6 +14,7 @@
 
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/viewer/lit_mesh_cache.hpp"
 #include "view_modes.hpp"
 
@@ -24,15 +25,17 @@ std::string view_usage() {
 
 Opens a window (OpenGL 3.3 core) on the lit mesh of SCENE (.gltf or .glb): every face
 refined into elements by midpoint subdivision until their edges are shorter than
---max-edge, the exact direct irradiance E computed at each vertex (in parallel, with a
-progress bar), radiance = reflectance × E / π (emission on lights); elements merged back
-wherever the light over them is linear to --tolerance; the radiance interpolated linearly
+--max-edge, the exact direct irradiance E_d computed at each vertex (in parallel, with a
+progress bar) plus the indirect irradiance E_i of the radiosity solution (as 'penumbra
+render --method exact' computes it), radiance = reflectance × (E_d + E_i) / π (emission on
+lights); elements merged back wherever the light over them is linear to --tolerance; the
+radiance interpolated linearly
 across elements, scaled by 2^exposure and shown in sRGB. The σ-aspect graph of every
 light is built too, for its discontinuity curves (key C).
 
-This lit mesh stands in for the radiosity solution until that lands: the light is direct
-only and the mesh does not follow the discontinuity curves, so shadow boundaries blur over
-an element.
+This mesh does not follow the discontinuity curves, so a shadow boundary blurs a little
+inside an element; '--lit LIT.ply' shows a baked discontinuity mesh ('penumbra bake')
+instead, exactly as baked.
 
 The view starts at the scene's camera (or a default one framing the scene) with the
 offline renderer's projection: at exposure 0 a pixel where the light is smooth shows
@@ -46,7 +49,13 @@ options:
                           every vertex of the uniform refinement it covers (default 0.005;
                           0: keep the uniform mesh)
   --no-curves             do not build the σ-aspect graphs (the curves overlay stays empty):
-                          for scenes whose graph takes long (skew_bars: ~20 s)
+                          for scenes whose graph takes long (skew_bars: ~20 s); with
+                          --bounces 0 only
+  --bounces N             indirect bounces of the radiosity solution: -1 to convergence
+                          (default), 0 = direct light only (no radiosity solve)
+  --gi-elements N         element budget of the radiosity solve (default 4000)
+  --lit LIT.ply           show this baked lit mesh ('penumbra bake SCENE -o LIT.ply')
+                          instead of computing one: no graph, no solve, no curves
   --cache FILE            reuse the lit mesh (and the curves) in FILE when it matches the scene
                           file (size and modification time) and the options; otherwise
                           compute it and write FILE
@@ -150,7 +159,8 @@ ViewOptions parse_options(int argc, char** argv) {
   static const std::map<std::string, bool> known = {
       {"--screenshot", true}, {"--frames", true}, {"--size", true},     {"--overlay", true}, {"--exposure", true},
       {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false},
-      {"--tolerance", true},  {"--no-curves", false}};
+      {"--tolerance", true},  {"--no-curves", false}, {"--bounces", true}, {"--gi-elements", true},
+      {"--lit", true}};
   ViewOptions o;
   std::vector<std::string> positional;
   for (int i = 2; i < argc; ++i) {
@@ -205,6 +215,13 @@ ViewOptions parse_options(int argc, char** argv) {
       o.cache = value;
     } else if (s == "--no-curves") {
       o.mesh.curves = false;
+    } else if (s == "--bounces") {
+      o.mesh.bounces = int_option(s, value, -1, 1000);
+    } else if (s == "--gi-elements") {
+      o.mesh.gi_elements = size_t(int_option(s, value, 10, 10000000));
+    } else if (s == "--lit") {
+      if (value.empty()) usage_error("--lit needs a file name");
+      o.lit = value;
     } else if (s == "--quiet") {
       o.quiet = true;
     }
@@ -220,9 +237,69 @@ ViewOptions parse_options(int argc, char** argv) {
   return o;
 }
 
-// The lit mesh: from the cache when it is valid, else computed (and written to the cache).
+// A baked lit mesh (penumbra bake) as the viewer's LitMesh: vertices and elements grouped
+// by face, as UniformMesh keeps them.
+LitMesh lit_mesh_from_ply(const Scene& scene, const std::string& path) {
+  const LitPly ply = read_lit_ply(path);
+  const size_t faces = scene.mesh.faces.size();
+  for (size_t v = 0; v < ply.face.size(); ++v)
+    if (ply.face[v] < 0 || size_t(ply.face[v]) >= faces)
+      throw InputError(path + ": vertex " + std::to_string(v) + " is on face " + std::to_string(ply.face[v]) +
+                       ", but " + scene.path + " has " + std::to_string(faces) +
+                       " faces: the file was baked from another scene");
+  for (size_t t = 0; t < ply.triangles.size(); ++t) {
+    const auto& tri = ply.triangles[t];
+    if (ply.face[tri[0]] != ply.face[tri[1]] || ply.face[tri[0]] != ply.face[tri[2]])
+      throw InputError(path + ": element " + std::to_string(t) + " spans several faces");
+  }
+  LitMesh lit;
+  UniformMesh& m = lit.mesh;
+  std::vector<uint32_t> order(ply.positions.size()), renumber(ply.positions.size());
+  for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return ply.face[a] < ply.face[b]; });
+  m.face_first_vertex.assign(faces + 1, 0);
+  for (uint32_t i = 0; i < order.size(); ++i) {
+    const uint32_t v = order[i];
+    renumber[v] = i;
+    m.positions.push_back(ply.positions[v]);
+    m.vertex_face.push_back(uint32_t(ply.face[v]));
+    lit.front.push_back(ply.radiance[v]);
+    ++m.face_first_vertex[size_t(ply.face[v]) + 1];
+  }
+  std::vector<size_t> tri_order(ply.triangles.size());
+  for (size_t t = 0; t < tri_order.size(); ++t) tri_order[t] = t;
+  std::stable_sort(tri_order.begin(), tri_order.end(), [&](size_t a, size_t b) {
+    return ply.face[ply.triangles[a][0]] < ply.face[ply.triangles[b][0]];
+  });
+  m.face_first_triangle.assign(faces + 1, 0);
+  for (size_t t : tri_order) {
+    const auto& tri = ply.triangles[t];
+    m.triangles.push_back({renumber[tri[0]], renumber[tri[1]], renumber[tri[2]]});
+    ++m.face_first_triangle[size_t(ply.face[tri[0]]) + 1];
+  }
+  for (size_t f = 0; f < faces; ++f) {
+    m.face_first_vertex[f + 1] += m.face_first_vertex[f];
+    m.face_first_triangle[f + 1] += m.face_first_triangle[f];
+  }
+  m.face_level.assign(faces, 0);
+  lit.back.assign(m.positions.size(), Rgb{});
+  lit.direct = lit.front;   // the bake stores the total only
+  lit.fine_triangles = m.triangles.size();
+  return lit;
+}
+
+// The lit mesh: a baked file, or from the cache when it is valid, else computed (and
+// written to the cache).
 LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
+  if (!o.lit.empty()) {
+    LitMesh lit = lit_mesh_from_ply(scene, o.lit);
+    if (!o.quiet)
+      std::fprintf(stderr, "penumbra: view: lit mesh baked in %s: %zu triangles, %zu vertices (%.3f s)\n",
+                   o.lit.c_str(), lit.triangle_count(), lit.vertex_count(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return lit;
+  }
   LitMeshCacheKey key;
   if (!o.cache.empty()) {
     key = lit_mesh_cache_key(scene, o.mesh);
@@ -252,6 +329,9 @@ LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgres
     if (o.mesh.curves)
       std::fprintf(stderr, "penumbra: view: %zu discontinuity curves of %zu σ-aspect graph(s) in %.3f s\n",
                    lit.curves.size(), scene.lights.size(), lit.graph_seconds);
+    if (lit.gi_elements)
+      std::fprintf(stderr, "penumbra: view: indirect light from a radiosity solution on %zu elements in %.3f s\n",
+                   lit.gi_elements, lit.gi_seconds);
   }
   if (lit.mesh.capped_faces)
     std::fprintf(stderr, "penumbra: warning: %d face(s) reached %d subdivision levels with edges still longer than %g\n",

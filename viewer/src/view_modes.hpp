@@ -16,6 +16,7 @@ struct ViewOptions {
   ViewSettings settings;       ///< the state at start
   LitMeshParams mesh;
   std::string cache;           ///< lit mesh cache file, or empty
+  std::string lit;             ///< a baked lit mesh (PLY) to show instead, or empty
   bool quiet = false;
   double scene_seconds = 0;    ///< time taken to load the scene, for the startup report
 };

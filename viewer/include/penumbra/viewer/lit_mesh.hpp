@@ -1,13 +1,14 @@
 // The lit mesh the viewer draws: elements with a linear radiance at every vertex, and the
 // discontinuity curves of every light's σ-aspect graph (the curves overlay).
 //
-// STAND-IN: until the radiosity solver (discontinuity-conforming mesh + interreflection)
-// lands, the lit mesh is the uniform refinement of uniform_mesh.hpp lit by *direct* light
-// only: radiance = reflectance × E / π, E the exact direct irradiance of
-// DirectIrradianceOracle at the vertex, plus the emission of emissive faces; then merged
-// back into larger elements wherever linear interpolation reproduces the fine vertices'
-// light (coarsen_where_linear). When the radiosity solution exists, it replaces
-// compute_lit_mesh and this value type stays.
+// The light is what `penumbra render --method exact` computes, per vertex: radiance =
+// reflectance × (E_d + E_i) / π + emission, E_d the exact direct irradiance (brute-force
+// oracle) at the vertex and E_i the indirect irradiance interpolated from the radiosity
+// solution (renderer/global_illumination.hpp, solved on a discontinuity mesh of
+// `gi_elements`). The vertices come from the uniform refinement of uniform_mesh.hpp,
+// merged back into larger elements wherever linear interpolation reproduces the fine
+// vertices' light (coarsen_where_linear). `penumbra view --lit` shows a baked
+// radiosity mesh instead (lit_ply.hpp).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -27,6 +28,8 @@ struct LitMeshParams {
   /// reflected radiance of the scene. 0: keep the uniform mesh.
   double tolerance = 0.005;
   bool curves = true;    ///< build the σ-aspect graphs for the curves overlay
+  int bounces = -1;      ///< indirect bounces (-1: to convergence, 0: direct light only)
+  size_t gi_elements = 4000;  ///< element budget of the radiosity solve (as render --method exact)
   bool progress = true;  ///< a progress bar on stderr
 };
 
@@ -60,12 +63,16 @@ struct LitMesh {
   /// Per vertex, linear radiance leaving the front (the side the face normal points to)
   /// and the back. The back is black for one-sided materials, as in the offline renderer.
   std::vector<Rgb> front, back;
+  /// Per vertex, the direct part of `front` (shading mode "direct").
+  std::vector<Rgb> direct;
   /// Every light's discontinuity curves, light by light, in the order of its graph's
   /// curves() (empty when params.curves is false or the scene has no light).
   std::vector<LitCurve> curves;
   size_t fine_triangles = 0;   ///< elements of the uniform refinement before merging
   double seconds = 0;      ///< time to compute (0 when loaded from a cache)
   double graph_seconds = 0;   ///< of which building the σ-aspect graphs
+  double gi_seconds = 0;      ///< of which the radiosity solution (mesh + solve)
+  size_t gi_elements = 0;     ///< elements of the radiosity solve (0: direct light only)
   int nonfinite = 0;       ///< vertices whose irradiance was not finite (set to 0)
 
   size_t vertex_count() const { return mesh.positions.size(); }

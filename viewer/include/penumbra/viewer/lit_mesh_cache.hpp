@@ -20,6 +20,8 @@ struct LitMeshCacheKey {
   int32_t max_level = 0;
   double tolerance = 0;        ///< compared bit for bit
   int32_t curves = 0;          ///< 1 if the σ-aspect graphs' curves are in the file
+  int32_t bounces = 0;         ///< the radiosity solution's bounces (0: direct light only)
+  uint64_t gi_elements = 0;    ///< its element budget
   uint32_t scene_faces = 0, scene_vertices = 0, scene_lights = 0;
   bool operator==(const LitMeshCacheKey&) const = default;
 };

@@ -8,7 +8,7 @@ namespace penumbra {
 
 enum class Shading {
   lit,          ///< the lit mesh's radiance (key 1)
-  direct,       ///< direct light only (key 2); equal to lit until radiosity adds indirect light
+  direct,       ///< direct light only (key 2): lit without the radiosity solution's indirect light
   reflectance,  ///< the materials' diffuse reflectance, unlit (key 3)
   flat,         ///< a colour per face id (key 4)
 };
