@@ -1,5 +1,6 @@
 #include "penumbra/aspect/aspect_graph.hpp"
 
+#include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_landmarks_point_location.h>
 #include <CGAL/Arr_segment_traits_2.h>
@@ -9,6 +10,7 @@
 #include <CGAL/Snap_rounding_traits_2.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -21,7 +23,10 @@ namespace penumbra {
 namespace {
 
 using K = CGAL::Epeck;
-using Traits = CGAL::Arr_segment_traits_2<K>;
+using SegmentTraits = CGAL::Arr_segment_traits_2<K>;
+// Every arrangement edge carries the indices of the curves it lies on (-1: the face's own
+// boundary), merged where curves overlap.
+using Traits = CGAL::Arr_consolidated_curve_data_traits_2<SegmentTraits, int>;
 using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: region id, or -1 outside
 using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
 using PointLocation = CGAL::Arr_landmarks_point_location<Arrangement>;
@@ -62,6 +67,10 @@ AspectGraph::~AspectGraph() = default;
 bool AspectGraph::lit(int face) const { return face >= 0 && face < int(faces_.size()) && faces_[face]; }
 
 AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const ProgressCallback& progress)
+    : AspectGraph(mesh, light, AspectGraphOptions{}, progress) {}
+
+AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const AspectGraphOptions& options,
+                         const ProgressCallback& progress)
     : mesh_(mesh), light_(light) {
   auto report = [&](const char* stage, long long done, long long total) {
     if (progress) progress(stage, done, total);
@@ -80,6 +89,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
   faces_.resize(mesh.faces.size());
   std::vector<std::vector<Segment2>> segments(mesh.faces.size());
+  std::vector<std::vector<int>> segment_curve(mesh.faces.size());  // -1: the face's boundary
   for (int f = 0; f < int(mesh.faces.size()); ++f) {
     const Face& face = mesh.faces[f];
     if (f == light.face) continue;
@@ -98,17 +108,22 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       for (size_t i = 0; i < l2.size(); ++i) {
         const Vec2 a = l2[i], b = l2[(i + 1) % l2.size()];
         segments[f].emplace_back(Point2(a.x, a.y), Point2(b.x, b.y));
+        segment_curve[f].push_back(-1);
       }
       fa->loops.push_back(std::move(l2));
     }
     faces_[f] = std::move(fa);
     ++stats_.lit_faces;
   }
-  for (const Curve& c : curves_) {
+  for (int ci = 0; ci < int(curves_.size()); ++ci) {
+    const Curve& c = curves_[ci];
     if (!lit(c.face)) continue;
     const Vec2 a = faces_[c.face]->to2(c.a), b = faces_[c.face]->to2(c.b);
     const Point2 pa(a.x, a.y), pb(b.x, b.y);
-    if (pa != pb) segments[c.face].emplace_back(pa, pb);
+    if (pa != pb) {
+      segments[c.face].emplace_back(pa, pb);
+      segment_curve[c.face].push_back(ci);
+    }
   }
   // Arrangements (aggregated insertion), then one region per arrangement face inside the
   // scene face, with a sample point found next to one of its edges.
@@ -131,10 +146,16 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     std::list<std::list<Point2>> polylines;
     CGAL::snap_rounding_2<CGAL::Snap_rounding_traits_2<K>>(segments[f].begin(), segments[f].end(), polylines,
                                                           pixel, true, false, 1);
-    std::vector<Segment2> snapped;
-    for (const auto& pl : polylines)
+    // One output polyline per input segment, in input order: each piece keeps its curve.
+    const bool aligned = polylines.size() == segments[f].size();
+    std::vector<Traits::Curve_2> snapped;
+    size_t input = 0;
+    for (const auto& pl : polylines) {
+      const int curve = aligned ? segment_curve[f][input] : -2;
+      ++input;
       for (auto it = pl.begin(), nx = std::next(it); it != pl.end() && nx != pl.end(); ++it, ++nx)
-        if (*it != *nx) snapped.emplace_back(*it, *nx);
+        if (*it != *nx) snapped.emplace_back(Segment2(*it, *nx), curve);
+    }
     CGAL::insert(fa.arr, snapped.begin(), snapped.end());
     fa.locator = std::make_unique<PointLocation>(fa.arr);
     for (auto fit = fa.arr.faces_begin(); fit != fa.arr.faces_end(); ++fit) {
@@ -193,8 +214,9 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   stats_.regions = regions_.size();
   stats_.seconds_arrange = seconds_since(t0);
 
-  // Each region's structure, computed once at its sample point by the brute-force oracle
-  // (the Gigus–Canny–Seidel traversal will replace this).
+  // Each region's structure, computed once at its sample point by the brute-force oracle,
+  // unless the caller retrieves them otherwise (radiosity/backprojection_traversal.hpp).
+  if (!options.brute_force_structures) return;
   t0 = std::chrono::steady_clock::now();
   const OccluderSet occluders(mesh, light);
   std::atomic<long long> structures_done{0};
@@ -243,6 +265,41 @@ std::vector<std::pair<int, int>> AspectGraph::neighbours() const {
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
+
+std::vector<RegionCrossing> AspectGraph::crossings() const {
+  std::vector<RegionCrossing> out;
+  for (const auto& fa : faces_) {
+    if (!fa) continue;
+    std::vector<RegionCrossing> here;
+    for (auto e = fa->arr.edges_begin(); e != fa->arr.edges_end(); ++e) {
+      int a = e->face()->data(), b = e->twin()->face()->data();
+      if (a < 0 || b < 0 || a == b) continue;
+      if (a > b) std::swap(a, b);
+      RegionCrossing c{a, b, {}};
+      for (auto it = e->curve().data().begin(); it != e->curve().data().end(); ++it) c.curves.push_back(*it);
+      here.push_back(std::move(c));
+    }
+    std::sort(here.begin(), here.end(), [](const RegionCrossing& x, const RegionCrossing& y) {
+      return std::pair(x.a, x.b) < std::pair(y.a, y.b);
+    });
+    for (size_t i = 0; i < here.size();) {
+      RegionCrossing c = std::move(here[i]);
+      size_t j = i + 1;
+      for (; j < here.size() && here[j].a == c.a && here[j].b == c.b; ++j)
+        c.curves.insert(c.curves.end(), here[j].curves.begin(), here[j].curves.end());
+      std::sort(c.curves.begin(), c.curves.end());
+      c.curves.erase(std::unique(c.curves.begin(), c.curves.end()), c.curves.end());
+      out.push_back(std::move(c));
+      i = j;
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const RegionCrossing& x, const RegionCrossing& y) {
+    return std::pair(x.a, x.b) < std::pair(y.a, y.b);
+  });
+  return out;
+}
+
+void AspectGraph::set_structure(int region, Structure s) { regions_[region].structure = std::move(s); }
 
 std::vector<Ring> AspectGraph::visible_part(int face, Vec3 p, Vec3 n) const {
   const int r = locate(face, p);

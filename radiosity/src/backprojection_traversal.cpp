@@ -1,1 +1,1162 @@
 #include "penumbra/radiosity/backprojection_traversal.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <set>
+#include <unordered_map>
+
+#include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/light_polygon.hpp"
+
+namespace penumbra {
+namespace {
+
+using Kind = Generator::Kind;
+using Cycle = std::vector<Generator>;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void merge_repeats(Cycle& c) {
+  Cycle out;
+  out.reserve(c.size());
+  for (const Generator& g : c)
+    if (out.empty() || out.back() != g) out.push_back(g);
+  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  c = std::move(out);
+}
+
+void min_rotation(Cycle& c) {
+  const size_t m = c.size();
+  size_t best = 0;
+  for (size_t r = 1; r < m; ++r)
+    for (size_t i = 0; i < m; ++i) {
+      const Generator &x = c[(r + i) % m], &y = c[(best + i) % m];
+      if (x != y) {
+        if (x < y) best = r;
+        break;
+      }
+    }
+  std::rotate(c.begin(), c.begin() + best, c.end());
+}
+
+uint32_t pack(Generator g) { return (uint32_t(g.kind) << 28) | (uint32_t(g.id + 1) & 0x0FFFFFFFu); }
+Generator unpack(uint32_t p) { return Generator{Kind(p >> 28), int(p & 0x0FFFFFFFu) - 1}; }
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+// ---------------------------------------------------------------------------------------
+// The scene seen from σ: what the candidates' validation needs, precomputed once.
+
+struct Context {
+  const Polyhedra& mesh;
+  const LightPolygon& L;
+  double scale = 1;   // σ's size
+  double diag = 1;    // the scene's
+  std::vector<std::vector<int>> vertex_edges, face_edges;
+  std::vector<std::vector<std::pair<int, Vec3>>> edge_inward;  // (face, direction into it)
+  std::vector<char> face_occludes, face_crosses;               // some part in front of σ; cut by σ's plane
+  std::vector<std::array<int, 2>> light_vertex_edges;          // flattened σ vertex → its two edges
+  std::vector<std::array<Vec2, 2>> light_edges;                // flattened σ edge → its end points
+  std::vector<Vec2> probes;                                    // points of σ for the global check
+
+  Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
+    scale = std::sqrt(std::max(L.area, 1e-300));
+    diag = std::max(mesh.diagonal(), 1e-300);
+    const double eps = 1e-9 * diag;
+    vertex_edges.resize(mesh.vertices.size());
+    std::unordered_map<uint64_t, int> edge_of;
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Edge& E = mesh.edges[e];
+      vertex_edges[E.v0].push_back(e);
+      vertex_edges[E.v1].push_back(e);
+      edge_of[(uint64_t(std::min(E.v0, E.v1)) << 32) | uint64_t(std::max(E.v0, E.v1))] = e;
+    }
+    face_edges.resize(mesh.faces.size());
+    face_occludes.assign(mesh.faces.size(), 0);
+    face_crosses.assign(mesh.faces.size(), 0);
+    edge_inward.resize(mesh.edges.size());
+    for (int f = 0; f < int(mesh.faces.size()); ++f) {
+      const Face& F = mesh.faces[f];
+      bool above = false, below = false;
+      for (const auto& loop : F.loops)
+        for (int v : loop) {
+          const double h = L.height(mesh.vertices[v]);
+          above |= h > eps;
+          below |= h < -eps;
+        }
+      face_occludes[f] = f != L.face && above;
+      face_crosses[f] = f != L.face && above && below;
+      for (const auto& loop : F.loops)
+        for (size_t i = 0; i < loop.size(); ++i) {
+          const int a = loop[i], b = loop[(i + 1) % loop.size()];
+          auto it = edge_of.find((uint64_t(std::min(a, b)) << 32) | uint64_t(std::max(a, b)));
+          if (it == edge_of.end()) continue;
+          face_edges[f].push_back(it->second);
+          if (face_occludes[f])
+            edge_inward[it->second].push_back({f, cross(F.normal, mesh.vertices[b] - mesh.vertices[a])});
+        }
+    }
+    int base = 0;
+    for (const auto& loop : L.loops_2d) {
+      const int m = int(loop.size());
+      for (int i = 0; i < m; ++i) {
+        light_vertex_edges.push_back({base + (i + m - 1) % m, base + i});
+        light_edges.push_back({loop[i], loop[(i + 1) % m]});
+      }
+      base += m;
+    }
+    Vec2 c{0, 0};
+    double w = 0;
+    for (const auto& t : L.triangles) {
+      const Vec2 a = L.to_2d(t[0]), b = L.to_2d(t[1]), d = L.to_2d(t[2]);
+      const Vec2 g{(a.x + b.x + d.x) / 3, (a.y + b.y + d.y) / 3};
+      const double area = std::fabs((b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y));
+      c.x += area * g.x; c.y += area * g.y; w += area;
+      if (probes.size() < 4) probes.push_back(g);
+    }
+    // Just inside each of σ's corners (where a corner newly seen or hidden shows first).
+    for (const auto& loop : L.loops_2d)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec2 p = loop[(i + loop.size() - 1) % loop.size()], v = loop[i], n = loop[(i + 1) % loop.size()];
+        const double lp = std::hypot(p.x - v.x, p.y - v.y), ln = std::hypot(n.x - v.x, n.y - v.y);
+        if (!(lp > 0) || !(ln > 0)) continue;
+        const Vec2 d{(p.x - v.x) / lp + (n.x - v.x) / ln, (p.y - v.y) / lp + (n.y - v.y) / ln};
+        const double ld = std::hypot(d.x, d.y);
+        if (!(ld > 0)) continue;
+        const Vec2 x{v.x + 1e-7 * scale * d.x / ld, v.y + 1e-7 * scale * d.y / ld};
+        if (L.contains(x)) probes.push_back(x);
+      }
+    if (w > 0) {
+      c = {c.x / w, c.y / w};
+      if (L.contains(c)) probes.push_back(c);
+      for (const Vec2& h : L.hull_2d) {
+        const Vec2 p{0.5 * (c.x + h.x), 0.5 * (c.y + h.y)};
+        if (L.contains(p)) probes.push_back(p);
+      }
+    }
+  }
+
+  /// The generators a curve's features can bring into or take out of a structure.
+  void generators_of(const Curve& c, std::vector<Generator>& out) const {
+    auto faces_of_edge = [&](int e) {
+      for (int f : mesh.edges[e].faces)
+        if (face_crosses[f]) out.push_back({Kind::face_in_light_plane, f});
+    };
+    for (int i = 0; i < c.generator_count; ++i) {
+      const Feature& ft = c.generators[i];
+      switch (ft.type) {
+        case Feature::Type::light_vertex:
+          if (ft.id >= 0 && ft.id < int(light_vertex_edges.size()))
+            for (int k : light_vertex_edges[ft.id]) out.push_back({Kind::light_edge, k});
+          break;
+        case Feature::Type::light_edge: out.push_back({Kind::light_edge, ft.id}); break;
+        case Feature::Type::scene_vertex:
+          for (int e : vertex_edges[ft.id]) {
+            out.push_back({Kind::scene_edge, e});
+            faces_of_edge(e);
+          }
+          break;
+        case Feature::Type::scene_edge:
+          out.push_back({Kind::scene_edge, ft.id});
+          faces_of_edge(ft.id);
+          break;
+        case Feature::Type::scene_face:
+          if (face_crosses[ft.id]) out.push_back({Kind::face_in_light_plane, ft.id});
+          for (int e : face_edges[ft.id]) out.push_back({Kind::scene_edge, e});
+          break;
+      }
+    }
+  }
+
+  /// Whether the open segment q → x (x on σ's plane) passes through face f's interior,
+  /// more than a margin from its boundary.
+  bool blocks(int f, Vec3 q, Vec3 x) const { return block_state(f, q, x) > 0; }
+  /// 1: through the interior; 0: within the margin of its boundary; -1: misses it.
+  int block_state(int f, Vec3 q, Vec3 x) const {
+    const Face& F = mesh.faces[f];
+    const double hq = dot(F.normal, q) - F.offset, hx = dot(F.normal, x) - F.offset;
+    const double tiny = 1e-12 * diag;
+    if (!((hq > tiny && hx < -tiny) || (hq < -tiny && hx > tiny))) return -1;
+    const Vec3 p = q + (hq / (hq - hx)) * (x - q);
+    if (p.x < F.bounds.lo.x - tiny || p.x > F.bounds.hi.x + tiny || p.y < F.bounds.lo.y - tiny ||
+        p.y > F.bounds.hi.y + tiny || p.z < F.bounds.lo.z - tiny || p.z > F.bounds.hi.z + tiny)
+      return -1;
+    // Drop the normal's dominant axis.
+    const Vec3 an{std::fabs(F.normal.x), std::fabs(F.normal.y), std::fabs(F.normal.z)};
+    const int axis = an.x >= an.y && an.x >= an.z ? 0 : an.y >= an.z ? 1 : 2;
+    auto to2 = [axis](Vec3 v) { return axis == 0 ? Vec2{v.y, v.z} : axis == 1 ? Vec2{v.z, v.x} : Vec2{v.x, v.y}; };
+    const Vec2 P = to2(p);
+    const double margin = 1e-9 * diag;
+    int winding = 0;
+    for (const auto& loop : F.loops)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec2 a = to2(mesh.vertices[loop[i]]), b = to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
+        const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+        double t = l2 > 0 ? ((P.x - a.x) * dx + (P.y - a.y) * dy) / l2 : 0;
+        t = std::clamp(t, 0.0, 1.0);
+        if (std::hypot(P.x - a.x - t * dx, P.y - a.y - t * dy) <= margin) return 0;
+        const double side = dx * (P.y - a.y) - (P.x - a.x) * dy;
+        if (a.y <= P.y) { if (b.y > P.y && side > 0) ++winding; }
+        else if (b.y <= P.y && side < 0) --winding;
+      }
+    return winding != 0 ? 1 : -1;
+  }
+};
+
+// A generator's line in σ's frame at q, a·x + b·y + c with (a, b) unit, oriented so that
+// the visible side is positive (`oriented` false when that could not be told).
+struct Line {
+  double a = 0, b = 0, c = 1;
+  bool ok = false, oriented = true;
+  double at(Vec2 x) const { return a * x.x + b * x.y + c; }
+};
+
+Line line_of(const Context& C, Generator g, Vec3 q, Vec3 n) {
+  const LightPolygon& L = C.L;
+  Line l;
+  auto plane = [&](Vec3 m, Vec3 x0) { l.a = dot(m, L.u); l.b = dot(m, L.v); l.c = dot(m, L.origin - x0); };
+  switch (g.kind) {
+    case Kind::light_edge: {
+      if (g.id < 0 || g.id >= int(C.light_edges.size())) return l;
+      const Vec2 a = C.light_edges[g.id][0], b = C.light_edges[g.id][1];
+      l.a = -(b.y - a.y); l.b = b.x - a.x; l.c = -(l.a * a.x + l.b * a.y);
+      break;
+    }
+    case Kind::scene_edge: {
+      if (g.id < 0 || g.id >= int(C.mesh.edges.size())) return l;
+      const Vec3 a = C.mesh.vertices[C.mesh.edges[g.id].v0], b = C.mesh.vertices[C.mesh.edges[g.id].v1];
+      const Vec3 m = cross(a - q, b - a);
+      plane(m, q);
+      // The occluding faces lie on one side of Π(q, e) near e; the visible side is the other.
+      int side = 0;
+      for (const auto& [f, inward] : C.edge_inward[g.id]) {
+        const double s = dot(m, inward);
+        if (std::fabs(s) <= 1e-14 * length(m) * length(inward)) continue;
+        const int sg = s > 0 ? 1 : -1;
+        if (side == 0) side = sg;
+        else if (side != sg) return l;  // not a silhouette from q
+      }
+      if (side == 0) l.oriented = false;
+      else if (side > 0) { l.a = -l.a; l.b = -l.b; l.c = -l.c; }
+      break;
+    }
+    case Kind::horizon: plane(n, q); break;
+    case Kind::face_in_light_plane: {
+      if (g.id < 0 || g.id >= int(C.mesh.faces.size())) return l;
+      const Face& f = C.mesh.faces[g.id];
+      l.a = dot(f.normal, L.u); l.b = dot(f.normal, L.v); l.c = dot(f.normal, L.origin) - f.offset;
+      const double hq = dot(f.normal, q) - f.offset;
+      if (std::fabs(hq) <= 1e-12 * C.diag) return l;
+      if (hq < 0) { l.a = -l.a; l.b = -l.b; l.c = -l.c; }
+      break;
+    }
+    case Kind::unknown: return l;
+  }
+  const double len = std::hypot(l.a, l.b);
+  if (!(len > 0) || !std::isfinite(len)) return l;
+  l.a /= len; l.b /= len; l.c /= len;
+  l.ok = true;
+  return l;
+}
+
+bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  auto orient = [](Vec2 p, Vec2 q, Vec2 r) { return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x); };
+  const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// Validation of candidate structures at one point q, with per-generator lines, per-vertex
+// verdicts and per-cycle verdicts memoized across the candidates.
+class Validator {
+ public:
+  Validator(const Context& C, Vec3 q, Vec3 n, int receiver, std::vector<int> local_faces)
+      : C_(C), q_(q), n_(n), receiver_(receiver), faces_(std::move(local_faces)) {
+    // The nearby occluders' edges projected from q onto σ's plane (the part between σ's
+    // plane and q): no piece of them may lie strictly inside the visible part.
+    const double hq = C_.L.height(q_);
+    std::vector<int> edges;
+    for (int f : faces_)
+      if (f != receiver_) edges.insert(edges.end(), C_.face_edges[f].begin(), C_.face_edges[f].end());
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (int e : edges) {
+      if (C_.mesh.edges[e].flat) continue;
+      Vec3 a = C_.mesh.vertices[C_.mesh.edges[e].v0], b = C_.mesh.vertices[C_.mesh.edges[e].v1];
+      double ha = C_.L.height(a), hb = C_.L.height(b);
+      const double top = hq * (1 - 1e-6);
+      // Clip to 0 ≤ h ≤ top.
+      auto clip = [&](double level, bool keep_above) {
+        const bool ia = keep_above ? ha >= level : ha <= level, ib = keep_above ? hb >= level : hb <= level;
+        if (ia && ib) return true;
+        if (!ia && !ib) return false;
+        const double t = (level - ha) / (hb - ha);
+        const Vec3 x = a + t * (b - a);
+        if (!ia) { a = x; ha = level; } else { b = x; hb = level; }
+        return true;
+      };
+      if (!(hq > 0) || !clip(0, true) || !clip(top, false)) continue;
+      auto project = [&](Vec3 v, double hv) { return C_.L.to_2d(q_ + (hq / (hq - hv)) * (v - q_)); };
+      segments_.push_back({project(a, ha), project(b, hb)});
+    }
+  }
+
+  bool cycle_ok(const Cycle& c) { return cycle(c) != nullptr; }
+
+  bool valid(const Structure& s) {
+    if (s.empty()) return empty_valid();
+    double area = 0;
+    std::vector<const Ring2*> rings;
+    for (const Cycle& c : s) {
+      const Ring2* r = cycle(c);
+      if (!r) return false;
+      area += r->area;
+      rings.push_back(r);
+    }
+    const double tol = 1e-9 * C_.L.area;
+    if (!(area > 0) || area > C_.L.area + tol) return false;
+    // No nearby occluder's projected edge runs through the inside.
+    const double margin = 1e-9 * C_.scale;
+    for (const auto& [p0, p1] : segments_) {
+      std::vector<double> ts{0.0, 1.0};
+      for (const Ring2* r : rings)
+        for (size_t i = 0; i < r->pts.size(); ++i) {
+          const Vec2 a = r->pts[i], b = r->pts[(i + 1) % r->pts.size()];
+          const double dx = p1.x - p0.x, dy = p1.y - p0.y, ex = b.x - a.x, ey = b.y - a.y;
+          const double den = dx * ey - dy * ex;
+          if (den == 0) continue;
+          const double t = ((a.x - p0.x) * ey - (a.y - p0.y) * ex) / den;
+          const double u = ((a.x - p0.x) * dy - (a.y - p0.y) * dx) / den;
+          if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t);
+        }
+      std::sort(ts.begin(), ts.end());
+      for (size_t k = 0; k + 1 < ts.size(); ++k) {
+        const double t = 0.5 * (ts[k] + ts[k + 1]);
+        const Vec2 m{p0.x + t * (p1.x - p0.x), p0.y + t * (p1.y - p0.y)};
+        if (winding(rings, m, nullptr) <= 0) continue;
+        bool near = false;
+        for (const Ring2* r : rings) near |= distance_to(*r, m) <= margin;
+        if (!near) return false;
+      }
+    }
+    // Holes inside some outer ring; the probes inside exactly where σ is visible.
+    for (const Ring2* h : rings)
+      if (h->area < 0 && winding(rings, h->pts[0], h) <= 0) return false;
+    probe_visibility();
+    for (size_t i = 0; i < C_.probes.size(); ++i) {
+      if (probe_state_[i] == 0) continue;
+      const Vec2 p = C_.probes[i];
+      bool near = false;
+      for (const Ring2* r : rings) near |= distance_to(*r, p) < 1e-9 * C_.scale;
+      if (near) continue;
+      const bool inside = winding(rings, p, nullptr) > 0;
+      if (inside != (probe_state_[i] > 0)) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Ring2 {
+    std::vector<Vec2> pts;
+    double area = 0;
+  };
+  const Context& C_;
+  Vec3 q_, n_;
+  int receiver_;
+  std::vector<int> faces_;
+  std::map<Generator, Line> lines_;
+  std::map<std::pair<Generator, Generator>, bool> vertices_;
+  std::map<Cycle, std::unique_ptr<Ring2>> cycles_;  // null: invalid
+  std::vector<int> probe_state_;                    // +1 visible, -1 hidden, 0 unknown
+  std::vector<std::pair<Vec2, Vec2>> segments_;
+
+  const Line& line(Generator g) {
+    auto it = lines_.find(g);
+    if (it == lines_.end()) it = lines_.emplace(g, line_of(C_, g, q_, n_)).first;
+    return it->second;
+  }
+
+  static double distance_to(const Ring2& r, Vec2 p) {
+    double best = INFINITY;
+    for (size_t i = 0; i < r.pts.size(); ++i) {
+      const Vec2 a = r.pts[i], b = r.pts[(i + 1) % r.pts.size()];
+      const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+      const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
+    }
+    return best;
+  }
+
+  static int winding(const std::vector<const Ring2*>& rings, Vec2 q, const Ring2* skip) {
+    int w = 0;
+    for (const Ring2* r : rings) {
+      if (r == skip) continue;
+      const auto& loop = r->pts;
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
+        const double side = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
+        if (a.y <= q.y) { if (b.y > q.y && side > 0) ++w; }
+        else if (b.y <= q.y && side < 0) --w;
+      }
+    }
+    return w;
+  }
+
+  // +1 / -1 / 0 for a point of σ's plane seen from q, by every face.
+  int visibility(Vec2 p2) const {
+    const Vec3 p = C_.L.to_3d(p2);
+    const double h = dot(n_, p - q_);
+    if (std::fabs(h) < 1e-9 * C_.scale) return 0;
+    if (h < 0) return -1;
+    int state = 1;
+    for (int f = 0; f < int(C_.mesh.faces.size()); ++f)
+      if (f != receiver_ && C_.face_occludes[f]) {
+        const int b = C_.block_state(f, q_, p);
+        if (b > 0) return -1;
+        if (b == 0) state = 0;
+      }
+    return state;
+  }
+
+  void probe_visibility() {
+    if (!probe_state_.empty() || C_.probes.empty()) return;
+    for (const Vec2& p : C_.probes) probe_state_.push_back(visibility(p));
+  }
+
+  bool empty_valid() {
+    probe_visibility();
+    bool any = false;
+    for (int s : probe_state_) {
+      if (s > 0) return false;
+      any |= s < 0;
+    }
+    return any;
+  }
+
+  // The checks of one vertex: the meet of g0 (incoming edge) and g1 (outgoing) at x.
+  bool vertex(Generator g0, Generator g1, Vec2 x) {
+    auto key = std::pair(g0, g1);
+    if (auto it = vertices_.find(key); it != vertices_.end()) return it->second;
+    const bool v = vertex_checks(g0, g1, x);
+    vertices_.emplace(key, v);
+    return v;
+  }
+
+  bool on_feature(Generator g, Vec2 x, Vec3 x3) const {
+    const double tol = 1e-9;
+    if (g.kind == Kind::light_edge) {
+      const Vec2 a = C_.light_edges[g.id][0], b = C_.light_edges[g.id][1];
+      const double dx = b.x - a.x, dy = b.y - a.y;
+      const double s = ((x.x - a.x) * dx + (x.y - a.y) * dy) / (dx * dx + dy * dy);
+      return s >= -tol && s <= 1 + tol;
+    }
+    if (g.kind == Kind::scene_edge) {
+      const Vec3 a = C_.mesh.vertices[C_.mesh.edges[g.id].v0], b = C_.mesh.vertices[C_.mesh.edges[g.id].v1];
+      const Vec3 d = x3 - q_, w = b - a, cw = cross(d, w);
+      const double den = dot(cw, cw);
+      if (!(den > 0)) return false;
+      const double s = -dot(cross(d, a - q_), cw) / den;
+      const Vec3 p = a + s * w;
+      const double t = dot(p - q_, d) / dot(d, d);
+      return s >= -tol && s <= 1 + tol && t > 0 && t <= 1 + tol;
+    }
+    return true;
+  }
+
+  bool vertex_checks(Generator g0, Generator g1, Vec2 x) {
+    const Vec3 x3 = C_.L.to_3d(x);
+    if (!on_feature(g0, x, x3) || !on_feature(g1, x, x3)) return false;
+    const bool on_light = g0.kind == Kind::light_edge || g1.kind == Kind::light_edge;
+    if (!on_light && !C_.L.contains(x)) return false;
+    const bool on_horizon = g0.kind == Kind::horizon || g1.kind == Kind::horizon;
+    if (!on_horizon && dot(n_, x3 - q_) < -1e-12 * C_.scale) return false;
+    // Not hidden behind a nearby face other than those of its own generators.
+    auto own = [&](int f) {
+      for (Generator g : {g0, g1}) {
+        if (g.kind == Kind::face_in_light_plane && g.id == f) return true;
+        if (g.kind == Kind::scene_edge)
+          for (int h : C_.mesh.edges[g.id].faces)
+            if (h == f) return true;
+      }
+      return false;
+    };
+    for (int f : faces_)
+      if (f != receiver_ && !own(f) && C_.blocks(f, q_, x3)) return false;
+    return true;
+  }
+
+  const Ring2* cycle(const Cycle& c) {
+    auto it = cycles_.find(c);
+    if (it != cycles_.end()) return it->second.get();
+    auto r = build(c);
+    const Ring2* out = r.get();
+    cycles_.emplace(c, std::move(r));
+    return out;
+  }
+
+  std::unique_ptr<Ring2> build(const Cycle& c) {
+    const size_t m = c.size();
+    if (m < 3) return nullptr;
+    std::vector<const Line*> ls;
+    for (const Generator& g : c) {
+      const Line& l = line(g);
+      if (!l.ok) return nullptr;
+      ls.push_back(&l);
+    }
+    auto r = std::make_unique<Ring2>();
+    r->pts.resize(m);
+    for (size_t i = 0; i < m; ++i) {  // vertex i starts edge i: the meet of edges i−1 and i
+      const Line &l0 = *ls[(i + m - 1) % m], &l1 = *ls[i];
+      const double w = l0.a * l1.b - l0.b * l1.a;
+      if (std::fabs(w) < 1e-12) return nullptr;
+      r->pts[i] = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
+      if (!std::isfinite(r->pts[i].x) || !std::isfinite(r->pts[i].y)) return nullptr;
+    }
+    // Every edge runs along its line with the visible side on its left, with positive length.
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2 a = r->pts[i], b = r->pts[(i + 1) % m];
+      const double along = (b.x - a.x) * ls[i]->b - (b.y - a.y) * ls[i]->a;
+      if (ls[i]->oriented ? !(along > 0) : !(std::fabs(along) > 0)) return nullptr;
+    }
+    for (size_t i = 0; i < m; ++i)
+      for (size_t j = i + 2; j < m; ++j) {
+        if (i == 0 && j == m - 1) continue;
+        if (segments_cross(r->pts[i], r->pts[(i + 1) % m], r->pts[j], r->pts[(j + 1) % m])) return nullptr;
+      }
+    for (size_t i = 0; i < m; ++i)
+      if (!vertex(c[(i + m - 1) % m], c[i], r->pts[i])) return nullptr;
+    double a2 = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2 a = r->pts[i], b = r->pts[(i + 1) % m];
+      a2 += a.x * b.y - a.y * b.x;
+    }
+    r->area = 0.5 * a2;
+    return r;
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// Candidate structures one crossing away from `s`, with G the generators the crossed
+// curves involve.
+
+Cycle slice(const Cycle& c, size_t from, size_t count) {
+  Cycle out;
+  for (size_t k = 0; k < count; ++k) out.push_back(c[(from + k) % c.size()]);
+  return out;
+}
+
+template <class TriangleOk>
+void candidates(const Structure& s, const std::vector<Generator>& G, int source, std::map<Structure, int>& out,
+                TriangleOk&& triangle_ok) {
+  auto in = [&](Generator g) { return std::binary_search(G.begin(), G.end(), g); };
+  auto emit = [&](Structure t) { out.emplace(canonical(std::move(t)), source); };
+  emit(s);
+  const size_t nc = s.size();
+  for (size_t ci = 0; ci < nc; ++ci) {
+    const Cycle& c = s[ci];
+    const size_t m = c.size();
+    auto with = [&](std::vector<Cycle> replacement) {
+      Structure t;
+      for (size_t k = 0; k < nc; ++k)
+        if (k != ci) t.push_back(s[k]);
+      for (auto& r : replacement) t.push_back(std::move(r));
+      emit(std::move(t));
+    };
+    bool all = true;
+    for (const Generator& g : c) all &= in(g);
+    if (all) with({});  // a cycle of G vanishes
+    for (size_t i = 0; i < m; ++i) {
+      const Generator a = c[i], b = c[(i + 1) % m];
+      // A vertex of another cycle e touching c's edge a: … e[j] a c[i+1..i−1] a e[j+1] ….
+      if (in(a))
+        for (size_t cj = ci + 1; cj < nc; ++cj) {
+          const Cycle& e = s[cj];
+          const size_t me = e.size();
+          for (size_t j = 0; j < me; ++j) {
+            if (!in(e[j]) || !in(e[(j + 1) % me])) continue;
+            Cycle t = slice(e, j + 1, me);  // starts at e[j+1], ends at e[j]
+            t.push_back(a);
+            Cycle x = slice(c, i + 1, m - 1);
+            t.insert(t.end(), x.begin(), x.end());
+            t.push_back(a);
+            Structure u;
+            for (size_t k = 0; k < nc; ++k)
+              if (k != ci && k != cj) u.push_back(s[k]);
+            u.push_back(std::move(t));
+            emit(std::move(u));
+          }
+        }
+      if (!in(a) || !in(b)) continue;
+      // Insert g between a and b.
+      for (const Generator& g : G) {
+        if (g == a || g == b) continue;
+        Cycle d = c;
+        d.insert(d.begin() + i + 1, g);
+        with({d});
+      }
+      // Delete b (between a and the next).
+      // (Replacements and notches are handled below, per position.)
+      if (m > 3 && in(c[(i + 2) % m])) {
+        Cycle d = c;
+        d.erase(d.begin() + (i + 1) % m);
+        with({d});
+      }
+      // Split at darts i and j: [c_{i+1}..c_j], [c_{j+1}..c_i].
+      for (size_t j = i + 1; j < m; ++j) {
+        if (!in(c[j]) || !in(c[(j + 1) % m])) continue;
+        with({slice(c, i + 1, j - i), slice(c, j + 1, m - (j - i))});
+      }
+      // Vertex (a, b) touching the same cycle's edge g at k: [g … a], [b … g].
+      for (size_t k = 0; k < m; ++k) {
+        if (k == i || k == (i + 1) % m || !in(c[k])) continue;
+        const size_t to_a = (i + m - k) % m;  // g at k, …, a at k + to_a
+        Cycle first = slice(c, k, to_a + 1), second = slice(c, i + 1, (k + m - (i + 1)) % m);
+        second.push_back(c[k]);
+        with({first, second});
+      }
+      // Merges with another cycle.
+      for (size_t cj = ci + 1; cj < nc; ++cj) {
+        const Cycle& e = s[cj];
+        const size_t me = e.size();
+        auto merged = [&](Cycle joined) {
+          Structure t;
+          for (size_t k = 0; k < nc; ++k)
+            if (k != ci && k != cj) t.push_back(s[k]);
+          t.push_back(std::move(joined));
+          emit(std::move(t));
+        };
+        for (size_t j = 0; j < me; ++j) {
+          // Darts swap successors: c[..i], e[j+1..j], c[i+1..].
+          if (in(e[j]) && in(e[(j + 1) % me])) {
+            Cycle d = slice(c, i + 1, m);  // starts at b, ends at a
+            Cycle x = slice(e, j + 1, me);
+            Cycle t(x);
+            t.insert(t.end(), d.begin(), d.end());
+            merged(t);
+          }
+          // Vertex (a, b) of c touching e's edge g = e[j]: a g e[j+1..j-1] g b.
+          if (in(e[j])) {
+            Cycle t = slice(c, i + 1, m);  // b … a
+            t.push_back(e[j]);
+            Cycle x = slice(e, j + 1, me - 1);
+            t.insert(t.end(), x.begin(), x.end());
+            t.push_back(e[j]);
+            merged(t);
+          }
+        }
+      }
+    }
+  }
+  // Per position: replace c_i by another generator of G (the silhouette passing from one
+  // edge to the next); a notch "a g1 g2 a" cut into edge a (an occluder's corner crossing
+  // it) or closed again.
+  for (size_t ci = 0; ci < nc; ++ci) {
+    const Cycle& c = s[ci];
+    const size_t m = c.size();
+    auto with = [&](Cycle d) {
+      Structure t = s;
+      t[ci] = std::move(d);
+      emit(std::move(t));
+    };
+    for (size_t i = 0; i < m; ++i) {
+      const Generator a = c[i];
+      if (!in(a)) continue;
+      for (const Generator& g : G) {
+        if (g == a) continue;
+        Cycle d = c;
+        d[i] = g;
+        with(d);
+        for (const Generator& h : G) {
+          if (h == a || h == g) continue;
+          Cycle e = c;
+          e.insert(e.begin() + i + 1, {g, h, a});
+          with(e);
+        }
+      }
+      if (m >= 5 && c[(i + 3) % m] == a && in(c[(i + 1) % m]) && in(c[(i + 2) % m])) {
+        Cycle d;
+        for (size_t k = 0; k < m; ++k)
+          if (k != (i + 1) % m && k != (i + 2) % m && k != (i + 3) % m) d.push_back(c[k]);
+        d.insert(d.begin() + std::min(i + 1, d.size()), a);  // keeps a once after merging
+        with(d);
+      }
+    }
+  }
+  // A triangle of G appears (either orientation), if valid on its own.
+  for (size_t i = 0; i < G.size(); ++i)
+    for (size_t j = i + 1; j < G.size(); ++j)
+      for (size_t k = j + 1; k < G.size(); ++k)
+        for (const Cycle& tri : {Cycle{G[i], G[j], G[k]}, Cycle{G[i], G[k], G[j]}})
+          if (triangle_ok(tri)) {
+            Structure t = s;
+            t.push_back(tri);
+            emit(std::move(t));
+          }
+}
+
+}  // namespace
+
+Structure canonical(Structure s) {
+  Structure out;
+  for (Cycle& c : s) {
+    merge_repeats(c);
+    if (c.empty()) continue;
+    min_rotation(c);
+    out.push_back(std::move(c));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+size_t structure_bytes(const Structure& s) {
+  size_t b = sizeof(Structure) + s.capacity() * sizeof(Cycle);
+  for (const Cycle& c : s) b += c.capacity() * sizeof(Generator);
+  return b;
+}
+
+// ---------------------------------------------------------------------------------------
+// Features: a dart g → next for every consecutive pair (occurrence-numbered), and for a
+// generator that occurs more than once, its predecessor–successor triples too, which say
+// how to go on at it when the cycles are rebuilt.
+
+namespace {
+
+struct FeatureKey {
+  uint32_t a, b, c, k;
+  bool operator==(const FeatureKey&) const = default;
+};
+struct FeatureHash {
+  size_t operator()(const FeatureKey& f) const {
+    uint64_t h = (uint64_t(f.a) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(f.b) + 0x7F4A7C15ull + (uint64_t(f.c) << 21)) ^
+                 (uint64_t(f.k) << 47);
+    h ^= h >> 29;
+    h *= 0xBF58476D1CE4E5B9ull;
+    return size_t(h ^ (h >> 32));
+  }
+};
+
+std::vector<FeatureKey> features_of(const Structure& s) {
+  std::map<Generator, int> count;
+  for (const Cycle& c : s)
+    for (const Generator& g : c) ++count[g];
+  std::vector<std::array<uint32_t, 3>> raw;
+  for (const Cycle& c : s) {
+    const size_t m = c.size();
+    for (size_t i = 0; i < m; ++i) {
+      raw.push_back({pack(c[i]), pack(c[(i + 1) % m]), kNone});
+      if (count[c[i]] > 1) raw.push_back({pack(c[(i + m - 1) % m]), pack(c[i]), pack(c[(i + 1) % m])});
+    }
+  }
+  std::sort(raw.begin(), raw.end());
+  std::vector<FeatureKey> out;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    uint32_t k = 0;
+    if (i > 0 && raw[i] == raw[i - 1]) k = out.back().k + 1;
+    out.push_back({raw[i][0], raw[i][1], raw[i][2], k});
+  }
+  return out;
+}
+
+size_t symmetric_difference(const std::vector<uint32_t>& x, const std::vector<uint32_t>& y) {
+  size_t i = 0, j = 0, d = 0;
+  while (i < x.size() && j < y.size()) {
+    if (x[i] == y[j]) { ++i; ++j; }
+    else if (x[i] < y[j]) { ++i; ++d; }
+    else { ++j; ++d; }
+  }
+  return d + (x.size() - i) + (y.size() - j);
+}
+
+}  // namespace
+
+bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure& out) {
+  out.clear();
+  std::vector<const Feature*> darts, triples;
+  for (const Feature& f : fs) (f.c == kNone ? darts : triples).push_back(&f);
+  std::vector<char> used(darts.size(), 0), tused(triples.size(), 0);
+  for (size_t start = 0; start < darts.size(); ++start) {
+    if (used[start]) continue;
+    used[start] = 1;
+    Cycle cycle{unpack(darts[start]->a)};
+    uint32_t prev = darts[start]->a, cur = darts[start]->b;
+    for (size_t guard = 0;; ++guard) {
+      if (guard > darts.size()) return false;
+      // The darts out of cur: unused ones, and the start dart if it leaves cur (closing).
+      int choice = -1, options = 0;
+      uint32_t next = kNone;
+      for (size_t d = 0; d < darts.size(); ++d)
+        if (darts[d]->a == cur && (!used[d] || d == start)) {
+          if (options == 0) { ++options; next = darts[d]->b; choice = int(d); }
+          else if (darts[d]->b != next) ++options;
+          else if (size_t(choice) == start) choice = int(d);  // an unused copy before closing
+        }
+      if (options > 1) {  // a repeated generator: the triple (prev, cur, next) decides
+        choice = -1;
+        int t_choice = -1, t_options = 0;
+        for (size_t t = 0; t < triples.size(); ++t)
+          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur) {
+            if (t_choice < 0 || triples[t]->c != triples[t_choice]->c) ++t_options;
+            if (t_choice < 0) t_choice = int(t);
+          }
+        if (t_options != 1) return false;
+        tused[t_choice] = 1;
+        next = triples[t_choice]->c;
+        // Prefer an unused dart cur → next; the start dart only when it is the one.
+        for (size_t d = 0; d < darts.size(); ++d)
+          if (darts[d]->a == cur && darts[d]->b == next && !used[d]) { choice = int(d); break; }
+        if (choice < 0 && darts[start]->a == cur && darts[start]->b == next) choice = int(start);
+        if (choice < 0) return false;
+      } else if (options == 1) {
+        // Consume the matching triple too, if any (keeps the accounting exact).
+        for (size_t t = 0; t < triples.size(); ++t)
+          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur && triples[t]->c == next) {
+            tused[t] = 1;
+            break;
+          }
+      } else {
+        return false;
+      }
+      if (size_t(choice) == start) break;
+      used[choice] = 1;
+      cycle.push_back(unpack(cur));
+      prev = cur;
+      cur = next;
+    }
+    out.push_back(std::move(cycle));
+  }
+  out = canonical(std::move(out));
+  return true;
+}
+
+BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options) {
+  const auto t_start = Clock::now();
+  const Polyhedra& mesh = graph.mesh();
+  const LightPolygon& L = graph.light();
+  const auto& regions = graph.regions();
+  const auto& curves = graph.curves();
+  const size_t r = regions.size();
+  stats_.regions = r;
+  const Context C(mesh, L);
+  const OccluderSet occluders(mesh, L);
+  materialized_.assign(r, {});
+  derived_from_.assign(r, -1);
+
+  // Adjacency with the generators each crossing involves.
+  const auto crossings = graph.crossings();
+  std::vector<std::vector<std::pair<int, int>>> adjacent(r);  // (neighbour, crossing)
+  std::vector<std::vector<Generator>> crossing_generators(crossings.size());
+  for (size_t k = 0; k < crossings.size(); ++k) {
+    adjacent[crossings[k].a].push_back({crossings[k].b, int(k)});
+    adjacent[crossings[k].b].push_back({crossings[k].a, int(k)});
+  }
+  tbb::parallel_for(size_t(0), crossings.size(), [&](size_t k) {
+    auto& G = crossing_generators[k];
+    G.push_back({Kind::horizon, 0});
+    for (int c : crossings[k].curves)
+      if (c >= 0 && c < int(curves.size())) C.generators_of(curves[c], G);
+    std::sort(G.begin(), G.end());
+    G.erase(std::unique(G.begin(), G.end()), G.end());
+  });
+
+  // Regions of a face are contiguous: walk each face on its own.
+  std::vector<std::pair<int, int>> face_ranges;
+  for (size_t i = 0; i < r;) {
+    size_t j = i;
+    while (j < r && regions[j].face == regions[i].face) ++j;
+    face_ranges.push_back({int(i), int(j)});
+    i = j;
+  }
+  std::vector<int> order(r, -1);  // resolution order, per face then globally offset
+  std::mutex stats_mutex;
+  const bool debug = std::getenv("PENUMBRA_TRAVERSAL_DEBUG") != nullptr;
+  tbb::parallel_for(size_t(0), face_ranges.size(), [&](size_t fr) {
+    const auto [lo, hi] = face_ranges[fr];
+    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0;
+    double oracle_seconds = 0;
+    auto oracle = [&](int id) {
+      const auto t = Clock::now();
+      const Region& R = regions[id];
+      materialized_[id] = canonical(structure_of(occluders.backprojection(R.sample, mesh.faces[R.face].normal, R.face)));
+      oracle_seconds += since(t);
+    };
+    std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0), deferred(size_t(hi - lo), 0);
+    int next_order = lo;
+    for (int root = lo; root < hi; ++root) {
+      if (resolved[root - lo]) continue;
+      oracle(root);
+      ++roots;
+      resolved[root - lo] = 1;
+      order[root] = next_order++;
+      std::vector<int> queue;
+      size_t head = 0;
+      auto push_neighbours = [&](int id) {
+        for (const auto& [nb, k] : adjacent[id])
+          if (!resolved[nb - lo] && !queued[nb - lo]) {
+            queued[nb - lo] = 1;
+            queue.push_back(nb);
+          }
+      };
+      push_neighbours(root);
+      while (head < queue.size()) {
+        const int id = queue[head++];
+        const Region& R = regions[id];
+        // Generators and faces of every crossing into id from a resolved neighbour.
+        std::vector<std::pair<int, int>> sources;  // (neighbour, crossing)
+        std::vector<int> faces;
+        bool unknown = false;
+        auto add_faces = [&](Generator g) {
+          if (g.kind == Kind::scene_edge)
+            for (int f : mesh.edges[g.id].faces)
+              if (C.face_occludes[f]) faces.push_back(f);
+          if (g.kind == Kind::face_in_light_plane) faces.push_back(g.id);
+        };
+        for (const auto& [nb, k] : adjacent[id]) {
+          if (!resolved[nb - lo]) continue;
+          sources.push_back({nb, k});
+          for (const Cycle& c : materialized_[nb])
+            for (const Generator& g : c) {
+              unknown |= g.kind == Kind::unknown;
+              add_faces(g);
+            }
+          for (int c : crossings[k].curves) unknown |= c < 0;
+          for (const Generator& g : crossing_generators[k]) add_faces(g);
+        }
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        int accepted = 0;
+        int winner_source = -1;
+        Structure winner;
+        if (!unknown) {
+          Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
+          std::map<Structure, int> cands;
+          for (const auto& [nb, k] : sources)
+            candidates(materialized_[nb], crossing_generators[k], nb, cands,
+                       [&](const Cycle& tri) { return V.cycle_ok(tri); });
+          for (auto& [s, src] : cands) {
+            ++tested;
+            if (V.valid(s)) {
+              ++accepted;
+              winner = s;
+              winner_source = src;
+              if (accepted > 1) break;
+            }
+          }
+        }
+        if (accepted != 1 && !deferred[id - lo]) {
+          // Try again once the walk has reached more of its neighbours.
+          bool more = false;
+          for (const auto& [nb, k] : adjacent[id]) more |= !resolved[nb - lo];
+          if (more) {
+            deferred[id - lo] = 1;
+            queue.push_back(id);
+            continue;
+          }
+        }
+        if (accepted == 1) {
+          materialized_[id] = std::move(winner);
+          derived_from_[id] = winner_source;
+          ++derived;
+        } else {
+          oracle(id);
+          ++fallbacks;
+          ambiguous += accepted > 1;
+          if (debug) {
+            std::lock_guard lock(stats_mutex);
+            std::fprintf(stderr, "fallback region %d (%d valid): truth %s\n", id, accepted,
+                         to_string(materialized_[id]).c_str());
+            for (const auto& [nb, k] : sources) {
+              std::fprintf(stderr, "  from %d: %s  G:", nb, to_string(materialized_[nb]).c_str());
+              for (const Generator& g : crossing_generators[k]) std::fprintf(stderr, " %s", to_string(Structure{{g}}).c_str());
+              std::fprintf(stderr, "  curves:");
+              for (int c : crossings[k].curves)
+                if (c >= 0) {
+                  std::fprintf(stderr, " %s(", to_string(curves[c].kind));
+                  for (int f = 0; f < curves[c].generator_count; ++f) std::fprintf(stderr, "%s ", to_string(curves[c].generators[f]).c_str());
+                  std::fprintf(stderr, ")");
+                }
+              std::fprintf(stderr, "\n");
+            }
+            if (!unknown) {
+              Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, {});
+              std::map<Structure, int> cands;
+              for (const auto& [nb, k] : sources)
+                candidates(materialized_[nb], crossing_generators[k], nb, cands,
+                           [&](const Cycle& tri) { return true; });
+              std::fprintf(stderr, "  truth among candidates: %d\n", int(cands.count(materialized_[id])));
+              for (const auto& [nb, k] : sources) {
+                for (const Cycle& c : materialized_[nb])
+                  for (const Generator& g : c) add_faces(g);
+                for (const Generator& g : crossing_generators[k]) add_faces(g);
+              }
+              Validator V2(C, R.sample, mesh.faces[R.face].normal, R.face, faces);
+              for (const auto& [s2, src] : cands)
+                if (V2.valid(s2)) std::fprintf(stderr, "  valid: %s\n", to_string(s2).c_str());
+            }
+          }
+        }
+        resolved[id - lo] = 1;
+        order[id] = next_order++;
+        push_neighbours(id);
+      }
+    }
+    std::lock_guard lock(stats_mutex);
+    stats_.roots += roots;
+    stats_.derived += derived;
+    stats_.fallbacks += fallbacks;
+    stats_.ambiguous += ambiguous;
+    stats_.candidates += tested;
+    stats_.seconds_oracle += oracle_seconds;
+  });
+
+  // Features of every region, interned.
+  const auto t_tree = Clock::now();
+  std::unordered_map<FeatureKey, uint32_t, FeatureHash> intern;
+  std::vector<std::vector<uint32_t>> feats(r);
+  for (size_t i = 0; i < r; ++i) {
+    for (const FeatureKey& f : features_of(materialized_[i])) {
+      auto [it, fresh] = intern.emplace(f, uint32_t(features_.size()));
+      if (fresh) features_.push_back({f.a, f.b, f.c, f.k});
+      feats[i].push_back(it->second);
+    }
+    std::sort(feats[i].begin(), feats[i].end());
+  }
+  // Regions the features cannot rebuild unambiguously keep their structure whole.
+  {
+    std::vector<char> exception(r, 0);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) {
+      std::vector<Feature> fs;
+      for (uint32_t f : feats[i]) fs.push_back(features_[f]);
+      Structure s;
+      exception[i] = !rebuild(fs, s) || s != materialized_[i];
+    });
+    for (size_t i = 0; i < r; ++i)
+      if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
+  }
+  // Spanning forest: each region's parent is the neighbour resolved before it with the
+  // smallest change; roots hang from an empty structure.
+  std::vector<int> parent(r, -1);
+  std::vector<std::vector<int>> children(r);
+  std::vector<int> top;
+  for (size_t i = 0; i < r; ++i) {
+    size_t best = feats[i].size() + 1;
+    for (const auto& [nb, k] : adjacent[i])
+      if (order[nb] < order[i]) {
+        const size_t d = symmetric_difference(feats[i], feats[nb]);
+        if (d < best) { best = d; parent[i] = nb; }
+      }
+    if (parent[i] < 0 || best > feats[i].size()) {
+      parent[i] = -1;
+      top.push_back(int(i));
+    } else {
+      children[parent[i]].push_back(int(i));
+    }
+  }
+  // Preorder, and the intervals over which each feature is present.
+  preorder_.assign(r, 0);
+  std::vector<IntervalTree::Interval> intervals;
+  std::vector<uint32_t> open(features_.size(), kNone);
+  static const std::vector<uint32_t> kEmpty;
+  uint32_t counter = 0;
+  struct Frame { int id; size_t child; };
+  auto diff = [](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y, std::vector<uint32_t>& only_x) {
+    only_x.clear();
+    std::set_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(only_x));
+  };
+  std::vector<uint32_t> gone, born;
+  for (int root : top) {
+    std::vector<Frame> stack{{root, 0}};
+    auto enter = [&](int id) {
+      preorder_[id] = counter;
+      const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
+      diff(up, feats[id], gone);
+      for (uint32_t f : gone) {
+        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
+        open[f] = kNone;
+      }
+      diff(feats[id], up, born);
+      for (uint32_t f : born) open[f] = counter;
+      ++counter;
+    };
+    auto leave = [&](int id) {
+      const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
+      diff(feats[id], up, born);
+      for (uint32_t f : born) {
+        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
+        open[f] = kNone;
+      }
+      diff(up, feats[id], gone);
+      for (uint32_t f : gone) open[f] = counter;
+    };
+    enter(root);
+    while (!stack.empty()) {
+      Frame& fr = stack.back();
+      if (fr.child < children[fr.id].size()) {
+        const int c = children[fr.id][fr.child++];
+        enter(c);
+        stack.push_back({c, 0});
+      } else {
+        leave(fr.id);
+        stack.pop_back();
+      }
+    }
+  }
+  stats_.intervals = intervals.size();
+  tree_ = IntervalTree(std::move(intervals));
+  stats_.features = features_.size();
+  stats_.exceptions = exceptions_.size();
+  for (size_t i = 0; i < r; ++i) stats_.bytes_materialized += structure_bytes(materialized_[i]);
+  stats_.bytes_traversal = tree_.bytes() + features_.capacity() * sizeof(Feature) +
+                           preorder_.capacity() * sizeof(uint32_t);
+  for (const auto& [id, s] : exceptions_) stats_.bytes_traversal += sizeof(int) + structure_bytes(s) + 16;
+  (void)t_tree;
+  stats_.seconds = since(t_start);
+
+  if (options.check) {
+    const auto t = Clock::now();
+    std::vector<char> bad(r, 0);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) {
+      const Region& R = regions[i];
+      const Structure truth =
+          canonical(structure_of(occluders.backprojection(R.sample, mesh.faces[R.face].normal, R.face)));
+      bad[i] = truth != materialized_[i];
+    });
+    for (size_t i = 0; i < r; ++i)
+      if (bad[i]) stats_.mismatched.push_back(int(i));
+    stats_.checked = r;
+    stats_.mismatches = stats_.mismatched.size();
+    stats_.seconds_check = since(t);
+  }
+  if (!options.keep_materialized) {
+    materialized_.clear();
+    materialized_.shrink_to_fit();
+  }
+}
+
+Structure BackprojectionTraversal::structure(int id) const {
+  if (auto it = exceptions_.find(id); it != exceptions_.end()) return it->second;
+  // In feature-id order, as when the build checked that the features rebuild it.
+  uint32_t ids[256];
+  size_t n = 0;
+  std::vector<uint32_t> more;
+  tree_.stab(preorder_[id], [&](uint32_t f) {
+    if (n < 256) ids[n++] = f;
+    else more.push_back(f);
+  });
+  more.insert(more.end(), ids, ids + n);
+  std::sort(more.begin(), more.end());
+  std::vector<Feature> fs;
+  fs.reserve(more.size());
+  for (uint32_t f : more) fs.push_back(features_[f]);
+  Structure s;
+  rebuild(fs, s);
+  return s;
+}
+
+}  // namespace penumbra

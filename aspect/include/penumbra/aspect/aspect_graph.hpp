@@ -31,6 +31,20 @@ struct AspectStats {
   double seconds_cast = 0, seconds_arrange = 0, seconds_structures = 0;
 };
 
+struct AspectGraphOptions {
+  /// Compute every region's structure by the brute-force oracle at its sample point. Off:
+  /// structures stay empty until set_structure (the Gigus–Canny–Seidel traversal,
+  /// radiosity/backprojection_traversal.hpp, retrieves them from one region per face).
+  bool brute_force_structures = true;
+};
+
+/// Two regions of one face (a < b) sharing at least one arrangement edge, with the curves
+/// (indices into curves(); -1 for the face's own boundary, -2 if unknown) those edges lie on.
+struct RegionCrossing {
+  int a = -1, b = -1;
+  std::vector<int> curves;
+};
+
 class AspectGraph {
  public:
   /// Reports progress as (stage, done, total) — stages "cast", "arrangements",
@@ -38,6 +52,8 @@ class AspectGraph {
   using ProgressCallback = std::function<void(const char* stage, long long done, long long total)>;
 
   AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const ProgressCallback& progress = {});
+  AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const AspectGraphOptions& options,
+              const ProgressCallback& progress = {});
   ~AspectGraph();
   AspectGraph(AspectGraph&&) noexcept;
 
@@ -57,6 +73,15 @@ class AspectGraph {
   /// Pairs of regions (lower id first, each pair once) that share an arrangement edge: the
   /// curve between them should change the structure, or it is spurious.
   std::vector<std::pair<int, int>> neighbours() const;
+
+  /// neighbours() with, for each pair, the curves of the arrangement edges they share:
+  /// crossing from a to b crosses exactly those curves.
+  std::vector<RegionCrossing> crossings() const;
+
+  /// Replaces a region's structure (e.g. one retrieved by the traversal).
+  void set_structure(int region, Structure s);
+
+  const Polyhedra& mesh() const { return mesh_; }
 
   /// Whether a face has an arrangement (σ can light it).
   bool lit(int face) const;

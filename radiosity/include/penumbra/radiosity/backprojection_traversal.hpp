@@ -1,2 +1,97 @@
-// Gigus–Canny–Seidel retrieval of every region's backprojection structure (work in progress).
+// Gigus–Canny–Seidel retrieval of every region's backprojection structure (Stewart & Ghali,
+// Section 4): the brute-force oracle computes one region per connected part of each face's
+// arrangement; every other region's structure follows from a neighbour's by the bounded
+// change that crossing the shared curve makes (a generator inserted or removed, a 3-cycle
+// born or dying, two darts swapping successors: a ring pinching in two or two merging),
+// chosen among the candidates as the only one geometrically valid at the region's sample
+// point — or, when none or several are, from the oracle (counted as a fallback).
+//
+// Storage: the regions are numbered in the preorder of a spanning tree of the region
+// adjacency (each region's parent the neighbour with the smallest change), every feature
+// of a structure (a dart g → next, and for a generator occurring twice its predecessor too)
+// lives over a few preorder intervals, and a region's structure is the stabbing query at
+// its index, O(log r + size). The materialized structures can be kept as a cache.
 #pragma once
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/interval_tree.hpp"
+
+namespace penumbra {
+
+/// structure_of's form made independent of where the oracle's rings start: consecutive
+/// repeats merged cyclically, each cycle rotated to its lexicographically smallest
+/// rotation, cycles sorted. Compare retrieved and brute-force structures in this form.
+Structure canonical(Structure s);
+
+struct TraversalOptions {
+  /// Also compute every region's brute-force structure at its sample and count mismatches.
+  bool check = false;
+  /// Keep every region's structure (queries as fast as before); the interval tree is
+  /// always built.
+  bool keep_materialized = true;
+};
+
+struct TraversalStats {
+  size_t regions = 0;
+  size_t roots = 0;         ///< first region of each connected part of a face: the oracle
+  size_t derived = 0;       ///< retrieved from a neighbour by one valid candidate
+  size_t fallbacks = 0;     ///< the oracle, because no candidate or several were valid
+  size_t ambiguous = 0;     ///< fallbacks with several valid candidates
+  size_t candidates = 0;    ///< distinct candidate structures validated
+  size_t checked = 0, mismatches = 0;   ///< with TraversalOptions::check
+  std::vector<int> mismatched;          ///< region ids whose retrieved structure ≠ the oracle's
+  size_t intervals = 0, features = 0, exceptions = 0;
+  size_t bytes_traversal = 0;     ///< interval tree + feature table + per-region index + exceptions
+  size_t bytes_materialized = 0;  ///< every region's Structure (vector headers + elements)
+  double seconds = 0;             ///< the whole retrieval (walk + tree), without the check
+  double seconds_oracle = 0;      ///< of which the oracle (roots and fallbacks), summed over threads
+  double seconds_check = 0;
+  /// Fallbacks over regions that are not roots (0 when there are none).
+  double fallback_fraction() const {
+    return regions > roots ? double(fallbacks) / double(regions - roots) : 0.0;
+  }
+};
+
+class BackprojectionTraversal {
+ public:
+  /// Retrieves the structure of every region of `graph` (built with or without its own
+  /// brute-force structures; they are not read).
+  explicit BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options = {});
+
+  /// Region `id`'s structure (canonical form) by a stabbing query in the interval tree.
+  Structure structure(int id) const;
+  /// The materialized structure (only while keep_materialized).
+  const Structure& materialized(int id) const { return materialized_[id]; }
+  bool has_materialized() const { return !materialized_.empty(); }
+  /// Moves the materialized structures out (e.g. into AspectGraph::set_structure).
+  std::vector<Structure> take_materialized() { return std::move(materialized_); }
+
+  /// The region's index in the walk (the preorder of the spanning tree).
+  uint32_t walk_index(int id) const { return preorder_[id]; }
+  /// The region the walk derived `id` from, -1 for roots and fallbacks.
+  int derived_from(int id) const { return derived_from_[id]; }
+  const TraversalStats& stats() const { return stats_; }
+
+ private:
+  struct Feature {
+    uint32_t a, b, c, k;  ///< packed generators (c = none for a dart a → b), occurrence k
+  };
+  std::vector<Feature> features_;
+  std::vector<uint32_t> preorder_;
+  std::vector<int> derived_from_;
+  IntervalTree tree_;
+  std::unordered_map<int, Structure> exceptions_;  ///< regions the features cannot rebuild
+  std::vector<Structure> materialized_;
+  TraversalStats stats_;
+
+  static bool rebuild(const std::vector<Feature>& fs, Structure& out);
+};
+
+/// Bytes of a structure held in a std::vector (headers and element storage, no allocator
+/// overhead).
+size_t structure_bytes(const Structure& s);
+
+}  // namespace penumbra
