@@ -1,1 +1,470 @@
+// The discontinuity-conforming mesh (radiosity/discontinuity_mesh.hpp) on every committed
+// scene with the real curves of all its lights: element areas sum to each face's area,
+// every curve runs along element edges, elements are CCW and non-degenerate, nodes are
+// duplicated exactly along D0 curves, refinement reduces the interpolation error, the
+// locator finds the element of random points, and the uniform mesh has about its target
+// count. Plus hand-made degenerate curves on a unit square.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <tuple>
+
+#include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/discontinuity_mesh.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+double luminance(Rgb e) { return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b; }
+
+// A scene, its aspect graphs, the curves of all lights, and the light function.
+struct Lit {
+  std::string name;
+  Scene scene;
+  std::unique_ptr<AspectIrradiance> aspect;
+  std::vector<Curve> curves;
+  std::function<double(int, Vec3)> light;
+  double seconds_graphs = 0;
+};
+
+std::vector<std::string> scene_paths() {
+  const fs::path dir = fs::path(PENUMBRA_SOURCE_DIR) / "scenes";
+  std::vector<std::string> out;
+  for (const fs::path& d : {dir, dir / "hard"})
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const Lit& lit(const std::string& path) {
+  static std::map<std::string, std::unique_ptr<Lit>> cache;
+  auto& slot = cache[path];
+  if (!slot) {
+    slot = std::make_unique<Lit>();
+    Lit& l = *slot;
+    l.name = fs::relative(path, fs::path(PENUMBRA_SOURCE_DIR) / "scenes").string();
+    l.scene = load_gltf(path);
+    const auto t0 = std::chrono::steady_clock::now();
+    l.aspect = std::make_unique<AspectIrradiance>(l.scene.mesh, l.scene.lights);
+    l.seconds_graphs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (size_t k = 0; k < l.aspect->light_count(); ++k) {
+      const auto& c = l.aspect->graph(k).curves();
+      l.curves.insert(l.curves.end(), c.begin(), c.end());
+    }
+    const Lit* self = &l;
+    l.light = [self](int face, Vec3 p) {
+      return luminance(self->aspect->irradiance(p, self->scene.mesh.faces[face].normal, face));
+    };
+  }
+  return *slot;
+}
+
+const std::string& cornell() {
+  static const std::string p = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell.gltf";
+  return p;
+}
+
+// Meshes per scene, built once for the structural tests.
+const DiscontinuityMesh& mesh_of(const std::string& path) {
+  static std::map<std::string, DiscontinuityMesh> cache;
+  auto it = cache.find(path);
+  if (it == cache.end()) {
+    const Lit& l = lit(path);
+    MeshParams p;
+    p.max_elements = 6000;
+    it = cache.emplace(path, build_discontinuity_mesh(l.scene.mesh, l.curves, l.light, p)).first;
+    const MeshStats& s = it->second.stats;
+    std::printf("%-36s curves %6zu  elements %6zu  nodes %6zu  constraints %6zu  d0-dup %4zu  steps %6zu  "
+                "evals %7zu  dropped %zu (area %.2g)  est.err %.4f  %.2f s (graphs %.2f s)\n",
+                l.name.c_str(), l.curves.size(), s.elements, s.nodes, s.constraint_segments,
+                s.d0_duplicated_nodes, s.refinement_steps, s.light_evaluations, s.dropped_elements,
+                s.dropped_area, s.max_error_estimate, s.seconds, l.seconds_graphs);
+  }
+  return it->second;
+}
+
+// Random points on a face, uniform by area, from its welded input triangles.
+Vec3 random_point(const Polyhedra& mesh, int f, std::mt19937_64& rng) {
+  const Face& face = mesh.faces[f];
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> cum;
+  double total = 0;
+  for (const auto& t : face.triangles) {
+    total += length(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+    cum.push_back(total);
+  }
+  const size_t k = std::lower_bound(cum.begin(), cum.end(), u(rng) * total) - cum.begin();
+  const auto& t = face.triangles[std::min(k, face.triangles.size() - 1)];
+  double b1 = u(rng), b2 = u(rng);
+  if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+  return (1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]];
+}
+
+double point_segment_distance(Vec3 p, Vec3 a, Vec3 b, double* param = nullptr) {
+  const Vec3 d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  if (param) *param = l2 > 0 ? dot(p - a, d) / l2 : 0.0;
+  return length(p - (a + t * d));
+}
+
+// Distance from p to the boundary of face f, and whether p is inside (winding in 2D).
+double boundary_distance(const Polyhedra& mesh, int f, Vec3 p) {
+  double d = INFINITY;
+  for (const auto& loop : mesh.faces[f].loops)
+    for (size_t i = 0; i < loop.size(); ++i)
+      d = std::min(d, point_segment_distance(p, mesh.vertices[loop[i]], mesh.vertices[loop[(i + 1) % loop.size()]]));
+  return d;
+}
+bool inside_face(const Polyhedra& mesh, int f, Vec3 p) {
+  const FaceFrame fr = FaceFrame::of(mesh, f);
+  const auto q = fr.to2(p);
+  int winding = 0;
+  for (const auto& loop : mesh.faces[f].loops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const auto a = fr.to2(mesh.vertices[loop[i]]), b = fr.to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
+      const double side = (b[0] - a[0]) * (q[1] - a[1]) - (q[0] - a[0]) * (b[1] - a[1]);
+      if (a[1] <= q[1]) { if (b[1] > q[1] && side > 0) ++winding; }
+      else if (b[1] <= q[1] && side < 0) --winding;
+    }
+  return winding != 0;
+}
+
+// Max and 99th-percentile relative error of linear interpolation of the light over the mesh
+// at random points (area-weighted over the whole scene), relative to the largest light value
+// met. Node values are the light a hair inside each element (so D0 nodes take their side's
+// limit), which is what a solver storing the direct light per node would interpolate.
+struct InterpolationError {
+  double max = 0, p99 = 0, mean = 0;
+};
+InterpolationError interpolation_error(const Lit& l, const DiscontinuityMesh& dm, int samples, uint64_t seed) {
+  const Polyhedra& mesh = l.scene.mesh;
+  const MeshLocator loc(mesh, dm);
+  std::mt19937_64 rng(seed);
+  std::vector<double> area_cum;
+  double total = 0;
+  for (const Face& f : mesh.faces) area_cum.push_back(total += f.area);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> errors;
+  double scale = 0;
+  for (int s = 0; s < samples; ++s) {
+    const int f = int(std::lower_bound(area_cum.begin(), area_cum.end(), u(rng) * total) - area_cum.begin());
+    const Vec3 p = random_point(mesh, f, rng);
+    std::array<double, 3> b;
+    const int e = loc.locate(f, p, b);
+    if (e < 0) continue;
+    const MeshElement& el = dm.elements[e];
+    Vec3 c{};
+    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
+    double interp = 0;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 x = dm.nodes[el.nodes[i]].position;
+      interp += b[i] * l.light(f, x + 1e-6 * (c - x));
+    }
+    const double truth = l.light(f, p);
+    scale = std::max(scale, truth);
+    errors.push_back(std::fabs(interp - truth));
+  }
+  InterpolationError r;
+  if (errors.empty() || scale <= 0) return r;
+  for (double& e : errors) { e /= scale; r.mean += e / double(errors.size()); }
+  std::sort(errors.begin(), errors.end());
+  r.max = errors.back();
+  r.p99 = errors[size_t(0.99 * double(errors.size() - 1))];
+  return r;
+}
+
+}  // namespace
+
+// (1) Per face, the elements tile the face: their areas (and the 3D areas of their node
+// triangles) sum to the face's area to 1e-9 relative, on every committed scene.
+TEST(DiscontinuityMesh, ElementAreasSumToFaceAreaOnEveryScene) {
+  for (const std::string& path : scene_paths()) {
+    const Lit& l = lit(path);
+    const DiscontinuityMesh& dm = mesh_of(path);
+    ASSERT_EQ(dm.face_elements.size(), l.scene.mesh.faces.size()) << l.name;
+    for (size_t f = 0; f < l.scene.mesh.faces.size(); ++f) {
+      const Face& face = l.scene.mesh.faces[f];
+      double sum = 0, sum3 = 0;
+      for (int e : dm.face_elements[f]) {
+        const MeshElement& el = dm.elements[e];
+        sum += el.area;
+        const Vec3 a = dm.nodes[el.nodes[0]].position, b = dm.nodes[el.nodes[1]].position, c = dm.nodes[el.nodes[2]].position;
+        sum3 += 0.5 * dot(cross(b - a, c - a), face.normal);
+      }
+      EXPECT_GT(dm.face_elements[f].size(), 0u) << l.name << " face " << f << " has no elements";
+      EXPECT_NEAR(sum, face.area, 1e-9 * face.area) << l.name << " face " << f;
+      EXPECT_NEAR(sum3, face.area, 1e-9 * face.area) << l.name << " face " << f;
+    }
+  }
+}
+
+// (3) No element has non-positive area; every one is CCW about its face's normal (in 3D,
+// from its nodes' positions), its nodes belong to its face, and it is listed under its face.
+TEST(DiscontinuityMesh, ElementsArePositiveAndCounterClockwise) {
+  for (const std::string& path : scene_paths()) {
+    const Lit& l = lit(path);
+    const DiscontinuityMesh& dm = mesh_of(path);
+    std::vector<int> listed(dm.elements.size(), -1);
+    for (size_t f = 0; f < dm.face_elements.size(); ++f)
+      for (int e : dm.face_elements[f]) listed[e] = int(f);
+    int bad = 0;
+    for (size_t e = 0; e < dm.elements.size(); ++e) {
+      const MeshElement& el = dm.elements[e];
+      const Face& face = l.scene.mesh.faces[el.face];
+      const Vec3 a = dm.nodes[el.nodes[0]].position, b = dm.nodes[el.nodes[1]].position, c = dm.nodes[el.nodes[2]].position;
+      const double a3 = 0.5 * dot(cross(b - a, c - a), face.normal);
+      bad += !(el.area > 0) || !(a3 > 0) || listed[e] != el.face;
+      for (int n : el.nodes) bad += dm.nodes[n].face != el.face;
+      // Below the stated drop tolerance an element would have been dropped.
+      bad += el.area < 1e-12 * face.area;
+    }
+    EXPECT_EQ(bad, 0) << l.name;
+    EXPECT_EQ(dm.stats.elements, dm.elements.size());
+    EXPECT_EQ(dm.stats.nodes, dm.nodes.size());
+    EXPECT_LE(dm.stats.dropped_area, 1e-9 * length(l.scene.mesh.bounds.diagonal()) * length(l.scene.mesh.bounds.diagonal()));
+  }
+}
+
+// (2) Every curve, clipped to its face, runs along element edges: points along it (away from
+// the face boundary by 1e-6 × diagonal) lie within 1e-8 × diagonal of an edge of the element
+// the locator puts them in.
+TEST(DiscontinuityMesh, CurvesAreCoveredByElementEdges) {
+  for (const std::string& path : scene_paths()) {
+    const Lit& l = lit(path);
+    const Polyhedra& mesh = l.scene.mesh;
+    const DiscontinuityMesh& dm = mesh_of(path);
+    const MeshLocator loc(mesh, dm);
+    const double diag = mesh.diagonal();
+    int samples = 0, missed = 0;
+    double worst = 0;
+    for (const Curve& c : l.curves)
+      for (int k = 0; k < 16; ++k) {
+        const Vec3 p = c.a + ((k + 0.5) / 16) * (c.b - c.a);
+        if (boundary_distance(mesh, c.face, p) < 1e-6 * diag || !inside_face(mesh, c.face, p)) continue;
+        std::array<double, 3> b;
+        const int e = loc.locate(c.face, p, b);
+        ASSERT_GE(e, 0);
+        const MeshElement& el = dm.elements[e];
+        double d = INFINITY;
+        for (int i = 0; i < 3; ++i)
+          d = std::min(d, point_segment_distance(p, dm.nodes[el.nodes[i]].position, dm.nodes[el.nodes[(i + 1) % 3]].position));
+        ++samples;
+        worst = std::max(worst, d / diag);
+        missed += d > 1e-8 * diag;
+      }
+    EXPECT_EQ(missed, 0) << l.name << ": " << missed << " of " << samples << " curve points off every edge (worst "
+                         << worst << " × diagonal)";
+  }
+}
+
+// (4) Nodes are duplicated exactly along D0 curves: on boxes_on_floor and the Cornell box,
+// the floor nodes on the contact outline come in pairs (one per side), and nodes on D1/D2
+// curves (away from D0 curves and face boundaries) are single.
+TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
+  for (const char* name : {"boxes_on_floor.glb", "cornell.gltf"}) {
+    const std::string path = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name;
+    const Lit& l = lit(path);
+    const Polyhedra& mesh = l.scene.mesh;
+    const DiscontinuityMesh& dm = mesh_of(path);
+    const double diag = mesh.diagonal(), tol = 1e-9 * diag;
+    std::map<std::tuple<int, double, double, double>, int> count;
+    for (const MeshNode& n : dm.nodes) ++count[{n.face, n.position.x, n.position.y, n.position.z}];
+    std::vector<std::vector<const Curve*>> d0(mesh.faces.size());
+    int d0_curves = 0;
+    for (const Curve& c : l.curves)
+      if (c.order == Order::d0) { d0[c.face].push_back(&c); ++d0_curves; }
+    EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
+    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0;
+    for (const MeshNode& n : dm.nodes) {
+      const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
+      bool on_d0_interior = false, near_d0 = false;
+      for (const Curve* c : d0[n.face]) {
+        double t;
+        const double d = point_segment_distance(n.position, c->a, c->b, &t);
+        if (d < tol) {
+          near_d0 = true;
+          const double len = length(c->b - c->a);
+          on_d0_interior |= t * len > 1e-6 * diag && (1 - t) * len > 1e-6 * diag;
+        }
+      }
+      if (on_d0_interior && boundary_distance(mesh, n.face, n.position) > 1e-6 * diag) {
+        ++pairs;
+        not_pairs += k != 2;
+        continue;
+      }
+      if (near_d0 || boundary_distance(mesh, n.face, n.position) < 1e-6 * diag) continue;
+      bool on_smooth = false;
+      for (const Curve& c : l.curves)
+        if (c.face == n.face && c.order != Order::d0 && point_segment_distance(n.position, c.a, c.b) < tol) on_smooth = true;
+      if (on_smooth) { ++singles; not_singles += k != 1; }
+    }
+    std::printf("%s: %d nodes inside D0 curves (%d not in a pair), %d on D1/D2 curves (%d duplicated); "
+                "d0_duplicated_nodes %zu\n", name, pairs, not_pairs, singles, not_singles, dm.stats.d0_duplicated_nodes);
+    EXPECT_GT(pairs, 0) << name;
+    EXPECT_EQ(not_pairs, 0) << name;
+    EXPECT_GT(singles, 0) << name;
+    EXPECT_EQ(not_singles, 0) << name;
+    EXPECT_GT(dm.stats.d0_duplicated_nodes, 0u) << name;
+  }
+}
+
+// (5) Refinement reduces the interpolation error on the Cornell box: the max relative error
+// at 4000 random points falls as the budget grows, and with curves it is below what the
+// plain (curve-free) mesh of the same procedure reaches.
+// Measured (tolerance 0.01): see the printed table; numbers are in the report/README.
+TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
+  const Lit& l = lit(cornell());
+  std::vector<InterpolationError> with, without;
+  const size_t budgets[] = {1000, 4000, 16000};
+  for (size_t budget : budgets) {
+    for (bool conform : {true, false}) {
+      MeshParams p;
+      p.max_elements = budget;
+      p.tolerance = 0.01;
+      p.conform_to_curves = conform;
+      const DiscontinuityMesh dm = build_discontinuity_mesh(l.scene.mesh, l.curves, l.light, p);
+      const InterpolationError e = interpolation_error(l, dm, 4000, 7);
+      (conform ? with : without).push_back(e);
+      std::printf("cornell %s budget %6zu: elements %6zu nodes %6zu steps %6zu evals %7zu %.2f s; "
+                  "estimate %.4f; at random points max %.4f p99 %.5f mean %.6f\n",
+                  conform ? "curves   " : "no curves", budget, dm.stats.elements, dm.stats.nodes,
+                  dm.stats.refinement_steps, dm.stats.light_evaluations, dm.stats.seconds,
+                  dm.stats.max_error_estimate, e.max, e.p99, e.mean);
+    }
+  }
+  EXPECT_LT(with[2].max, with[0].max);
+  EXPECT_LT(with[2].p99, with[0].p99);
+  EXPECT_LT(without[2].p99, without[0].p99);
+  EXPECT_LT(with[2].p99, without[2].p99);
+}
+
+// (6) The locator finds, for random points on every face, an element of that face whose
+// barycentrics reproduce the point; a point a rounding outside gets the nearest element
+// with clamped barycentrics.
+TEST(DiscontinuityMesh, LocatorFindsContainingElement) {
+  for (const std::string& path : scene_paths()) {
+    const Lit& l = lit(path);
+    const Polyhedra& mesh = l.scene.mesh;
+    const DiscontinuityMesh& dm = mesh_of(path);
+    const MeshLocator loc(mesh, dm);
+    std::mt19937_64 rng(11);
+    const double diag = mesh.diagonal();
+    int bad = 0;
+    for (int f = 0; f < int(mesh.faces.size()); ++f)
+      for (int s = 0; s < 50; ++s) {
+        const Vec3 p = random_point(mesh, f, rng);
+        std::array<double, 3> b;
+        const int e = loc.locate(f, p, b);
+        if (e < 0 || dm.elements[e].face != f) { ++bad; continue; }
+        Vec3 q{};
+        for (int i = 0; i < 3; ++i) q += b[i] * dm.nodes[dm.elements[e].nodes[i]].position;
+        bad += length(q - p) > 1e-9 * diag || std::min({b[0], b[1], b[2]}) < -1e-9;
+      }
+    EXPECT_EQ(bad, 0) << l.name;
+    // Just outside a boundary vertex: the nearest element, barycentrics clamped to it.
+    const Face& face = mesh.faces[0];
+    const Vec3 v = mesh.vertices[face.loops[0][0]];
+    const Vec3 centre = (mesh.faces[0].bounds.lo + mesh.faces[0].bounds.hi) / 2;
+    const Vec3 out = v + 1e-10 * diag * normalize(v - centre);
+    std::array<double, 3> b;
+    const int e = loc.locate(0, out, b);
+    ASSERT_GE(e, 0);
+    EXPECT_GE(std::min({b[0], b[1], b[2]}), 0.0);
+    EXPECT_NEAR(b[0] + b[1] + b[2], 1.0, 1e-12);
+    Vec3 q{};
+    for (int i = 0; i < 3; ++i) q += b[i] * dm.nodes[dm.elements[e].nodes[i]].position;
+    EXPECT_LT(length(q - out), 1e-8 * diag);
+  }
+}
+
+// (7) The uniform mesh has about its target count (within 15%) and similar-size elements.
+TEST(DiscontinuityMesh, UniformMeshHasAboutTheTargetCount) {
+  const Lit& l = lit(cornell());
+  for (size_t target : {2000, 8000}) {
+    const DiscontinuityMesh dm = build_uniform_mesh(l.scene.mesh, target);
+    double total = 0;
+    for (const MeshElement& e : dm.elements) total += e.area;
+    const double mean = total / double(dm.elements.size());
+    size_t within = 0;
+    for (const MeshElement& e : dm.elements) within += e.area > 0.2 * mean && e.area < 3 * mean;
+    std::printf("uniform cornell target %zu: %zu elements, %.0f%% with area in [0.2, 3] × mean, %.3f s\n", target,
+                dm.elements.size(), 100.0 * double(within) / double(dm.elements.size()), dm.stats.seconds);
+    EXPECT_NEAR(double(dm.elements.size()), double(target), 0.15 * double(target));
+    EXPECT_GT(double(within), 0.8 * double(dm.elements.size()));
+  }
+}
+
+// Degenerate curves on a unit square (z = 0, normal +z), each line one case: the mesh must
+// tile the square, every element positive, and the D0 segment gets its pairs.
+TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
+  TriangleSoup soup;
+  soup.triangles = {{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}}, {Vec3{0, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 0}}};
+  soup.group = {0, 0};
+  const Polyhedra mesh = build_polyhedra(soup);
+  ASSERT_EQ(mesh.faces.size(), 1u);
+  auto curve = [](Vec3 a, Vec3 b, Order o = Order::d2) { Curve c; c.face = 0; c.a = a; c.b = b; c.order = o; return c; };
+  const double r = 1e-15;  // a rounding
+  const std::vector<Curve> curves = {
+      curve({0.2, 0.5, 0}, {0.6, 0.5, 0}),                       // collinear overlapping pieces
+      curve({0.4, 0.5, 0}, {0.8, 0.5, 0}),
+      curve({0.5, 0.5, 0}, {0.6, 0.5, 0}),                       // contained in both
+      curve({0.3, -r, 0}, {0.3, 1 + r, 0}),                      // a rounding outside at both ends
+      curve({1e-13, 0.1, 0}, {1 - 1e-13, 0.1, 0}, Order::d1),    // touches the boundary a rounding short
+      curve({r, 0.9, 0}, {1, 0.9, 0}),                           // along y = 0.9, starting a rounding in
+      curve({0.0, 0.0, 0}, {1.0, r, 0}),                         // along the boundary edge y = 0
+      curve({0.7, 0.7, 0}, {0.7 + 1e-14, 0.7, 0}),               // tiny
+      curve({0.1, 0.2, 0}, {0.9, 0.8, 0}),                       // crosses several
+      curve({0.6, 0.3 + 1e-14, 0}, {0.6, 0.5 - 1e-14, 0}),       // T-junction, short by a rounding
+      curve({0.65, 0.3, 0}, {0.65, 0.5 + 1e-14, 0}),             // T-junction, past by a rounding
+      curve({0.2, 0.3, 0}, {0.9, 0.3, 0}, Order::d0),            // a contact line
+      curve({0.2, 0.3, 0}, {0.9, 0.3, 0}, Order::d0),            // ... twice
+      curve({0.2, 0.3 + 1e-16, 0}, {0.5, 0.3, 0}),               // a smooth curve a rounding along it
+      curve({-0.5, 0.5, 0}, {-0.1, 0.5, 0}),                     // outside the face entirely
+  };
+  // A light with a jump across y = 0.3 for x in (0.2, 0.9), smooth elsewhere.
+  auto light = [](int, Vec3 p) { return (p.y < 0.3 && p.x > 0.2 && p.x < 0.9 ? 0.2 : 1.0) + 0.3 * p.x * p.x; };
+  for (bool conform : {true, false}) {
+    MeshParams params;
+    params.max_elements = 3000;
+    params.conform_to_curves = conform;
+    const DiscontinuityMesh dm = build_discontinuity_mesh(mesh, curves, light, params);
+    double sum = 0;
+    int bad = 0;
+    for (const MeshElement& e : dm.elements) {
+      sum += e.area;
+      const Vec3 a = dm.nodes[e.nodes[0]].position, b = dm.nodes[e.nodes[1]].position, c = dm.nodes[e.nodes[2]].position;
+      bad += !(e.area >= 1e-12) || !(cross(b - a, c - a).z > 0);
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    EXPECT_EQ(bad, 0);
+    EXPECT_LE(dm.stats.elements, params.max_elements);
+    if (!conform) { EXPECT_EQ(dm.stats.d0_duplicated_nodes, 0u); continue; }
+    // Nodes strictly inside the contact line come in pairs; elsewhere single.
+    std::map<std::pair<double, double>, int> count;
+    for (const MeshNode& n : dm.nodes) ++count[{n.position.x, n.position.y}];
+    int on_line = 0, wrong = 0;
+    for (const auto& [xy, k] : count) {
+      const bool inside_line = std::fabs(xy.second - 0.3) < 1e-12 && xy.first > 0.2 + 1e-9 && xy.first < 0.9 - 1e-9;
+      on_line += inside_line;
+      const bool w = inside_line ? k != 2 : k != 1;
+      if (w) ADD_FAILURE() << "node at (" << xy.first << ", " << xy.second << ") appears " << k << " times";
+      wrong += w;
+    }
+    EXPECT_GT(on_line, 3);
+    EXPECT_EQ(wrong, 0);
+    EXPECT_EQ(dm.stats.d0_duplicated_nodes, size_t(on_line));
+    std::printf("square: %zu elements, %zu nodes, %d pairs on the contact line, dropped %zu (area %.2g), "
+                "%zu curves dropped\n", dm.stats.elements, dm.stats.nodes, on_line, dm.stats.dropped_elements,
+                dm.stats.dropped_area, dm.stats.curves_dropped);
+  }
+}

@@ -29,11 +29,30 @@ struct MeshParams {
   size_t max_elements = 20000;    ///< budget over all faces
   double tolerance = 0.02;        ///< refine while linear interpolation misses the light by more (relative)
   bool conform_to_curves = true;  ///< false: ignore the curves (a plain mesh, for comparison)
+  /// The error of an element is max |light − linear interpolation of its nodes| over its edge
+  /// midpoints and centroid, divided by the largest light value seen anywhere in the scene.
+  /// Base mesh first: split elements longer than base_edge × scene diagonal, using at most
+  /// base_budget × max_elements elements.
+  double base_edge = 1.0 / 12;
+  double base_budget = 0.25;
+  /// Never split an edge shorter than this × scene diagonal (the light jumps across D0 curves
+  /// and, without curves, across every shadow boundary: refinement must stop somewhere).
+  double min_edge = 1e-4;
+  /// Curve end points closer than this × scene diagonal to a face vertex or to another end
+  /// point are moved onto it (their floating-point end points miss by roundings).
+  double snap = 1e-9;
+  /// Elements whose area is below this × their face's area are dropped (slivers between a
+  /// constraint and a vertex a rounding off it; their total area is in MeshStats).
+  double area_tolerance = 1e-12;
 };
 
 struct MeshStats {
   size_t nodes = 0, elements = 0, constraint_segments = 0, d0_duplicated_nodes = 0, refinement_steps = 0;
   double seconds = 0;
+  size_t light_evaluations = 0, dropped_elements = 0, curves_dropped = 0;
+  double dropped_area = 0;         ///< total area of the dropped slivers
+  double max_error_estimate = 0;   ///< the largest element error left (relative, see MeshParams)
+  double light_scale = 0;          ///< the largest light value seen (the error's denominator)
 };
 
 struct DiscontinuityMesh {
@@ -48,6 +67,21 @@ struct DiscontinuityMesh {
 DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vector<Curve>& curves,
                                            const std::function<double(int face, Vec3 p)>& light,
                                            const MeshParams& params);
+
+/// A plain quality mesh (similar-size triangles, no curves, no light) with about
+/// `target_elements` elements over all faces, each face's share proportional to its area
+/// (every face keeps at least its boundary's triangulation).
+DiscontinuityMesh build_uniform_mesh(const Polyhedra& mesh, size_t target_elements);
+
+/// The 2D frame of a face's plane used by the mesher and the locator: origin at the first
+/// vertex of the first loop, u along its first edge, v = normal × u (so CCW in (u, v) is CCW
+/// about the normal).
+struct FaceFrame {
+  Vec3 origin, u, v;
+  static FaceFrame of(const Polyhedra& mesh, int face);
+  std::array<double, 2> to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
+  Vec3 to3(double a, double b) const { return origin + a * u + b * v; }
+};
 
 /// Finds the element of a face containing a point, with barycentric coordinates.
 class MeshLocator {
