@@ -157,6 +157,14 @@ double geometric(double rho, int m) {
   return s;
 }
 
+/// The estimators the parameters select; all must converge to the same answer.
+struct Mode {
+  const char* name;
+  bool mis;
+  int light_samples, rr_start;
+};
+constexpr Mode kModes[] = {{"mis", true, 1, 3}, {"nee", false, 1, 3}, {"cosine", true, 0, 3}, {"mis rr0", true, 2, 0}};
+
 class Furnace : public ::testing::TestWithParam<double> {};
 
 }  // namespace
@@ -171,6 +179,24 @@ TEST(FurnaceScene, IsAClosedInwardCube) {
   }
 }
 
+// Seen from outside, the furnace shows only the backs of one-sided faces: black, and no
+// light is reflected there (the lights face inward, so NEE finds nothing either).
+TEST(FurnaceScene, BacksOfOneSidedFacesAreBlack) {
+  const Scene scene = furnace({1, 1, 1}, 0.8);
+  const RayTracer tracer(scene.mesh);
+  const PathTracer pt(scene, tracer);
+  Pcg32 rng(2);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 o{0.5, 0.5, 3.0};
+    const Vec3 d = Vec3{rng.uniform(), rng.uniform(), 0} - o;
+    hits += tracer.intersect(o, d).hit;
+    const Rgb L = pt.radiance(o, d, {}, rng);
+    ASSERT_EQ(L.r + L.g + L.b, 0.0) << i;
+  }
+  EXPECT_EQ(hits, 2000);
+}
+
 // Every face emits Le and reflects ρ, so the radiance everywhere is Le + ρ Le + ρ² Le + … =
 // Le/(1−ρ). With max_bounces = N the camera ray's emission, NEE at the N + 1 vertices of the
 // path (each one more reflection) give Le·Σ_{k=0}^{N+1} ρ^k.
@@ -181,9 +207,13 @@ TEST_P(Furnace, RadianceSeenFromInsideIsLeOverOneMinusRho) {
   const RayTracer tracer(scene.mesh);
   const PathTracer pt(scene, tracer);
   Pcg32 rng(11);
+  for (const Mode& mode : kModes)
   for (int N : {-1, 0, 1, 2, 3}) {
     PathParams params;
     params.max_bounces = N;
+    params.mis = mode.mis;
+    params.light_samples = mode.light_samples;
+    params.rr_start = mode.rr_start;
     Accumulator acc;
     PathStats stats;
     for (int i = 0; i < 20000; ++i) {
@@ -191,13 +221,20 @@ TEST_P(Furnace, RadianceSeenFromInsideIsLeOverOneMinusRho) {
       acc.add(pt.radiance(o, uniform_sphere(rng), params, rng, &stats));
     }
     const double g = geometric(rho, N < 0 ? -1 : N + 1);
-    expect_within(acc.mean(), acc.sigma(), g * Le, 5, "rho " + std::to_string(rho) + " N " + std::to_string(N));
-    std::printf("  furnace rho %.1f max_bounces %2d: L/Le = %.5f ± %.5f (exact %.5f), %.2f vertices/path, longest %d\n",
-                rho, N, acc.mean().r / Le.r, acc.sigma().r / Le.r, g, double(stats.vertices) / stats.paths,
+    expect_within(acc.mean(), acc.sigma(), g * Le, 5,
+                  std::string(mode.name) + " rho " + std::to_string(rho) + " N " + std::to_string(N));
+    std::printf("  furnace %-7s rho %.1f max_bounces %2d: L/Le = %.5f ± %.5f (exact %.5f), %.2f vertices/path, longest %d\n",
+                mode.name, rho, N, acc.mean().r / Le.r, acc.sigma().r / Le.r, g, double(stats.vertices) / stats.paths,
                 stats.longest);
     if (N >= 0) {
       EXPECT_LE(stats.longest, N);
     }
+    // Without NEE every cosine ray meets an emitter's front with weight 1, so each vertex
+    // adds exactly T·Le: the truncated sums are exact, whatever the random numbers.
+    if (mode.light_samples == 0 && N >= 0)
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(channel(acc.mean(), c), g * channel(Le, c), 1e-12 * g) << "N " << N;
+      }
   }
 }
 
@@ -210,16 +247,24 @@ TEST_P(Furnace, IrradianceIsPiLeOverOneMinusRho) {
   const RayTracer tracer(scene.mesh);
   const PathTracer pt(scene, tracer);
   Pcg32 rng(12);
+  for (const Mode& mode : kModes)
   for (int N : {-1, 0, 1, 3}) {
     PathParams params;
     params.max_bounces = N;
-    params.light_samples = 2;
+    params.mis = mode.mis;
+    params.light_samples = mode.light_samples;
+    params.rr_start = mode.rr_start;
     const double g = kPi * geometric(rho, N);
-    for (const SurfacePoint& s : random_points(scene, 4, 99 + N, false, 0.05)) {
+    for (const SurfacePoint& s : random_points(scene, 2, 99 + N, false, 0.05)) {
       const RgbEstimate e = pt.irradiance(s.p, s.n, s.face, params, 20000, rng);
-      expect_within(e.value, e.sigma, g * Le, 5, "rho " + std::to_string(rho) + " N " + std::to_string(N));
-      std::printf("  furnace rho %.1f max_bounces %2d: E/(pi Le) = %.5f ± %.5f (exact %.5f)\n", rho, N,
+      expect_within(e.value, e.sigma, g * Le, 5,
+                    std::string(mode.name) + " rho " + std::to_string(rho) + " N " + std::to_string(N));
+      std::printf("  furnace %-7s rho %.1f max_bounces %2d: E/(pi Le) = %.5f ± %.5f (exact %.5f)\n", mode.name, rho, N,
                   e.value.r / (kPi * Le.r), e.sigma.r / (kPi * Le.r), g / kPi);
+      if (mode.light_samples == 0 && N >= 0)
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(channel(e.value, c), g * channel(Le, c), 1e-12 * g) << "N " << N;
+        }
     }
   }
 }
@@ -234,10 +279,12 @@ TEST(PathTracerDirect, MatchesOracleOnCornellBox) {
   const RayTracer tracer(scene.mesh);
   const PathTracer pt(scene, tracer);
   const DirectIrradianceOracle oracle(scene.mesh, scene.lights);
-  PathParams params;
-  params.max_bounces = 0;
   Pcg32 rng(5);
   const int N = 4096;
+  for (bool mis : {true, false}) {
+  PathParams params;
+  params.max_bounces = 0;
+  params.mis = mis;
   double sum_diff = 0, sum_var = 0;
   for (const SurfacePoint& s : random_points(scene, 120, 42, true)) {
     const Rgb exact = oracle.irradiance(s.p, s.n, s.face);
@@ -252,8 +299,10 @@ TEST(PathTracerDirect, MatchesOracleOnCornellBox) {
     sum_diff += e.value.r - exact.r;
     sum_var += e.sigma.r * e.sigma.r;
   }
-  EXPECT_LE(std::fabs(sum_diff), 5 * std::sqrt(sum_var));
-  std::printf("  cornell direct: summed bias %.4g (sigma %.4g) over 120 points\n", sum_diff, std::sqrt(sum_var));
+  EXPECT_LE(std::fabs(sum_diff), 5 * std::sqrt(sum_var)) << (mis ? "mis" : "nee");
+  std::printf("  cornell direct (%s): summed bias %.4g (sigma %.4g) over 120 points\n", mis ? "mis" : "nee", sum_diff,
+              std::sqrt(sum_var));
+  }
 }
 
 // A camera ray with max_bounces = 0 sees Le (front of an emitter) + ρ/π · E_direct at its hit.
@@ -326,17 +375,21 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
     total_area += s.mesh.faces[f].area * (s.material(f).double_sided ? 2 : 1);
   const double emitted = kPi * Le.r * s.lights[0].polygon.area;
   Pcg32 rng(3);
+  for (bool mis : {true, false}) {
+  PathParams params;
+  params.mis = mis;
   Accumulator absorbed;
   const auto t0 = std::chrono::steady_clock::now();
   for (const SurfacePoint& p : random_points(s, 6000, 8, false)) {
-    const RgbEstimate e = pt.irradiance(p.p, p.n, p.face, {}, 8, rng);
+    const RgbEstimate e = pt.irradiance(p.p, p.n, p.face, params, 8, rng);
     const Rgb rho = s.material(p.face).reflectance;
     absorbed.add(total_area * (Rgb{1 - rho.r, 1 - rho.g, 1 - rho.b} * e.value));
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   expect_within(absorbed.mean(), absorbed.sigma(), (kPi * s.lights[0].polygon.area) * Le, 5, "absorbed power");
-  std::printf("  closed room: absorbed %.4f ± %.4f W (red channel), emitted %.4f W; %.2f s\n", absorbed.mean().r,
-              absorbed.sigma().r, emitted, secs);
+  std::printf("  closed room (%s): absorbed %.4f ± %.4f W (red channel), emitted %.4f W; %.2f s\n",
+              mis ? "mis" : "nee", absorbed.mean().r, absorbed.sigma().r, emitted, secs);
+  }
 }
 
 // Thousands of camera rays on every committed scene: radiance is finite and non-negative,
@@ -356,10 +409,19 @@ TEST(PathTracerRobustness, NoNanOrNegativeOnCommittedScenes) {
       ASSERT_TRUE(finite_nonnegative(L)) << path << " ray " << i << ": " << L.r << " " << L.g << " " << L.b;
       sum += L;
     }
-    for (const SurfacePoint& s : random_points(scene, 50, 4, false)) {
+    // Rays from just off random surface points in every direction reach corners, grazing
+    // angles and the backs of faces that the camera does not see.
+    const double lift = 1e-3 * scene.mesh.diagonal();
+    PathStats surface_stats;
+    for (const SurfacePoint& s : random_points(scene, 3000, 4, false)) {
+      const Rgb L = pt.radiance(s.p + lift * s.n, uniform_sphere(rng), {}, rng, &surface_stats);
+      ASSERT_TRUE(finite_nonnegative(L)) << path << " from (" << s.p.x << ", " << s.p.y << ", " << s.p.z << ")";
+    }
+    for (const SurfacePoint& s : random_points(scene, 50, 5, false)) {
       const RgbEstimate e = pt.irradiance(s.p, s.n, s.face, {}, 16, rng);
       ASSERT_TRUE(finite_nonnegative(e.value) && finite_nonnegative(e.sigma)) << path;
     }
+    stats.add(surface_stats);
     EXPECT_GT(sum.r + sum.g + sum.b, 0) << path;
     std::printf("  %-40s mean L %.4g, %.2f vertices/path, longest %d\n",
                 fs::relative(path, PENUMBRA_SOURCE_DIR).c_str(), (sum.r + sum.g + sum.b) / (3 * 3000.0),
@@ -430,5 +492,26 @@ TEST(PathTracerCornell, ThroughputAndGlobalIlluminationContribution) {
       EXPECT_GT(channel(e.value, c) - channel(e0.value, c),
                 5 * std::hypot(channel(e.sigma, c), channel(e0.sigma, c)))
           << probe.name;
+  }
+}
+// Direct irradiance on the furnace floor at h from its edge with the wall x = 0 (a light
+// whose plane passes h from the point): π Le at every h. Shadow rays that stopped a fixed
+// 1e-5 of their length short of σ hit σ itself in Embree's float arithmetic at h ≤ 1e-3
+// and lost the wall's half of the light; MIS keeps the 1/r² of area sampling bounded here.
+TEST(FurnaceScene, DirectIrradianceNearAnEdgeOfTheLight) {
+  const Scene scene = furnace({1, 1, 1}, 0.5);
+  const RayTracer tracer(scene.mesh);
+  const PathTracer pt(scene, tracer);
+  Pcg32 rng(77);
+  int floor = -1;
+  for (int f = 0; f < 6; ++f)
+    if (scene.mesh.faces[f].normal.y > 0.5) floor = f;
+  ASSERT_GE(floor, 0);
+  PathParams params;
+  params.max_bounces = 0;
+  for (double h : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-7}) {
+    const RgbEstimate e = pt.irradiance({h, 0, 0.5}, {0, 1, 0}, floor, params, 100000, rng);
+    EXPECT_NEAR(e.value.r, kPi, 5 * e.sigma.r) << "h " << h;
+    std::printf("  furnace floor %g from the wall: E/(pi Le) = %.5f ± %.5f\n", h, e.value.r / kPi, e.sigma.r / kPi);
   }
 }

@@ -97,7 +97,13 @@ Rgb PathTracer::direct(Vec3 p, Vec3 origin, Vec3 n, int face, int samples, bool 
       const double cos_p = dot(n, d), cos_s = -dot(s.normal, d);
       if (!(cos_p > 0 && cos_s > 0 && d2 > 0)) continue;  // below the horizon or behind σ
       ++stats.shadow_rays;
-      if (tracer_.occluded(origin, x - origin, 1.0 - 1e-5)) continue;
+      // The shadow ray ends offset_ in front of σ, not a fixed fraction short of x: near
+      // σ's plane the ray grazes σ, and a gap along the ray (1e-5 of its length) is then far
+      // less than Embree's float error across σ's plane (a receiver 1e-3 from σ's plane lost
+      // its whole view of σ that way). Both ends sit offset_ off their planes, ~30 times the
+      // float spacing of a re-centred scene, whatever the angle.
+      const Vec3 target = x + offset_ * s.normal;
+      if (tracer_.occluded(origin, target - origin, 1.0)) continue;
       // cos·cos'/r² · A with unnormalised d; with MIS × n·p_light / (n·p_light + p_cos),
       // p_light = r² / (A cos') and p_cos = cos / π per solid angle.
       double w = cos_p * cos_s / (d2 * d2) * s.area;
