@@ -422,6 +422,17 @@ TEST(PathTracerRobustness, NoNanOrNegativeOnCommittedScenes) {
       ASSERT_TRUE(finite_nonnegative(e.value) && finite_nonnegative(e.sigma)) << path;
     }
     stats.add(surface_stats);
+    // Radiosity mesh nodes sit on face edges and corners, where the point lies in the plane
+    // of a neighbouring face (possibly a light): still finite.
+    for (int f = 0; f < int(scene.mesh.faces.size()); f += 1 + int(scene.mesh.faces.size()) / 40) {
+      const Face& face = scene.mesh.faces[f];
+      const auto& t = face.triangles.front();
+      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]];
+      for (const Vec3& p : {a, 0.5 * (a + b)}) {
+        const RgbEstimate e = pt.irradiance(p, face.normal, f, {}, 64, rng);
+        ASSERT_TRUE(finite_nonnegative(e.value) && finite_nonnegative(e.sigma)) << path << " face " << f;
+      }
+    }
     EXPECT_GT(sum.r + sum.g + sum.b, 0) << path;
     std::printf("  %-40s mean L %.4g, %.2f vertices/path, longest %d\n",
                 fs::relative(path, PENUMBRA_SOURCE_DIR).c_str(), (sum.r + sum.g + sum.b) / (3 * 3000.0),
@@ -514,4 +525,29 @@ TEST(FurnaceScene, DirectIrradianceNearAnEdgeOfTheLight) {
     EXPECT_NEAR(e.value.r, kPi, 5 * e.sigma.r) << "h " << h;
     std::printf("  furnace floor %g from the wall: E/(pi Le) = %.5f ± %.5f\n", h, e.value.r / kPi, e.sigma.r / kPi);
   }
+}
+
+// The error bars themselves: 400 independent 256-path estimates of the furnace irradiance
+// (full paths) have z = (E − π Le/(1−ρ))/σ distributed about N(0, 1): about 95% within 2σ
+// and a mean z near 0. A σ that understated the error (or a bias) would fail this.
+TEST(FurnaceScene, StandardErrorsAreCalibrated) {
+  const double rho = 0.5;
+  const Scene scene = furnace({1, 1, 1}, rho);
+  const RayTracer tracer(scene.mesh);
+  const PathTracer pt(scene, tracer);
+  Pcg32 rng(31);
+  const int M = 400;
+  int within2 = 0;
+  double sum_z = 0;
+  for (const SurfacePoint& s : random_points(scene, M, 123, false, 0.05)) {
+    const RgbEstimate e = pt.irradiance(s.p, s.n, s.face, {}, 256, rng);
+    const double z = (e.value.r - kPi / (1 - rho)) / e.sigma.r;
+    within2 += std::fabs(z) < 2;
+    sum_z += z;
+  }
+  const double fraction = double(within2) / M, mean_z = sum_z / M;
+  std::printf("  furnace z-scores: %.1f%% within 2 sigma (normal: 95.4%%), mean z %.3f\n", 100 * fraction, mean_z);
+  EXPECT_GT(fraction, 0.91);
+  EXPECT_LT(fraction, 0.99);
+  EXPECT_LT(std::fabs(mean_z), 5 / std::sqrt(double(M)));
 }
