@@ -345,7 +345,11 @@ TEST(PathTracerDirect, CameraRadianceMatchesOracleOnCornellBox) {
 // double-sided plate: nothing escapes, so the absorbed power Σ ∫ (1−ρ) E dA equals the
 // emitted π Le A. Sampling points uniformly over every lit side (both sides of the plate)
 // and estimating E there with full paths gives an unbiased estimate of the absorbed power.
-TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
+namespace {
+
+/// A closed room (one-sided walls facing in, the ceiling emitting (4, 3, 2)), a floating
+/// solid box and a tilted double-sided plate.
+Scene closed_room() {
   Scene s;
   s.path = "closed room";
   const Rgb Le{4.0, 3.0, 2.0};
@@ -366,6 +370,14 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
   soup.group.insert(soup.group.end(), {5, 5});
   names.insert(names.end(), {"plate", "plate"});
   finish_scene(s, soup, names);
+  return s;
+}
+
+}  // namespace
+
+TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
+  const Scene s = closed_room();
+  const Rgb Le = s.lights.at(0).radiance;
   ASSERT_EQ(s.lights.size(), 1u);
   const RayTracer tracer(s.mesh);
   const PathTracer pt(s, tracer);
@@ -390,6 +402,29 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
   std::printf("  closed room (%s): absorbed %.4f ± %.4f W (red channel), emitted %.4f W; %.2f s\n",
               mis ? "mis" : "nee", absorbed.mean().r, absorbed.sigma().r, emitted, secs);
   }
+}
+
+// Both sides of the double-sided plate, direct light only: the oracle's irradiance with the
+// normal flipped to the side gathered on (the plate faces down: its back faces the light).
+TEST(PathTracerDirect, DoubleSidedPlateMatchesOracleOnBothSides) {
+  const Scene s = closed_room();
+  const RayTracer tracer(s.mesh);
+  const PathTracer pt(s, tracer);
+  const DirectIrradianceOracle oracle(s.mesh, s.lights);
+  PathParams params;
+  params.max_bounces = 0;
+  Pcg32 rng(9);
+  int plate_points = 0, back_lit = 0;
+  for (const SurfacePoint& p : random_points(s, 600, 10, true)) {
+    if (!s.material(p.face).double_sided) continue;
+    ++plate_points;
+    const Rgb exact = oracle.irradiance(p.p, p.n, p.face);
+    const RgbEstimate e = pt.irradiance(p.p, p.n, p.face, params, 2048, rng);
+    expect_within(e.value, e.sigma, exact, 5, "plate side " + std::to_string(dot(p.n, s.mesh.faces[p.face].normal)));
+    back_lit += dot(p.n, s.mesh.faces[p.face].normal) < 0 && exact.r > 0;
+  }
+  EXPECT_GT(plate_points, 10);
+  EXPECT_GT(back_lit, 0);  // the plate's back sees the light too: a real two-sided test
 }
 
 // Thousands of camera rays on every committed scene: radiance is finite and non-negative,
