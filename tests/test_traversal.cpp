@@ -16,6 +16,7 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/scene.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -27,7 +28,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Totals {
   size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0;
-  size_t bytes_traversal = 0, bytes_materialized = 0;
+  size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
   double seconds = 0, seconds_brute_force = 0;
   double fallback_fraction() const { return regions > roots ? double(fallbacks) / double(regions - roots) : 0; }
 };
@@ -46,14 +47,16 @@ Totals run(const Scene& scene, const std::string& name) {
     const TraversalStats& st = tr.stats();
     size_t tree_bad = 0;
     for (size_t i = 0; i < g.regions().size(); ++i) tree_bad += tr.structure(int(i)) != tr.materialized(int(i));
-    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
+    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
                 "%zu mismatches, tree≠materialized %zu; %.3f s (oracle %.3f s) vs brute force %.3f s; "
-                "bytes/region %.1f (tree) vs %.1f (materialized), %zu intervals, %zu features, %zu exceptions\n",
-                name.c_str(), k, st.regions, st.roots, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
+                "bytes/region %.1f (tree) vs %.1f (materialized; %.1f with malloc overhead), %zu intervals, %zu features, "
+                "%zu exceptions, %.0f candidates/region\n",
+                name.c_str(), k, st.regions, st.roots, st.two_step, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
                 st.mismatches, tree_bad, st.seconds, st.seconds_oracle, st.seconds_check,
                 double(st.bytes_traversal) / std::max<size_t>(st.regions, 1),
-                double(st.bytes_materialized) / std::max<size_t>(st.regions, 1), st.intervals, st.features,
-                st.exceptions);
+                double(st.bytes_materialized) / std::max<size_t>(st.regions, 1),
+                double(st.bytes_materialized_heap) / std::max<size_t>(st.regions, 1), st.intervals, st.features,
+                st.exceptions, double(st.candidates) / std::max<size_t>(st.regions, 1));
     for (size_t m = 0; m < std::min<size_t>(st.mismatched.size(), 3); ++m) {
       const int id = st.mismatched[m];
       const Region& R = g.region(id);
@@ -70,6 +73,7 @@ Totals run(const Scene& scene, const std::string& name) {
     t.tree_mismatches += tree_bad;
     t.bytes_traversal += st.bytes_traversal;
     t.bytes_materialized += st.bytes_materialized;
+    t.bytes_materialized_heap += st.bytes_materialized_heap;
     t.seconds += st.seconds;
     t.seconds_brute_force += st.seconds_check;
   }
@@ -78,19 +82,126 @@ Totals run(const Scene& scene, const std::string& name) {
 
 Scene committed(const std::string& name) { return load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
 
-}  // namespace
 
-TEST(Traversal, Cornell) {
-  const Totals t = run(committed("cornell.gltf"), "cornell");
-  EXPECT_EQ(t.mismatches, 0u);
-  EXPECT_EQ(t.tree_mismatches, 0u);
-  EXPECT_LE(t.fallbacks, 1u);
+void quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int g) {
+  s.triangles.push_back({a, b, c}); s.group.push_back(g);
+  s.triangles.push_back({a, c, d}); s.group.push_back(g);
 }
 
-TEST(Traversal, PrintAllScenes) {
-  for (const char* name : {"single_occluder.gltf", "two_lights.gltf", "boxes_on_floor.glb", "hard/edge_in_light_plane.gltf",
-                           "hard/offset_1e4.gltf", "hard/parallel_edges.gltf", "hard/receiver_coplanar_with_light.gltf",
-                           "hard/sliver.gltf", "hard/t_junctions.gltf", "hard/touching_light_plane.gltf",
-                           "hard/vertex_on_ev_plane.gltf"})
-    run(committed(name), name);
+// tools/bench_aspect.cpp's scaling scene: n random boxes on a 6 × 6 m floor under a 1 m
+// square light at y = 3.
+Scene random_boxes(int n, uint64_t seed) {
+  Pcg32 rng(seed);
+  TriangleSoup s;
+  quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
+  quad(s, {-0.5, 3, -0.5}, {0.5, 3, -0.5}, {0.5, 3, 0.5}, {-0.5, 3, 0.5}, 1);
+  for (int i = 0; i < n; ++i) {
+    const double w = 0.1 + 0.3 * rng.uniform(), d = 0.1 + 0.3 * rng.uniform(), h = 0.1 + 0.4 * rng.uniform();
+    const double cx = -2.5 + 5 * rng.uniform(), cz = -2.5 + 5 * rng.uniform();
+    const double y0 = i % 3 == 0 ? 0.0 : 0.2 + 1.8 * rng.uniform();
+    const double a = M_PI * rng.uniform(), ca = std::cos(a), sa = std::sin(a);
+    auto P = [&](double x, double y, double z) { return Vec3{cx + ca * x - sa * z, y0 + y, cz + sa * x + ca * z}; };
+    const double X = w / 2, Z = d / 2;
+    quad(s, P(-X, h, -Z), P(-X, h, Z), P(X, h, Z), P(X, h, -Z), 0);
+    quad(s, P(-X, 0, -Z), P(X, 0, -Z), P(X, 0, Z), P(-X, 0, Z), 0);
+    quad(s, P(-X, 0, Z), P(X, 0, Z), P(X, h, Z), P(-X, h, Z), 0);
+    quad(s, P(X, 0, -Z), P(-X, 0, -Z), P(-X, h, -Z), P(X, h, -Z), 0);
+    quad(s, P(X, 0, Z), P(X, 0, -Z), P(X, h, -Z), P(X, h, Z), 0);
+    quad(s, P(-X, 0, -Z), P(-X, 0, Z), P(-X, h, Z), P(-X, h, -Z), 0);
+  }
+  Scene scene;
+  scene.path = "random_boxes_" + std::to_string(n);
+  scene.materials = {Material{"white", {0.7, 0.7, 0.7}, {}, false}, Material{"light", {0, 0, 0}, {10, 10, 10}, false}};
+  std::vector<std::string> names(s.triangles.size(), "box");
+  finish_scene(scene, s, names);
+  return scene;
+}
+
+}  // namespace
+
+// Every committed scene but skew_bars (its own test: slow): the traversal equals the brute
+// force on every region of every light, and the oracle is needed beyond the first region
+// of each face for at most 6% of the regions (measured: 0–5.7%, the most on
+// vertex_on_ev_plane; the Cornell box needs it once, across a D1 curve out of the umbra).
+TEST(Traversal, CommittedScenesEqualBruteForce) {
+  std::vector<std::string> names;
+  for (const char* dir : {"", "hard/"})
+    for (const auto& e : fs::directory_iterator(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + dir)) {
+      const std::string ext = e.path().extension().string();
+      const std::string name = std::string(dir) + e.path().filename().string();
+      if ((ext == ".gltf" || (ext == ".glb" && !*dir)) && name != "skew_bars.gltf") names.push_back(name);
+    }
+  std::sort(names.begin(), names.end());
+  ASSERT_GE(names.size(), 12u);
+  for (const std::string& name : names) {
+    const Totals t = run(committed(name), name);
+    EXPECT_EQ(t.mismatches, 0u) << name;
+    EXPECT_EQ(t.tree_mismatches, 0u) << name;
+    EXPECT_LE(t.fallback_fraction(), 0.06) << name;
+    if (name == "cornell.gltf") {
+      EXPECT_LE(t.fallbacks, 1u);
+    }
+  }
+}
+
+// skew_bars: thousands of EEE polyline regions. Its graph misses narrow EEE surfaces, so a
+// crossing may change more than its curve says; the traversal then falls back or (rarely)
+// derives a structure the brute force at the sample does not have. Measured and bounded.
+TEST(Traversal, SkewBars) {
+  const Totals t = run(committed("skew_bars.gltf"), "skew_bars");
+  EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_LE(t.fallback_fraction(), 0.25);
+  EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
+}
+
+// The 40-box scaling scene: exact, and the interval tree against every region's structure.
+TEST(Traversal, RandomBoxes40) {
+  const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40");
+  EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_LE(double(t.mismatches), 0.01 * double(t.regions));
+  EXPECT_LE(t.fallback_fraction(), 0.1);
+  std::printf("random boxes 40: traversal %.1f bytes/region, materialized %.1f (%.1f with malloc): ratio %.2f (%.2f)\n",
+              double(t.bytes_traversal) / t.regions, double(t.bytes_materialized) / t.regions,
+              double(t.bytes_materialized_heap) / t.regions, double(t.bytes_traversal) / t.bytes_materialized,
+              double(t.bytes_traversal) / t.bytes_materialized_heap);
+}
+
+// AspectIrradiance through the traversal (materialized, and by stabbing queries) equals
+// the brute-force-structure graph's irradiance; per-query time of both.
+TEST(Traversal, AspectIrradianceQueries) {
+  const Scene scene = committed("cornell.gltf");
+  const Polyhedra& mesh = scene.mesh;
+  AspectIrradianceOptions bf, tree;
+  bf.traversal = false;
+  tree.materialize = false;
+  const AspectIrradiance a(mesh, scene.lights), b(mesh, scene.lights, bf), c(mesh, scene.lights, tree);
+  ASSERT_NE(a.traversal(0), nullptr);
+  EXPECT_EQ(b.traversal(0), nullptr);
+  Pcg32 rng(7);
+  struct Q { Vec3 p; int f; };
+  std::vector<Q> pts;
+  while (pts.size() < 4000) {
+    const int f = int(rng.next() % mesh.faces.size());
+    if (!a.graph(0).lit(f)) continue;
+    const auto& t = mesh.faces[f].triangles[rng.next() % mesh.faces[f].triangles.size()];
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+    pts.push_back({(1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]], f});
+  }
+  std::vector<double> fa(pts.size()), fb(pts.size()), fc(pts.size());
+  auto time = [&](const AspectIrradiance& x, std::vector<double>& out) {
+    const auto t0 = Clock::now();
+    for (size_t i = 0; i < pts.size(); ++i) out[i] = x.form_factor(0, pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f);
+    return 1e6 * since(t0) / double(pts.size());
+  };
+  const double ua = time(a, fa), ub = time(b, fb), uc = time(c, fc);
+  double worst = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    worst = std::max({worst, std::fabs(fa[i] - fb[i]), std::fabs(fc[i] - fb[i])});
+  }
+  std::printf("cornell queries: %.2f µs materialized, %.2f µs by stabbing query, %.2f µs brute-force structures; "
+              "max |ΔF| %.2g\n", ua, uc, ub, worst);
+  EXPECT_LE(worst, 1e-12);
+  for (size_t i = 0; i < a.graph(0).regions().size(); ++i)
+    EXPECT_EQ(canonical(a.graph(0).region(int(i)).structure), canonical(b.graph(0).region(int(i)).structure)) << i;
 }

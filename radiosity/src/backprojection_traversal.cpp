@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "penumbra/aspect/backprojection.hpp"
@@ -51,6 +52,7 @@ void min_rotation(Cycle& c) {
 uint32_t pack(Generator g) { return (uint32_t(g.kind) << 28) | (uint32_t(g.id + 1) & 0x0FFFFFFFu); }
 Generator unpack(uint32_t p) { return Generator{Kind(p >> 28), int(p & 0x0FFFFFFFu) - 1}; }
 constexpr uint32_t kNone = 0xFFFFFFFFu;
+constexpr size_t kBeam = 24; // second-step candidates expanded per region
 
 // ---------------------------------------------------------------------------------------
 // The scene seen from σ: what the candidates' validation needs, precomputed once.
@@ -279,9 +281,31 @@ class Validator {
  public:
   Validator(const Context& C, Vec3 q, Vec3 n, int receiver, std::vector<int> local_faces)
       : C_(C), q_(q), n_(n), receiver_(receiver), faces_(std::move(local_faces)) {
-    // The nearby occluders' edges projected from q onto σ's plane (the part between σ's
-    // plane and q): no piece of them may lie strictly inside the visible part.
+    // Every occluder whose box meets the box of the shaft from q to σ: the local faces
+    // (those of the crossing's features) first, as they are the likeliest to fail a check.
+    Box3 shaft;
+    shaft.lo = shaft.hi = q_;
+    for (const Vec3& h : C_.L.hull) {
+      shaft.lo = {std::min(shaft.lo.x, h.x), std::min(shaft.lo.y, h.y), std::min(shaft.lo.z, h.z)};
+      shaft.hi = {std::max(shaft.hi.x, h.x), std::max(shaft.hi.y, h.y), std::max(shaft.hi.z, h.z)};
+    }
+    std::vector<char> local(C_.mesh.faces.size(), 0);
+    for (int f : faces_) local[f] = 1;
+    for (int f = 0; f < int(C_.mesh.faces.size()); ++f) {
+      if (local[f] || f == receiver_ || !C_.face_occludes[f]) continue;
+      const Box3& b = C_.mesh.faces[f].bounds;
+      if (b.lo.x > shaft.hi.x || b.hi.x < shaft.lo.x || b.lo.y > shaft.hi.y || b.hi.y < shaft.lo.y ||
+          b.lo.z > shaft.hi.z || b.hi.z < shaft.lo.z)
+        continue;
+      faces_.push_back(f);
+    }
+    // Their edges projected from q onto σ's plane (the part between σ's plane and q): no
+    // piece of them may lie strictly inside the visible part.
     const double hq = C_.L.height(q_);
+    double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
+    for (const Vec2& h : C_.L.hull_2d) {
+      bx0 = std::min(bx0, h.x); by0 = std::min(by0, h.y); bx1 = std::max(bx1, h.x); by1 = std::max(by1, h.y);
+    }
     std::vector<int> edges;
     for (int f : faces_)
       if (f != receiver_) edges.insert(edges.end(), C_.face_edges[f].begin(), C_.face_edges[f].end());
@@ -304,11 +328,24 @@ class Validator {
       };
       if (!(hq > 0) || !clip(0, true) || !clip(top, false)) continue;
       auto project = [&](Vec3 v, double hv) { return C_.L.to_2d(q_ + (hq / (hq - hv)) * (v - q_)); };
-      segments_.push_back({project(a, ha), project(b, hb)});
+      const Vec2 pa = project(a, ha), pb = project(b, hb);
+      if (std::max(pa.x, pb.x) < bx0 || std::min(pa.x, pb.x) > bx1 || std::max(pa.y, pb.y) < by0 ||
+          std::min(pa.y, pb.y) > by1)
+        continue;
+      segments_.push_back({pa, pb});
     }
   }
 
   bool cycle_ok(const Cycle& c) { return cycle(c) != nullptr; }
+
+  /// How far a structure is from valid: failed checks of its vertices and edges (+1 if
+  /// its cycles pass and the structure as a whole does not). 0 exactly when valid.
+  int defects(const Structure& s) {
+    int d = 0;
+    for (const Cycle& c : s) d += cycle_defects(c);
+    if (d == 0 && !valid(s)) d = 1;
+    return d;
+  }
 
   bool valid(const Structure& s) {
     if (s.empty()) return empty_valid();
@@ -374,6 +411,7 @@ class Validator {
   std::map<Generator, Line> lines_;
   std::map<std::pair<Generator, Generator>, bool> vertices_;
   std::map<Cycle, std::unique_ptr<Ring2>> cycles_;  // null: invalid
+  std::map<Cycle, int> defects_;
   std::vector<int> probe_state_;                    // +1 visible, -1 hidden, 0 unknown
   std::vector<std::pair<Vec2, Vec2>> segments_;
 
@@ -501,6 +539,54 @@ class Validator {
     return out;
   }
 
+  int cycle_defects(const Cycle& c) {
+    if (auto it = defects_.find(c); it != defects_.end()) return it->second;
+    int d = 0;
+    const size_t m = c.size();
+    if (cycle(c)) {
+      d = 0;
+    } else if (m < 3) {
+      d = 3;
+    } else {
+      std::vector<const Line*> ls;
+      for (const Generator& g : c) {
+        const Line& l = line(g);
+        if (!l.ok) ++d;
+        ls.push_back(&l);
+      }
+      if (d > 0) {
+        d += int(m);
+      } else {
+        std::vector<Vec2> pts(m);
+        std::vector<char> ok(m, 1);
+        for (size_t i = 0; i < m; ++i) {
+          const Line &l0 = *ls[(i + m - 1) % m], &l1 = *ls[i];
+          const double w = l0.a * l1.b - l0.b * l1.a;
+          if (std::fabs(w) < 1e-12) { ok[i] = 0; ++d; continue; }
+          pts[i] = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
+        }
+        for (size_t i = 0; i < m; ++i) {
+          if (!ok[i] || !ok[(i + 1) % m]) continue;
+          const Vec2 a = pts[i], b = pts[(i + 1) % m];
+          const double along = (b.x - a.x) * ls[i]->b - (b.y - a.y) * ls[i]->a;
+          if (ls[i]->oriented ? !(along > 0) : !(std::fabs(along) > 0)) ++d;
+        }
+        for (size_t i = 0; i < m; ++i)
+          if (ok[i] && !vertex(c[(i + m - 1) % m], c[i], pts[i])) ++d;
+        for (size_t i = 0; i < m; ++i)
+          for (size_t j = i + 2; j < m; ++j) {
+            if (i == 0 && j == m - 1) continue;
+            if (ok[i] && ok[(i + 1) % m] && ok[j] && ok[(j + 1) % m] &&
+                segments_cross(pts[i], pts[(i + 1) % m], pts[j], pts[(j + 1) % m]))
+              ++d;
+          }
+        d = std::max(d, 1);
+      }
+    }
+    defects_.emplace(c, d);
+    return d;
+  }
+
   std::unique_ptr<Ring2> build(const Cycle& c) {
     const size_t m = c.size();
     if (m < 3) return nullptr;
@@ -552,30 +638,41 @@ Cycle slice(const Cycle& c, size_t from, size_t count) {
   return out;
 }
 
-template <class TriangleOk>
+// `ok` says whether a new cycle is valid on its own (memoized by the caller): a candidate
+// is only emitted when every cycle it changes passes.
+template <class CycleOk>
 void candidates(const Structure& s, const std::vector<Generator>& G, int source, std::map<Structure, int>& out,
-                TriangleOk&& triangle_ok) {
+                CycleOk&& ok) {
   auto in = [&](Generator g) { return std::binary_search(G.begin(), G.end(), g); };
-  auto emit = [&](Structure t) { out.emplace(canonical(std::move(t)), source); };
-  emit(s);
   const size_t nc = s.size();
+  // s without cycles `drop` (up to two), plus `add` (each must pass `ok`).
+  auto emit = [&](size_t drop0, size_t drop1, std::initializer_list<Cycle> add) {
+    std::vector<Cycle> fresh;
+    for (const Cycle& c : add) {
+      Cycle d = c;
+      merge_repeats(d);
+      if (d.size() < 3 || !ok(d)) return;
+      fresh.push_back(std::move(d));
+    }
+    Structure t;
+    t.reserve(nc + fresh.size());
+    for (size_t k = 0; k < nc; ++k)
+      if (k != drop0 && k != drop1) t.push_back(s[k]);
+    for (Cycle& c : fresh) t.push_back(std::move(c));
+    out.emplace(canonical(std::move(t)), source);
+  };
+  const size_t none = size_t(-1);
+  emit(none, none, {});
   for (size_t ci = 0; ci < nc; ++ci) {
     const Cycle& c = s[ci];
     const size_t m = c.size();
-    auto with = [&](std::vector<Cycle> replacement) {
-      Structure t;
-      for (size_t k = 0; k < nc; ++k)
-        if (k != ci) t.push_back(s[k]);
-      for (auto& r : replacement) t.push_back(std::move(r));
-      emit(std::move(t));
-    };
     bool all = true;
     for (const Generator& g : c) all &= in(g);
-    if (all) with({});  // a cycle of G vanishes
+    if (all) emit(ci, none, {});  // a cycle of G vanishes
     for (size_t i = 0; i < m; ++i) {
       const Generator a = c[i], b = c[(i + 1) % m];
-      // A vertex of another cycle e touching c's edge a: … e[j] a c[i+1..i−1] a e[j+1] ….
-      if (in(a))
+      if (in(a)) {
+        // A vertex of another cycle e touching c's edge a: … e[j] a c[i+1..i−1] a e[j+1] ….
         for (size_t cj = ci + 1; cj < nc; ++cj) {
           const Cycle& e = s[cj];
           const size_t me = e.size();
@@ -586,32 +683,49 @@ void candidates(const Structure& s, const std::vector<Generator>& G, int source,
             Cycle x = slice(c, i + 1, m - 1);
             t.insert(t.end(), x.begin(), x.end());
             t.push_back(a);
-            Structure u;
-            for (size_t k = 0; k < nc; ++k)
-              if (k != ci && k != cj) u.push_back(s[k]);
-            u.push_back(std::move(t));
-            emit(std::move(u));
+            emit(ci, cj, {t});
           }
         }
+        // Replace a by another generator of G (the silhouette passing from one edge to the
+        // next); cut a notch "a g h a" into edge a (an occluder's corner crossing it).
+        for (const Generator& g : G) {
+          if (g == a) continue;
+          Cycle d = c;
+          d[i] = g;
+          emit(ci, none, {d});
+          for (const Generator& h : G) {
+            if (h == a || h == g) continue;
+            Cycle e = c;
+            e.insert(e.begin() + i + 1, {g, h, a});
+            emit(ci, none, {e});
+          }
+        }
+        // Close a notch "a g h a".
+        if (m >= 5 && c[(i + 3) % m] == a && in(c[(i + 1) % m]) && in(c[(i + 2) % m])) {
+          Cycle d;
+          for (size_t k = 0; k < m; ++k)
+            if (k != (i + 1) % m && k != (i + 2) % m) d.push_back(c[k]);
+          emit(ci, none, {d});
+        }
+      }
       if (!in(a) || !in(b)) continue;
       // Insert g between a and b.
       for (const Generator& g : G) {
         if (g == a || g == b) continue;
         Cycle d = c;
         d.insert(d.begin() + i + 1, g);
-        with({d});
+        emit(ci, none, {d});
       }
       // Delete b (between a and the next).
-      // (Replacements and notches are handled below, per position.)
       if (m > 3 && in(c[(i + 2) % m])) {
         Cycle d = c;
         d.erase(d.begin() + (i + 1) % m);
-        with({d});
+        emit(ci, none, {d});
       }
       // Split at darts i and j: [c_{i+1}..c_j], [c_{j+1}..c_i].
       for (size_t j = i + 1; j < m; ++j) {
         if (!in(c[j]) || !in(c[(j + 1) % m])) continue;
-        with({slice(c, i + 1, j - i), slice(c, j + 1, m - (j - i))});
+        emit(ci, none, {slice(c, i + 1, j - i), slice(c, j + 1, m - (j - i))});
       }
       // Vertex (a, b) touching the same cycle's edge g at k: [g … a], [b … g].
       for (size_t k = 0; k < m; ++k) {
@@ -619,27 +733,19 @@ void candidates(const Structure& s, const std::vector<Generator>& G, int source,
         const size_t to_a = (i + m - k) % m;  // g at k, …, a at k + to_a
         Cycle first = slice(c, k, to_a + 1), second = slice(c, i + 1, (k + m - (i + 1)) % m);
         second.push_back(c[k]);
-        with({first, second});
+        emit(ci, none, {first, second});
       }
-      // Merges with another cycle.
+      // Merges with another cycle e.
       for (size_t cj = ci + 1; cj < nc; ++cj) {
         const Cycle& e = s[cj];
         const size_t me = e.size();
-        auto merged = [&](Cycle joined) {
-          Structure t;
-          for (size_t k = 0; k < nc; ++k)
-            if (k != ci && k != cj) t.push_back(s[k]);
-          t.push_back(std::move(joined));
-          emit(std::move(t));
-        };
         for (size_t j = 0; j < me; ++j) {
           // Darts swap successors: c[..i], e[j+1..j], c[i+1..].
           if (in(e[j]) && in(e[(j + 1) % me])) {
+            Cycle t = slice(e, j + 1, me);
             Cycle d = slice(c, i + 1, m);  // starts at b, ends at a
-            Cycle x = slice(e, j + 1, me);
-            Cycle t(x);
             t.insert(t.end(), d.begin(), d.end());
-            merged(t);
+            emit(ci, cj, {t});
           }
           // Vertex (a, b) of c touching e's edge g = e[j]: a g e[j+1..j-1] g b.
           if (in(e[j])) {
@@ -648,57 +754,19 @@ void candidates(const Structure& s, const std::vector<Generator>& G, int source,
             Cycle x = slice(e, j + 1, me - 1);
             t.insert(t.end(), x.begin(), x.end());
             t.push_back(e[j]);
-            merged(t);
+            emit(ci, cj, {t});
           }
         }
       }
     }
   }
-  // Per position: replace c_i by another generator of G (the silhouette passing from one
-  // edge to the next); a notch "a g1 g2 a" cut into edge a (an occluder's corner crossing
-  // it) or closed again.
-  for (size_t ci = 0; ci < nc; ++ci) {
-    const Cycle& c = s[ci];
-    const size_t m = c.size();
-    auto with = [&](Cycle d) {
-      Structure t = s;
-      t[ci] = std::move(d);
-      emit(std::move(t));
-    };
-    for (size_t i = 0; i < m; ++i) {
-      const Generator a = c[i];
-      if (!in(a)) continue;
-      for (const Generator& g : G) {
-        if (g == a) continue;
-        Cycle d = c;
-        d[i] = g;
-        with(d);
-        for (const Generator& h : G) {
-          if (h == a || h == g) continue;
-          Cycle e = c;
-          e.insert(e.begin() + i + 1, {g, h, a});
-          with(e);
-        }
-      }
-      if (m >= 5 && c[(i + 3) % m] == a && in(c[(i + 1) % m]) && in(c[(i + 2) % m])) {
-        Cycle d;
-        for (size_t k = 0; k < m; ++k)
-          if (k != (i + 1) % m && k != (i + 2) % m && k != (i + 3) % m) d.push_back(c[k]);
-        d.insert(d.begin() + std::min(i + 1, d.size()), a);  // keeps a once after merging
-        with(d);
-      }
-    }
-  }
-  // A triangle of G appears (either orientation), if valid on its own.
+  // A triangle of G appears (either orientation).
   for (size_t i = 0; i < G.size(); ++i)
     for (size_t j = i + 1; j < G.size(); ++j)
-      for (size_t k = j + 1; k < G.size(); ++k)
-        for (const Cycle& tri : {Cycle{G[i], G[j], G[k]}, Cycle{G[i], G[k], G[j]}})
-          if (triangle_ok(tri)) {
-            Structure t = s;
-            t.push_back(tri);
-            emit(std::move(t));
-          }
+      for (size_t k = j + 1; k < G.size(); ++k) {
+        emit(none, none, {Cycle{G[i], G[j], G[k]}});
+        emit(none, none, {Cycle{G[i], G[k], G[j]}});
+      }
 }
 
 }  // namespace
@@ -718,6 +786,13 @@ Structure canonical(Structure s) {
 size_t structure_bytes(const Structure& s) {
   size_t b = sizeof(Structure) + s.capacity() * sizeof(Cycle);
   for (const Cycle& c : s) b += c.capacity() * sizeof(Generator);
+  return b;
+}
+
+size_t structure_heap_bytes(const Structure& s) {
+  auto chunk = [](size_t n) { return n == 0 ? size_t(0) : std::max<size_t>(32, (n + 8 + 15) / 16 * 16); };
+  size_t b = sizeof(Structure) + chunk(s.capacity() * sizeof(Cycle));
+  for (const Cycle& c : s) b += chunk(c.capacity() * sizeof(Generator));
   return b;
 }
 
@@ -851,18 +926,29 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // Adjacency with the generators each crossing involves.
   const auto crossings = graph.crossings();
   std::vector<std::vector<std::pair<int, int>>> adjacent(r);  // (neighbour, crossing)
-  std::vector<std::vector<Generator>> crossing_generators(crossings.size());
+  // Per crossing: the generators each of its curves involves (distinct sets), and their union.
+  std::vector<std::vector<std::vector<Generator>>> crossing_generators(crossings.size());
+  std::vector<std::vector<Generator>> crossing_union(crossings.size());
   for (size_t k = 0; k < crossings.size(); ++k) {
     adjacent[crossings[k].a].push_back({crossings[k].b, int(k)});
     adjacent[crossings[k].b].push_back({crossings[k].a, int(k)});
   }
   tbb::parallel_for(size_t(0), crossings.size(), [&](size_t k) {
-    auto& G = crossing_generators[k];
-    G.push_back({Kind::horizon, 0});
-    for (int c : crossings[k].curves)
-      if (c >= 0 && c < int(curves.size())) C.generators_of(curves[c], G);
-    std::sort(G.begin(), G.end());
-    G.erase(std::unique(G.begin(), G.end()), G.end());
+    auto& U = crossing_union[k];
+    for (int c : crossings[k].curves) {
+      if (c < 0 || c >= int(curves.size())) continue;
+      std::vector<Generator> G{{Kind::horizon, 0}};
+      C.generators_of(curves[c], G);
+      std::sort(G.begin(), G.end());
+      G.erase(std::unique(G.begin(), G.end()), G.end());
+      U.insert(U.end(), G.begin(), G.end());
+      crossing_generators[k].push_back(std::move(G));
+    }
+    auto& P = crossing_generators[k];
+    std::sort(P.begin(), P.end());
+    P.erase(std::unique(P.begin(), P.end()), P.end());
+    std::sort(U.begin(), U.end());
+    U.erase(std::unique(U.begin(), U.end()), U.end());
   });
 
   // Regions of a face are contiguous: walk each face on its own.
@@ -878,7 +964,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   const bool debug = std::getenv("PENUMBRA_TRAVERSAL_DEBUG") != nullptr;
   tbb::parallel_for(size_t(0), face_ranges.size(), [&](size_t fr) {
     const auto [lo, hi] = face_ranges[fr];
-    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0;
+    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0;
     double oracle_seconds = 0;
     auto oracle = [&](int id) {
       const auto t = Clock::now();
@@ -926,7 +1012,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
               add_faces(g);
             }
           for (int c : crossings[k].curves) unknown |= c < 0;
-          for (const Generator& g : crossing_generators[k]) add_faces(g);
+          for (const Generator& g : crossing_union[k]) add_faces(g);
         }
         std::sort(faces.begin(), faces.end());
         faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
@@ -937,8 +1023,8 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
           std::map<Structure, int> cands;
           for (const auto& [nb, k] : sources)
-            candidates(materialized_[nb], crossing_generators[k], nb, cands,
-                       [&](const Cycle& tri) { return V.cycle_ok(tri); });
+            for (const auto& G : crossing_generators[k])
+              candidates(materialized_[nb], G, nb, cands, [&](const Cycle& tri) { return V.cycle_ok(tri); });
           for (auto& [s, src] : cands) {
             ++tested;
             if (V.valid(s)) {
@@ -947,6 +1033,42 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
               winner_source = src;
               if (accepted > 1) break;
             }
+          }
+          if (accepted == 0) {
+            // Several events at once (curves that coincide, as for edges parallel to σ's):
+            // a second step from the candidates that repaired most of the parent's defects.
+            std::vector<std::tuple<int, const Structure*, int>> scored;  // (defects, structure, source)
+            std::map<int, int> parent_defects;
+            for (const auto& [nb, k] : sources) parent_defects[nb] = V.defects(materialized_[nb]);
+            std::map<Structure, int> raw;  // one change, whether or not its cycles pass
+            for (const auto& [nb, k] : sources)
+              for (const auto& G : crossing_generators[k])
+                candidates(materialized_[nb], G, nb, raw, [](const Cycle&) { return true; });
+            for (const auto& [s, src] : raw) {
+              const int d = V.defects(s);
+              if (d <= parent_defects[src]) scored.push_back({d, &s, src});
+            }
+            std::sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) {
+              return std::get<0>(x) < std::get<0>(y) || (std::get<0>(x) == std::get<0>(y) && *std::get<1>(x) < *std::get<1>(y));
+            });
+            if (scored.size() > kBeam) scored.resize(kBeam);
+            std::map<Structure, int> second;
+            for (const auto& [d, s, src] : scored)
+              for (const auto& [nb, k] : sources)
+                if (nb == src)
+                  for (const auto& G : crossing_generators[k])
+                    candidates(*s, G, src, second, [&](const Cycle& tri) { return V.cycle_ok(tri); });
+            for (auto& [s, src] : second) {
+              if (cands.count(s)) continue;
+              ++tested;
+              if (V.valid(s)) {
+                ++accepted;
+                winner = s;
+                winner_source = src;
+                if (accepted > 1) break;
+              }
+            }
+            two_step += accepted == 1;
           }
         }
         if (accepted != 1 && !deferred[id - lo]) {
@@ -973,7 +1095,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
                          to_string(materialized_[id]).c_str());
             for (const auto& [nb, k] : sources) {
               std::fprintf(stderr, "  from %d: %s  G:", nb, to_string(materialized_[nb]).c_str());
-              for (const Generator& g : crossing_generators[k]) std::fprintf(stderr, " %s", to_string(Structure{{g}}).c_str());
+              for (const Generator& g : crossing_union[k]) std::fprintf(stderr, " %s", to_string(Structure{{g}}).c_str());
               std::fprintf(stderr, "  curves:");
               for (int c : crossings[k].curves)
                 if (c >= 0) {
@@ -987,13 +1109,13 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
               Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, {});
               std::map<Structure, int> cands;
               for (const auto& [nb, k] : sources)
-                candidates(materialized_[nb], crossing_generators[k], nb, cands,
-                           [&](const Cycle& tri) { return true; });
+                for (const auto& G : crossing_generators[k])
+                  candidates(materialized_[nb], G, nb, cands, [&](const Cycle& tri) { return true; });
               std::fprintf(stderr, "  truth among candidates: %d\n", int(cands.count(materialized_[id])));
               for (const auto& [nb, k] : sources) {
                 for (const Cycle& c : materialized_[nb])
                   for (const Generator& g : c) add_faces(g);
-                for (const Generator& g : crossing_generators[k]) add_faces(g);
+                for (const Generator& g : crossing_union[k]) add_faces(g);
               }
               Validator V2(C, R.sample, mesh.faces[R.face].normal, R.face, faces);
               for (const auto& [s2, src] : cands)
@@ -1012,6 +1134,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.fallbacks += fallbacks;
     stats_.ambiguous += ambiguous;
     stats_.candidates += tested;
+    stats_.two_step += two_step;
     stats_.seconds_oracle += oracle_seconds;
   });
 
@@ -1111,7 +1234,10 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   tree_ = IntervalTree(std::move(intervals));
   stats_.features = features_.size();
   stats_.exceptions = exceptions_.size();
-  for (size_t i = 0; i < r; ++i) stats_.bytes_materialized += structure_bytes(materialized_[i]);
+  for (size_t i = 0; i < r; ++i) {
+    stats_.bytes_materialized += structure_bytes(materialized_[i]);
+    stats_.bytes_materialized_heap += structure_heap_bytes(materialized_[i]);
+  }
   stats_.bytes_traversal = tree_.bytes() + features_.capacity() * sizeof(Feature) +
                            preorder_.capacity() * sizeof(uint32_t);
   for (const auto& [id, s] : exceptions_) stats_.bytes_traversal += sizeof(int) + structure_bytes(s) + 16;

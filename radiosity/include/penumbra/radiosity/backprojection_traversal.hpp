@@ -40,12 +40,15 @@ struct TraversalStats {
   size_t derived = 0;       ///< retrieved from a neighbour by one valid candidate
   size_t fallbacks = 0;     ///< the oracle, because no candidate or several were valid
   size_t ambiguous = 0;     ///< fallbacks with several valid candidates
+  size_t two_step = 0;      ///< derived regions that needed two changes at once (coinciding curves)
   size_t candidates = 0;    ///< distinct candidate structures validated
   size_t checked = 0, mismatches = 0;   ///< with TraversalOptions::check
   std::vector<int> mismatched;          ///< region ids whose retrieved structure ≠ the oracle's
   size_t intervals = 0, features = 0, exceptions = 0;
   size_t bytes_traversal = 0;     ///< interval tree + feature table + per-region index + exceptions
   size_t bytes_materialized = 0;  ///< every region's Structure (vector headers + elements)
+  size_t bytes_materialized_heap = 0;  ///< the same with glibc's per-allocation overhead
+                                       ///< (chunks of max(32, 16⌈(n + 8)/16⌉) bytes)
   double seconds = 0;             ///< the whole retrieval (walk + tree), without the check
   double seconds_oracle = 0;      ///< of which the oracle (roots and fallbacks), summed over threads
   double seconds_check = 0;
@@ -93,5 +96,7 @@ class BackprojectionTraversal {
 /// Bytes of a structure held in a std::vector (headers and element storage, no allocator
 /// overhead).
 size_t structure_bytes(const Structure& s);
+/// The same counting what glibc malloc really takes per allocation.
+size_t structure_heap_bytes(const Structure& s);
 
 }  // namespace penumbra
