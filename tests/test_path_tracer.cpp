@@ -169,6 +169,13 @@ class Furnace : public ::testing::TestWithParam<double> {};
 
 }  // namespace
 
+TEST(PathParamsText, NamesEveryField) {
+  PathParams p;
+  p.max_bounces = 2;
+  p.mis = false;
+  EXPECT_EQ(to_string(p), "max_bounces 2, light_samples 1, rr_start 3, mis off");
+}
+
 TEST(FurnaceScene, IsAClosedInwardCube) {
   const Scene s = furnace({1, 1, 1}, 0.5);
   ASSERT_EQ(s.mesh.faces.size(), 6u);

@@ -44,6 +44,11 @@ bool survive(Rgb& T, int bounces, const PathParams& params, Pcg32& rng) {
 
 }  // namespace
 
+std::string to_string(const PathParams& p) {
+  return "max_bounces " + std::to_string(p.max_bounces) + ", light_samples " + std::to_string(p.light_samples) +
+         ", rr_start " + std::to_string(p.rr_start) + ", mis " + (p.mis ? "on" : "off");
+}
+
 PathTracer::PathTracer(const Scene& scene, const RayTracer& tracer)
     : scene_(scene), tracer_(tracer), offset_(1e-6 * scene.mesh.diagonal()) {
   for (const AreaLight& light : scene.lights) {

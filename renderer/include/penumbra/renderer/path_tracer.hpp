@@ -27,6 +27,7 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
@@ -35,11 +36,14 @@
 namespace penumbra {
 
 struct PathParams {
-  int max_bounces = -1;   ///< −1: until Russian roulette ends the path; 0: emission + NEE at the first hit
-  int light_samples = 1;  ///< NEE samples per light per vertex (stratified along the light's area CDF)
+  int max_bounces = -1;   ///< < 0: until Russian roulette ends the path; 0: emission + direct light at the first hit
+  int light_samples = 1;  ///< NEE samples per light per vertex (stratified along the light's area CDF); 0: none
   int rr_start = 3;       ///< Russian roulette decides each bounce after this many bounces
   bool mis = true;        ///< weight NEE against cosine-sampled rays that hit emitters (else pure NEE)
 };
+
+/// "max_bounces -1, light_samples 1, rr_start 3, mis on": for a run's stats.
+std::string to_string(const PathParams& params);
 
 /// Counters of one caller (not shared between threads: give each thread its own and add).
 struct PathStats {
@@ -66,7 +70,9 @@ class PathTracer {
 
   /// Irradiance at p on face `face` (n: unit normal of the side to gather on, ±the face's
   /// normal), from `paths` samples each of NEE (light_samples per light) + one cosine-sampled
-  /// indirect path; sigma is the standard error from the per-path sample variance.
+  /// path; sigma is the standard error from the per-path sample variance. The incoming light
+  /// only: p's own emission is not in it (and a light's own face receives nothing from it).
+  /// p may lie on an edge or corner of its face (radiosity mesh nodes).
   RgbEstimate irradiance(Vec3 p, Vec3 n, int face, const PathParams& params, int paths, Pcg32& rng,
                          PathStats* stats = nullptr) const;
 
