@@ -512,17 +512,22 @@ TEST(PathTracerCornell, ThroughputAndGlobalIlluminationContribution) {
   const PathTracer pt(scene, tracer);
   const PinholeCamera camera(scene.camera, 256, 256);
   Pcg32 rng(21);
-  PathStats stats;
-  const int paths = 40000;
-  const auto t0 = std::chrono::steady_clock::now();
-  Rgb sum;
-  for (int i = 0; i < paths; ++i)
-    sum += pt.radiance(camera.position(), camera.direction(256 * rng.uniform(), 256 * rng.uniform()), {}, rng, &stats);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("  cornell: %.0f paths/s on one core (%.2f vertices/path, %.0f rays + shadow rays/s), mean L %.4f\n",
-              paths / secs, double(stats.vertices) / paths, (stats.rays + stats.shadow_rays) / secs,
-              (1.0 / paths) * sum.r);
-  RecordProperty("paths_per_second", std::to_string(paths / secs));
+  for (int bounces : {-1, 0}) {
+    PathParams params;
+    params.max_bounces = bounces;
+    PathStats stats;
+    const int paths = 40000;
+    const auto t0 = std::chrono::steady_clock::now();
+    Rgb sum;
+    for (int i = 0; i < paths; ++i)
+      sum += pt.radiance(camera.position(), camera.direction(256 * rng.uniform(), 256 * rng.uniform()), params, rng,
+                         &stats);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  cornell (%s): %.0f paths/s on one core (%.2f vertices/path, %.0f rays + shadow rays/s), mean L %.4f\n",
+                to_string(params).c_str(), paths / secs, double(stats.vertices) / paths,
+                (stats.rays + stats.shadow_rays) / secs, (1.0 / paths) * sum.r);
+    if (bounces < 0) RecordProperty("paths_per_second", std::to_string(paths / secs));
+  }
 
   // Probe points: rays from above the short block towards floor, walls and ceiling points.
   struct Probe { const char* name; Vec3 target; };
