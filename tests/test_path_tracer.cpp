@@ -169,6 +169,13 @@ class Furnace : public ::testing::TestWithParam<double> {};
 
 }  // namespace
 
+TEST(PathParamsText, NamesEveryField) {
+  PathParams p;
+  p.max_bounces = 2;
+  p.mis = false;
+  EXPECT_EQ(to_string(p), "max_bounces 2, light_samples 1, rr_start 3, mis off");
+}
+
 TEST(FurnaceScene, IsAClosedInwardCube) {
   const Scene s = furnace({1, 1, 1}, 0.5);
   ASSERT_EQ(s.mesh.faces.size(), 6u);
@@ -345,7 +352,11 @@ TEST(PathTracerDirect, CameraRadianceMatchesOracleOnCornellBox) {
 // double-sided plate: nothing escapes, so the absorbed power Σ ∫ (1−ρ) E dA equals the
 // emitted π Le A. Sampling points uniformly over every lit side (both sides of the plate)
 // and estimating E there with full paths gives an unbiased estimate of the absorbed power.
-TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
+namespace {
+
+/// A closed room (one-sided walls facing in, the ceiling emitting (4, 3, 2)), a floating
+/// solid box and a tilted double-sided plate.
+Scene closed_room() {
   Scene s;
   s.path = "closed room";
   const Rgb Le{4.0, 3.0, 2.0};
@@ -366,6 +377,14 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
   soup.group.insert(soup.group.end(), {5, 5});
   names.insert(names.end(), {"plate", "plate"});
   finish_scene(s, soup, names);
+  return s;
+}
+
+}  // namespace
+
+TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
+  const Scene s = closed_room();
+  const Rgb Le = s.lights.at(0).radiance;
   ASSERT_EQ(s.lights.size(), 1u);
   const RayTracer tracer(s.mesh);
   const PathTracer pt(s, tracer);
@@ -390,6 +409,29 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
   std::printf("  closed room (%s): absorbed %.4f ± %.4f W (red channel), emitted %.4f W; %.2f s\n",
               mis ? "mis" : "nee", absorbed.mean().r, absorbed.sigma().r, emitted, secs);
   }
+}
+
+// Both sides of the double-sided plate, direct light only: the oracle's irradiance with the
+// normal flipped to the side gathered on (the plate faces down: its back faces the light).
+TEST(PathTracerDirect, DoubleSidedPlateMatchesOracleOnBothSides) {
+  const Scene s = closed_room();
+  const RayTracer tracer(s.mesh);
+  const PathTracer pt(s, tracer);
+  const DirectIrradianceOracle oracle(s.mesh, s.lights);
+  PathParams params;
+  params.max_bounces = 0;
+  Pcg32 rng(9);
+  int plate_points = 0, back_lit = 0;
+  for (const SurfacePoint& p : random_points(s, 600, 10, true)) {
+    if (!s.material(p.face).double_sided) continue;
+    ++plate_points;
+    const Rgb exact = oracle.irradiance(p.p, p.n, p.face);
+    const RgbEstimate e = pt.irradiance(p.p, p.n, p.face, params, 2048, rng);
+    expect_within(e.value, e.sigma, exact, 5, "plate side " + std::to_string(dot(p.n, s.mesh.faces[p.face].normal)));
+    back_lit += dot(p.n, s.mesh.faces[p.face].normal) < 0 && exact.r > 0;
+  }
+  EXPECT_GT(plate_points, 10);
+  EXPECT_GT(back_lit, 0);  // the plate's back sees the light too: a real two-sided test
 }
 
 // Thousands of camera rays on every committed scene: radiance is finite and non-negative,
@@ -422,6 +464,17 @@ TEST(PathTracerRobustness, NoNanOrNegativeOnCommittedScenes) {
       ASSERT_TRUE(finite_nonnegative(e.value) && finite_nonnegative(e.sigma)) << path;
     }
     stats.add(surface_stats);
+    // Radiosity mesh nodes sit on face edges and corners, where the point lies in the plane
+    // of a neighbouring face (possibly a light): still finite.
+    for (int f = 0; f < int(scene.mesh.faces.size()); f += 1 + int(scene.mesh.faces.size()) / 40) {
+      const Face& face = scene.mesh.faces[f];
+      const auto& t = face.triangles.front();
+      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]];
+      for (const Vec3& p : {a, 0.5 * (a + b)}) {
+        const RgbEstimate e = pt.irradiance(p, face.normal, f, {}, 64, rng);
+        ASSERT_TRUE(finite_nonnegative(e.value) && finite_nonnegative(e.sigma)) << path << " face " << f;
+      }
+    }
     EXPECT_GT(sum.r + sum.g + sum.b, 0) << path;
     std::printf("  %-40s mean L %.4g, %.2f vertices/path, longest %d\n",
                 fs::relative(path, PENUMBRA_SOURCE_DIR).c_str(), (sum.r + sum.g + sum.b) / (3 * 3000.0),
@@ -459,17 +512,22 @@ TEST(PathTracerCornell, ThroughputAndGlobalIlluminationContribution) {
   const PathTracer pt(scene, tracer);
   const PinholeCamera camera(scene.camera, 256, 256);
   Pcg32 rng(21);
-  PathStats stats;
-  const int paths = 40000;
-  const auto t0 = std::chrono::steady_clock::now();
-  Rgb sum;
-  for (int i = 0; i < paths; ++i)
-    sum += pt.radiance(camera.position(), camera.direction(256 * rng.uniform(), 256 * rng.uniform()), {}, rng, &stats);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("  cornell: %.0f paths/s on one core (%.2f vertices/path, %.0f rays + shadow rays/s), mean L %.4f\n",
-              paths / secs, double(stats.vertices) / paths, (stats.rays + stats.shadow_rays) / secs,
-              (1.0 / paths) * sum.r);
-  RecordProperty("paths_per_second", std::to_string(paths / secs));
+  for (int bounces : {-1, 0}) {
+    PathParams params;
+    params.max_bounces = bounces;
+    PathStats stats;
+    const int paths = 40000;
+    const auto t0 = std::chrono::steady_clock::now();
+    Rgb sum;
+    for (int i = 0; i < paths; ++i)
+      sum += pt.radiance(camera.position(), camera.direction(256 * rng.uniform(), 256 * rng.uniform()), params, rng,
+                         &stats);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  cornell (%s): %.0f paths/s on one core (%.2f vertices/path, %.0f rays + shadow rays/s), mean L %.4f\n",
+                to_string(params).c_str(), paths / secs, double(stats.vertices) / paths,
+                (stats.rays + stats.shadow_rays) / secs, (1.0 / paths) * sum.r);
+    if (bounces < 0) RecordProperty("paths_per_second", std::to_string(paths / secs));
+  }
 
   // Probe points: rays from above the short block towards floor, walls and ceiling points.
   struct Probe { const char* name; Vec3 target; };
@@ -514,4 +572,29 @@ TEST(FurnaceScene, DirectIrradianceNearAnEdgeOfTheLight) {
     EXPECT_NEAR(e.value.r, kPi, 5 * e.sigma.r) << "h " << h;
     std::printf("  furnace floor %g from the wall: E/(pi Le) = %.5f ± %.5f\n", h, e.value.r / kPi, e.sigma.r / kPi);
   }
+}
+
+// The error bars themselves: 400 independent 256-path estimates of the furnace irradiance
+// (full paths) have z = (E − π Le/(1−ρ))/σ distributed about N(0, 1): about 95% within 2σ
+// and a mean z near 0. A σ that understated the error (or a bias) would fail this.
+TEST(FurnaceScene, StandardErrorsAreCalibrated) {
+  const double rho = 0.5;
+  const Scene scene = furnace({1, 1, 1}, rho);
+  const RayTracer tracer(scene.mesh);
+  const PathTracer pt(scene, tracer);
+  Pcg32 rng(31);
+  const int M = 400;
+  int within2 = 0;
+  double sum_z = 0;
+  for (const SurfacePoint& s : random_points(scene, M, 123, false, 0.05)) {
+    const RgbEstimate e = pt.irradiance(s.p, s.n, s.face, {}, 256, rng);
+    const double z = (e.value.r - kPi / (1 - rho)) / e.sigma.r;
+    within2 += std::fabs(z) < 2;
+    sum_z += z;
+  }
+  const double fraction = double(within2) / M, mean_z = sum_z / M;
+  std::printf("  furnace z-scores: %.1f%% within 2 sigma (normal: 95.4%%), mean z %.3f\n", 100 * fraction, mean_z);
+  EXPECT_GT(fraction, 0.91);
+  EXPECT_LT(fraction, 0.99);
+  EXPECT_LT(std::fabs(mean_z), 5 / std::sqrt(double(M)));
 }
