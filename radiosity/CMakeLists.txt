@@ -6,6 +6,7 @@ add_library(penumbra_radiosity
   src/backprojection_traversal.cpp
   src/discontinuity_mesh.cpp
   src/radiosity_solver.cpp
+  src/contact_curves.cpp
 )
 target_include_directories(penumbra_radiosity PUBLIC include)
 target_link_libraries(penumbra_radiosity PUBLIC penumbra_aspect)

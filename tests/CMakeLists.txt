@@ -23,6 +23,8 @@ penumbra_test(test_traversal)
 penumbra_test(test_discontinuity_mesh)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity)
+penumbra_test(test_global_illumination)
+add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only
@@ -39,7 +41,7 @@ add_test(NAME Regression.CornellDirectBruteForce
 add_test(NAME Regression.CornellMonteCarloMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_mc_64.exr
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 5e-3 64 64 --
-          ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method mc --light-samples 256)
+          ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method mc --bounces 0 --light-samples 256)
 # The σ-aspect graph's render against the brute force: every pixel within 1e-6 (measured:
 # identical to 1e-12 — the Cornell box's graph is complete).
 add_test(NAME Regression.CornellAspectMatchesBruteForce

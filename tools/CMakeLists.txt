@@ -6,3 +6,6 @@ target_link_libraries(bench_direct PRIVATE penumbra_renderer TBB::tbb)
 
 add_executable(bench_aspect bench_aspect.cpp)
 target_link_libraries(bench_aspect PRIVATE penumbra_renderer TBB::tbb)
+
+add_executable(bench_gi bench_gi.cpp)
+target_link_libraries(bench_gi PRIVATE penumbra_renderer TBB::tbb)

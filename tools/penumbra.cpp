@@ -77,7 +77,7 @@ options:
   --solve-elements N      element budget of the mesh the interreflection is solved on
                           (default 4000); a finer shading mesh gets one final gather
   --mesh-tolerance T      refine the mesh until linear interpolation of the direct light
-                          is within T of its maximum (default 0.02)
+                          is within T of its maximum (default 0.005)
   --uniform-mesh          a uniform mesh of the same budget instead of the discontinuity
                           mesh (for comparison)
   --visibility-samples N  shadow rays per node-element pair in the form factors: 1, 4, 16
@@ -216,7 +216,7 @@ int cmd_render(int argc, char** argv) {
   p.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kRenderUsage));
   if (p.visibility_samples != 1 && p.visibility_samples != 4 && p.visibility_samples != 16)
     usage_error("--visibility-samples must be 1, 4 or 16", kRenderUsage);
-  p.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.02, 1e-6, 1.0, kRenderUsage);
+  p.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, kRenderUsage);
   p.uniform_mesh = has_flag(a, "--uniform-mesh");
   if (a.options.count("--method") && !parse_render_method(a.options.at("--method"), p.method))
     usage_error("unknown --method '" + a.options.at("--method") + "' (exact, radiosity, mc, aspect or bruteforce)",
@@ -523,7 +523,7 @@ options:
   --solve-elements N      element budget of the mesh the interreflection is solved on
                           (default 4000; the baked mesh gets one final gather from it)
   --mesh-tolerance T      refinement tolerance, relative to the brightest direct light
-                          (default 0.02)
+                          (default 0.005)
   --uniform-mesh          a uniform mesh of the same budget instead
   --visibility-samples N  shadow rays per node-element pair: 1, 4 or 16 (default 4)
   --quiet                 no progress bar or statistics
@@ -541,7 +541,7 @@ int cmd_bake(int argc, char** argv) {
   gp.solve.bounces = int(int_option(a, "--bounces", -1, -1, 1000, kBakeUsage));
   gp.mesh.max_elements = size_t(int_option(a, "--elements", 20000, 10, 10000000, kBakeUsage));
   gp.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, kBakeUsage));
-  gp.mesh.tolerance = double_option(a, "--mesh-tolerance", 0.02, 1e-6, 1.0, kBakeUsage);
+  gp.mesh.tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, kBakeUsage);
   gp.uniform_mesh = has_flag(a, "--uniform-mesh");
   gp.solve.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kBakeUsage));
   if (gp.solve.visibility_samples != 1 && gp.solve.visibility_samples != 4 && gp.solve.visibility_samples != 16)

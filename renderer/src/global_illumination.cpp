@@ -6,6 +6,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
 
@@ -27,6 +28,8 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   std::vector<Curve> curves;
   for (size_t k = 0; k < direct.light_count(); ++k)
     curves.insert(curves.end(), direct.graph(k).curves().begin(), direct.graph(k).curves().end());
+  const std::vector<Curve> contacts = contact_curves(scene.mesh);
+  curves.insert(curves.end(), contacts.begin(), contacts.end());
   // Refinement follows the luminance of the exact direct light.
   auto light = [&](int face, Vec3 p) {
     const Rgb e = direct.irradiance(p, scene.mesh.faces[face].normal, face);

@@ -70,7 +70,10 @@ Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, i
     double w = 0;
     if (cos_p > 0 && cos_s > 0 && d2 > 0) w = cos_p * cos_s / (std::numbers::pi * d2 * d2) * s.area;
     if (w == 0) continue;  // below the horizon or behind σ: a zero sample, no ray needed
-    targets[batch] = x;
+    // The ray ends a fixed distance in front of σ, not a fraction of its length short of x:
+    // from a point near σ's plane the fraction is below Embree's float error and the ray
+    // grazing σ would hit σ itself (measured: half of a wall light lost 1e-3 from it).
+    targets[batch] = x + offset_ * s.normal;
     weights[batch] = w;
     if (++batch == 16) flush();
   }

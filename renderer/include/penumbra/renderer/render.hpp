@@ -37,7 +37,7 @@ struct RenderParams {
   /// carries the smooth indirect light there), 20000 for radiosity (it carries everything)
   size_t elements = 0;
   size_t solve_elements = 4000;///< exact/radiosity: budget of the mesh the interreflection is solved on
-  double mesh_tolerance = 0.02;///< exact/radiosity: refinement tolerance (relative light error)
+  double mesh_tolerance = 0.005;///< exact/radiosity: refinement tolerance (relative light error)
   bool uniform_mesh = false;   ///< exact/radiosity: a uniform mesh instead (for comparison)
   int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
   uint64_t seed = 1;

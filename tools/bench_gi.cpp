@@ -1,0 +1,212 @@
+// bench_gi: speed against error of every way Penumbra renders light, on committed scenes.
+//
+// Per scene: a converged reference — the path tracer (`--method mc`) at many paths per
+// pixel for global illumination, the brute force for direct light — then each method at
+// several settings, timed end to end (graph, mesh, solve and render included), its error
+// the relative RMS of the pixel luminance against the reference over the pixels whose 3×3
+// neighbourhood sees one face (geometric edges are left out: there the camera's
+// anti-aliasing samples, not the light, decide). Writes a CSV and prints a table; the
+// reference's own noise is estimated from two independent halves and printed (errors
+// below it are not resolved). tools/plot_speed_error.sh draws the CSV.
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "penumbra/renderer/camera.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/render.hpp"
+
+using namespace penumbra;
+
+namespace {
+
+const char* kUsage = R"(usage: bench_gi [options] [SCENE...]
+
+Speed against error of exact, radiosity (discontinuity and uniform meshes) and Monte
+Carlo, for direct light and full global illumination. Default scenes: scenes/cornell.gltf,
+scenes/boxes_on_floor.glb, scenes/single_occluder.gltf.
+
+options:
+  --size N        image width and height (default 64)
+  --ref-spp N     paths per pixel of the global-illumination reference (default 4096)
+  --csv FILE      write the rows here (default speed_error.csv)
+  --quick         fewer and cheaper settings (a smoke run)
+)";
+
+double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+// Pixels whose 3×3 neighbourhood of pixel-centre rays all hit the same face.
+std::vector<char> interior_mask(const Scene& scene, int w, int h) {
+  const RayTracer tracer(scene.mesh);
+  const PinholeCamera cam(scene.camera, w, h);
+  std::vector<int> face(size_t(w) * h, -1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const RayHit hit = tracer.intersect(cam.position(), cam.direction(x + 0.5, y + 0.5));
+      face[size_t(y) * w + x] = hit.hit ? hit.face : -1;
+    }
+  std::vector<char> mask(face.size(), 0);
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      const int f = face[size_t(y) * w + x];
+      bool same = f >= 0 && scene.face_light[f] < 0;  // lights are flat emission: no light error
+      for (int dy = -1; dy <= 1 && same; ++dy)
+        for (int dx = -1; dx <= 1 && same; ++dx) same = face[size_t(y + dy) * w + x + dx] == f;
+      mask[size_t(y) * w + x] = same;
+    }
+  return mask;
+}
+
+double relative_rms(const Image& a, const Image& ref, const std::vector<char>& mask) {
+  double se = 0, sum = 0;
+  long n = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    const double d = luminance(&a.rgb[3 * i]) - luminance(&ref.rgb[3 * i]);
+    se += d * d;
+    sum += luminance(&ref.rgb[3 * i]);
+    ++n;
+  }
+  return n && sum > 0 ? std::sqrt(se / n) / (sum / n) : 0;
+}
+
+Image average(const Image& a, const Image& b) {
+  Image out(a.width, a.height);
+  for (size_t i = 0; i < a.rgb.size(); ++i) out.rgb[i] = 0.5f * (a.rgb[i] + b.rgb[i]);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int size = 64, ref_spp = 4096;
+  bool quick = false;
+  std::string csv = "speed_error.csv";
+  std::vector<std::string> scenes;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::fprintf(stderr, "bench_gi: %s needs a value\n\n%s", s.c_str(), kUsage); std::exit(2); }
+      return argv[++i];
+    };
+    if (s == "-h" || s == "--help") { std::fputs(kUsage, stdout); return 0; }
+    if (s == "--size") size = std::atoi(value().c_str());
+    else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
+    else if (s == "--csv") csv = value();
+    else if (s == "--quick") quick = true;
+    else if (s.rfind("--", 0) == 0) { std::fprintf(stderr, "bench_gi: unknown option %s\n\n%s", s.c_str(), kUsage); return 2; }
+    else scenes.push_back(s);
+  }
+  if (size < 8 || ref_spp < 16) { std::fprintf(stderr, "bench_gi: --size ≥ 8 and --ref-spp ≥ 16\n"); return 2; }
+  if (scenes.empty())
+    scenes = {"scenes/cornell.gltf", "scenes/boxes_on_floor.glb", "scenes/single_occluder.gltf"};
+  std::ofstream out(csv);
+  if (!out) { std::fprintf(stderr, "bench_gi: cannot write %s\n", csv.c_str()); return 1; }
+  out << "scene,light,method,setting,seconds,relative_rms_error,elements,spp,reference_noise\n";
+  std::printf("%-16s %-6s %-18s %-22s %9s %10s %9s\n", "scene", "light", "method", "setting", "seconds", "rel. RMS",
+              "elements");
+
+  for (const std::string& path : scenes) {
+    Scene scene;
+    try {
+      scene = load_gltf(path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_gi: %s\n", e.what());
+      return 1;
+    }
+    const std::string name = path.substr(path.find_last_of('/') + 1);
+    const std::vector<char> mask = interior_mask(scene, size, size);
+    RenderParams base;
+    base.width = base.height = size;
+    base.progress = false;
+    auto run = [&](RenderParams p, RenderStats* st = nullptr) {
+      const auto t0 = std::chrono::steady_clock::now();
+      Image img = render(scene, p, st);
+      return std::pair<Image, double>(std::move(img),
+                                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    };
+    auto row = [&](const char* light, const char* method, const std::string& setting, double secs, double err,
+                   size_t elements, int spp, double noise) {
+      std::printf("%-16s %-6s %-18s %-22s %9.3f %10.2e %9zu\n", name.c_str(), light, method, setting.c_str(), secs, err,
+                  elements);
+      std::fflush(stdout);
+      out << name << "," << light << "," << method << "," << setting << "," << secs << "," << err << "," << elements
+          << "," << spp << "," << noise << "\n";
+    };
+
+    // Direct light: the brute force is exact; every method sees the same 16 camera samples.
+    const int direct_spp = 16;
+    RenderParams p = base;
+    p.spp = direct_spp;
+    p.bounces = 0;
+    p.method = RenderMethod::bruteforce;
+    const auto [direct_ref, t_bf] = run(p);
+    row("direct", "bruteforce", "reference", t_bf, 0, 0, direct_spp, 0);
+    p.method = RenderMethod::aspect;
+    {
+      const auto [img, t] = run(p);
+      row("direct", "exact", "aspect graph", t, relative_rms(img, direct_ref, mask), 0, direct_spp, 0);
+    }
+    p.method = RenderMethod::mc;
+    for (int ls : quick ? std::vector<int>{1, 16} : std::vector<int>{1, 4, 16, 64, 256, 1024}) {
+      p.light_samples = ls;
+      const auto [img, t] = run(p);
+      row("direct", "mc", std::to_string(ls) + " light samples", t, relative_rms(img, direct_ref, mask), 0,
+          direct_spp, 0);
+    }
+
+    // Global illumination: the reference from two independent halves (their difference
+    // estimates its noise: the RMS of the mean of two is half that of their difference).
+    p = base;
+    p.method = RenderMethod::mc;
+    p.spp = quick ? 256 : ref_spp / 2;
+    p.seed = 1001;
+    const auto [half_a, ta] = run(p);
+    p.seed = 2002;
+    const auto [half_b, tb] = run(p);
+    const Image gi_ref = average(half_a, half_b);
+    const double ref_noise = 0.5 * relative_rms(half_a, half_b, mask);
+    row("gi", "mc", "reference " + std::to_string(2 * p.spp) + " spp", ta + tb, 0, 0, 2 * p.spp, ref_noise);
+    const int spp = 16;
+    for (int s : quick ? std::vector<int>{16, 64} : std::vector<int>{4, 16, 64, 256, 1024}) {
+      RenderParams q = base;
+      q.method = RenderMethod::mc;
+      q.spp = s;
+      const auto [img, t] = run(q);
+      row("gi", "mc", std::to_string(s) + " spp", t, relative_rms(img, gi_ref, mask), 0, s, ref_noise);
+    }
+    for (size_t elements : quick ? std::vector<size_t>{1000} : std::vector<size_t>{500, 1000, 2000, 4000, 8000}) {
+      RenderParams q = base;
+      q.method = RenderMethod::exact;
+      q.spp = spp;
+      q.elements = q.solve_elements = elements;
+      RenderStats st;
+      const auto [img, t] = run(q, &st);
+      row("gi", "exact", std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp,
+          ref_noise);
+    }
+    for (bool uniform : {false, true})
+      for (size_t elements : quick ? std::vector<size_t>{2000} : std::vector<size_t>{1000, 4000, 16000, 32000}) {
+        RenderParams q = base;
+        q.method = RenderMethod::radiosity;
+        q.spp = spp;
+        q.uniform_mesh = uniform;
+        q.elements = elements;
+        q.solve_elements = std::min<size_t>(elements, 4000);
+        RenderStats st;
+        const auto [img, t] = run(q, &st);
+        row("gi", uniform ? "radiosity-uniform" : "radiosity", std::to_string(elements) + " elements", t,
+            relative_rms(img, gi_ref, mask), st.elements, spp, ref_noise);
+      }
+  }
+  std::printf("wrote %s\n", csv.c_str());
+  return 0;
+}
