@@ -214,3 +214,49 @@ TEST(GlobalIllumination, BakeWritesAReadablePly) {
     EXPECT_NE(std::string(e.what()).find("bad.ply"), std::string::npos) << e.what();
   }
 }
+
+// Every committed scene renders with full global illumination (`--method exact` and
+// `--method radiosity`, small budgets): finite, non-negative pixels, within the element
+// budget (the solve's mesh falls back to fewer curves when the conforming triangulation
+// alone would exceed it: skew_bars' EEE polylines give 44,000 elements), and no more light
+// absorbed than emitted.
+class EveryScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EveryScene, RendersGlobalIlluminationWithoutNaN) {
+  const Scene scene = load_gltf(kScenes + GetParam());
+  RenderParams p;
+  p.width = p.height = 20;
+  p.spp = 1;
+  p.progress = false;
+  p.elements = p.solve_elements = 800;
+  for (RenderMethod m : {RenderMethod::exact, RenderMethod::radiosity}) {
+    p.method = m;
+    RenderStats st;
+    const Image img = render(scene, p, &st);
+    double sum = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(img.rgb[i]) && img.rgb[i] >= 0) << to_string(m) << " pixel value " << i;
+      sum += img.rgb[i];
+    }
+    EXPECT_GT(st.elements, 0u);
+    EXPECT_LE(st.solve_elements ? st.solve_elements : st.elements, 2 * p.solve_elements);
+    EXPECT_GE(st.absorbed_power.g, 0);
+    EXPECT_LE(st.absorbed_power.g, st.emitted_power.g * (1 + 1e-6)) << "absorbed more than emitted";
+    std::printf("%s %s: %zu elements, image sum %.4g, emitted %.4g, absorbed %.4g\n", GetParam(), to_string(m),
+                st.elements, sum, st.emitted_power.g, st.absorbed_power.g);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CommittedScenes, EveryScene,
+                         ::testing::Values("cornell.gltf", "boxes_on_floor.glb", "single_occluder.gltf",
+                                           "two_lights.gltf", "skew_bars.gltf", "hard/edge_in_light_plane.gltf",
+                                           "hard/offset_1e4.gltf", "hard/parallel_edges.gltf",
+                                           "hard/receiver_coplanar_with_light.gltf", "hard/sliver.gltf",
+                                           "hard/t_junctions.gltf", "hard/touching_light_plane.gltf",
+                                           "hard/vertex_on_ev_plane.gltf"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string s = info.param;
+                           s = s.substr(0, s.find('.'));
+                           for (char& c : s) if (c == '/') c = '_';
+                           return s;
+                         });

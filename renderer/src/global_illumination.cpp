@@ -35,16 +35,31 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     const Rgb e = direct.irradiance(p, scene.mesh.faces[face].normal, face);
     return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b;
   };
-  auto build = [&](size_t budget) {
+  auto build = [&](size_t budget, const std::vector<Curve>& constraints) {
     if (params.uniform_mesh) return build_uniform_mesh(scene.mesh, budget);
     MeshParams mp = params.mesh;
     mp.max_elements = budget;
-    return build_discontinuity_mesh(scene.mesh, curves, light, mp);
+    return build_discontinuity_mesh(scene.mesh, constraints, light, mp);
   };
   const bool two_pass = params.mesh.max_elements > params.solve_elements;
   stats_.two_pass = two_pass;
-  solve_mesh_ = build(two_pass ? params.solve_elements : params.mesh.max_elements);
-  if (two_pass) mesh_ = build(params.mesh.max_elements);
+  const size_t solve_budget = two_pass ? params.solve_elements : params.mesh.max_elements;
+  solve_mesh_ = build(solve_budget, curves);
+  // The constraints alone can exceed the budget many times (skew_bars' EEE polylines:
+  // 44,000 elements), and the solve costs nodes × elements. Indirect light is smooth
+  // except at contacts, so the solve then conforms to the D0 curves only, or to none.
+  if (!params.uniform_mesh && solve_mesh_.elements.size() > 2 * solve_budget) {
+    std::vector<Curve> d0;
+    for (const Curve& c : curves)
+      if (c.order == Order::d0) d0.push_back(c);
+    solve_mesh_ = build(solve_budget, d0);
+    stats_.solve_constraints = "D0 curves only";
+    if (solve_mesh_.elements.size() > 2 * solve_budget) {
+      solve_mesh_ = build_uniform_mesh(scene.mesh, solve_budget);
+      stats_.solve_constraints = "none (uniform)";
+    }
+  }
+  if (two_pass) mesh_ = build(params.mesh.max_elements, curves);
   stats_.seconds_mesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.solve_mesh = solve_mesh_.stats;
 
@@ -65,10 +80,16 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     progress.finish();
   }
   stats_.solve = solution_.stats;
-  if (!two_pass) {
+  if (!two_pass && stats_.solve_constraints == "every curve") {
     mesh_ = std::move(solve_mesh_);
     solve_mesh_ = {};
   } else {
+    // Shading on the solve's own mesh would lose the curves it dropped: shade the full
+    // conforming mesh from the solve by a final gather.
+    if (!two_pass) {
+      stats_.two_pass = true;
+      mesh_ = build(params.mesh.max_elements, curves);
+    }
     // The shading mesh: exact direct light at its nodes, indirect by one gather from the
     // solution, then B = π·Le + ρ·(E_d + E_i).
     t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <string>
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
 #include "penumbra/radiosity/radiosity_solver.hpp"
@@ -32,6 +33,7 @@ struct GlobalIlluminationStats {
   MeshStats solve_mesh;           ///< the mesh solved on (the same as `mesh` in one pass)
   RadiosityStats solve;
   bool two_pass = false;
+  std::string solve_constraints = "every curve";  ///< or "D0 curves only", "none (uniform)"
   double seconds_final_gather = 0;  ///< direct light at the shading nodes + the gather
 };
 
