@@ -47,11 +47,11 @@ Totals run(const Scene& scene, const std::string& name) {
     const TraversalStats& st = tr.stats();
     size_t tree_bad = 0;
     for (size_t i = 0; i < g.regions().size(); ++i) tree_bad += tr.structure(int(i)) != tr.materialized(int(i));
-    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
+    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
                 "%zu mismatches, tree≠materialized %zu; %.3f s (oracle %.3f s) vs brute force %.3f s; "
                 "bytes/region %.1f (tree) vs %.1f (materialized; %.1f with malloc overhead), %zu intervals, %zu features, "
                 "%zu exceptions, %.0f candidates/region\n",
-                name.c_str(), k, st.regions, st.roots, st.two_step, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
+                name.c_str(), k, st.regions, st.roots, st.two_step, st.arbitrated, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
                 st.mismatches, tree_bad, st.seconds, st.seconds_oracle, st.seconds_check,
                 double(st.bytes_traversal) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_materialized) / std::max<size_t>(st.regions, 1),
@@ -152,6 +152,13 @@ TEST(Traversal, SkewBars) {
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.25);
   EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
+}
+
+TEST(Traversal, RandomBoxes10) {
+  const Totals t = run(random_boxes(10, 42 + 10), "random boxes 10");
+  EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_EQ(t.mismatches, 0u);
+  EXPECT_LE(t.fallback_fraction(), 0.1);
 }
 
 // The 40-box scaling scene: exact, and the interval tree against every region's structure.

@@ -338,6 +338,39 @@ class Validator {
 
   bool cycle_ok(const Cycle& c) { return cycle(c) != nullptr; }
 
+  /// Among valid candidates, the only one consistent with the true visibility (a ray cast
+  /// against every face) at points inside the cycles where they differ; -1 if none is.
+  int arbitrate(const std::vector<Structure>& cands) {
+    std::vector<char> alive(cands.size(), 1);
+    std::set<Cycle> all;
+    for (const Structure& s : cands) all.insert(s.begin(), s.end());
+    for (const Cycle& c : all) {
+      bool everywhere = true;
+      for (const Structure& s : cands) everywhere &= std::binary_search(s.begin(), s.end(), c);
+      if (everywhere) continue;
+      const Ring2* r = cycle(c);
+      if (!r) continue;
+      for (const Vec2& p : interior_points(*r)) {
+        std::vector<int> says(cands.size(), 0);
+        bool differ = false;
+        for (size_t i = 0; i < cands.size(); ++i) {
+          says[i] = inside(cands[i], p);
+          if (says[i] == 0) { differ = false; break; }
+          differ |= says[i] != says[0];
+        }
+        if (!differ) continue;
+        const int truth = visibility(p);
+        if (truth == 0) continue;
+        for (size_t i = 0; i < cands.size(); ++i)
+          if (says[i] != truth) alive[i] = 0;
+      }
+    }
+    int winner = -1, count = 0;
+    for (size_t i = 0; i < cands.size(); ++i)
+      if (alive[i]) { winner = int(i); ++count; }
+    return count == 1 ? winner : -1;
+  }
+
   /// How far a structure is from valid: failed checks of its vertices and edges (+1 if
   /// its cycles pass and the structure as a whole does not). 0 exactly when valid.
   int defects(const Structure& s) {
@@ -419,6 +452,40 @@ class Validator {
     auto it = lines_.find(g);
     if (it == lines_.end()) it = lines_.emplace(g, line_of(C_, g, q_, n_)).first;
     return it->second;
+  }
+
+  // Points strictly inside a ring (either orientation): its vertex average if inside, and
+  // the centroids of its corners (three consecutive vertices) that are.
+  static std::vector<Vec2> interior_points(const Ring2& r) {
+    std::vector<Vec2> out;
+    const size_t m = r.pts.size();
+    std::vector<const Ring2*> one{&r};
+    auto inside_ring = [&](Vec2 p) { return winding(one, p, nullptr) != 0 && distance_to(r, p) > 1e-9 * scale_of(r); };
+    Vec2 c{0, 0};
+    for (const Vec2& p : r.pts) { c.x += p.x / double(m); c.y += p.y / double(m); }
+    if (inside_ring(c)) out.push_back(c);
+    for (size_t i = 0; i < m && out.size() < 3; ++i) {
+      const Vec2 a = r.pts[i], b = r.pts[(i + 1) % m], d = r.pts[(i + 2) % m];
+      const Vec2 g{(a.x + b.x + d.x) / 3, (a.y + b.y + d.y) / 3};
+      if (inside_ring(g)) out.push_back(g);
+    }
+    return out;
+  }
+  static double scale_of(const Ring2& r) {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const Vec2& p : r.pts) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
+    return std::max(x1 - x0, y1 - y0);
+  }
+  // +1 inside the candidate's visible part, -1 outside, 0 too near its boundary to tell.
+  int inside(const Structure& s, Vec2 p) {
+    std::vector<const Ring2*> rings;
+    for (const Cycle& c : s) {
+      const Ring2* r = cycle(c);
+      if (!r) return 0;
+      if (distance_to(*r, p) <= 1e-12 * C_.scale) return 0;
+      rings.push_back(r);
+    }
+    return winding(rings, p, nullptr) > 0 ? 1 : -1;
   }
 
   static double distance_to(const Ring2& r, Vec2 p) {
@@ -666,9 +733,8 @@ void candidates(const Structure& s, const std::vector<Generator>& G, int source,
   for (size_t ci = 0; ci < nc; ++ci) {
     const Cycle& c = s[ci];
     const size_t m = c.size();
-    bool all = true;
-    for (const Generator& g : c) all &= in(g);
-    if (all) emit(ci, none, {});  // a cycle of G vanishes
+    // A triangle of G shrinks to the event point and vanishes (only one no longer valid).
+    if (m == 3 && in(c[0]) && in(c[1]) && in(c[2]) && !ok(c)) emit(ci, none, {});
     for (size_t i = 0; i < m; ++i) {
       const Generator a = c[i], b = c[(i + 1) % m];
       if (in(a)) {
@@ -964,7 +1030,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   const bool debug = std::getenv("PENUMBRA_TRAVERSAL_DEBUG") != nullptr;
   tbb::parallel_for(size_t(0), face_ranges.size(), [&](size_t fr) {
     const auto [lo, hi] = face_ranges[fr];
-    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0;
+    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0;
     double oracle_seconds = 0;
     auto oracle = [&](int id) {
       const auto t = Clock::now();
@@ -1025,14 +1091,30 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           for (const auto& [nb, k] : sources)
             for (const auto& G : crossing_generators[k])
               candidates(materialized_[nb], G, nb, cands, [&](const Cycle& tri) { return V.cycle_ok(tri); });
+          std::vector<Structure> valid;
+          std::vector<int> valid_source;
           for (auto& [s, src] : cands) {
             ++tested;
             if (V.valid(s)) {
-              ++accepted;
-              winner = s;
-              winner_source = src;
-              if (accepted > 1) break;
+              valid.push_back(s);
+              valid_source.push_back(src);
+              if (valid.size() >= 8) break;
             }
+          }
+          accepted = int(valid.size());
+          if (accepted > 1) {
+            // Several fit: the true visibility where they differ decides.
+            const int w = V.arbitrate(valid);
+            if (w >= 0) {
+              accepted = 1;
+              ++arbitrated;
+              valid = {valid[w]};
+              valid_source = {valid_source[w]};
+            }
+          }
+          if (accepted == 1) {
+            winner = valid[0];
+            winner_source = valid_source[0];
           }
           if (accepted == 0) {
             // Several events at once (curves that coincide, as for edges parallel to σ's):
@@ -1062,11 +1144,24 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
               if (cands.count(s)) continue;
               ++tested;
               if (V.valid(s)) {
-                ++accepted;
-                winner = s;
-                winner_source = src;
-                if (accepted > 1) break;
+                valid.push_back(s);
+                valid_source.push_back(src);
+                if (valid.size() >= 8) break;
               }
+            }
+            accepted = int(valid.size());
+            if (accepted > 1) {
+              const int w = V.arbitrate(valid);
+              if (w >= 0) {
+                accepted = 1;
+                ++arbitrated;
+                valid = {valid[w]};
+                valid_source = {valid_source[w]};
+              }
+            }
+            if (accepted == 1) {
+              winner = valid[0];
+              winner_source = valid_source[0];
             }
             two_step += accepted == 1;
           }
@@ -1135,6 +1230,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.ambiguous += ambiguous;
     stats_.candidates += tested;
     stats_.two_step += two_step;
+    stats_.arbitrated += arbitrated;
     stats_.seconds_oracle += oracle_seconds;
   });
 
@@ -1162,23 +1258,53 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     for (size_t i = 0; i < r; ++i)
       if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
   }
-  // Spanning forest: each region's parent is the neighbour resolved before it with the
-  // smallest change; roots hang from an empty structure.
+  // Spanning forest of least total change (Kruskal): between adjacent regions, and between
+  // regions next to each other in the order of their feature sets (alike structures on
+  // other faces); a region joins the empty root at the cost of all its features.
   std::vector<int> parent(r, -1);
   std::vector<std::vector<int>> children(r);
   std::vector<int> top;
-  for (size_t i = 0; i < r; ++i) {
-    size_t best = feats[i].size() + 1;
-    for (const auto& [nb, k] : adjacent[i])
-      if (order[nb] < order[i]) {
-        const size_t d = symmetric_difference(feats[i], feats[nb]);
-        if (d < best) { best = d; parent[i] = nb; }
+  {
+    struct E { uint32_t w; int a, b; };
+    std::vector<E> edges;
+    for (const auto& c : crossings) edges.push_back({uint32_t(symmetric_difference(feats[c.a], feats[c.b])), c.a, c.b});
+    std::vector<int> by_features(r);
+    for (size_t i = 0; i < r; ++i) by_features[i] = int(i);
+    std::sort(by_features.begin(), by_features.end(), [&](int x, int y) { return feats[x] < feats[y]; });
+    for (size_t i = 0; i + 1 < r; ++i) {
+      const int x = by_features[i], y = by_features[i + 1];
+      edges.push_back({uint32_t(symmetric_difference(feats[x], feats[y])), x, y});
+    }
+    for (size_t i = 0; i < r; ++i) edges.push_back({uint32_t(feats[i].size()), int(i), int(r)});  // r: the root
+    std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) { return x.w < y.w; });
+    std::vector<int> uf(r + 1);
+    for (size_t i = 0; i <= r; ++i) uf[i] = int(i);
+    auto find = [&](int x) {
+      while (uf[x] != x) x = uf[x] = uf[uf[x]];
+      return x;
+    };
+    std::vector<std::vector<int>> tree(r + 1);
+    for (const E& e : edges) {
+      const int x = find(e.a), y = find(e.b);
+      if (x == y) continue;
+      uf[x] = y;
+      tree[e.a].push_back(e.b);
+      tree[e.b].push_back(e.a);
+    }
+    // Orient from the root.
+    std::vector<char> seen(r + 1, 0);
+    std::vector<int> stack{int(r)};
+    seen[r] = 1;
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      for (int y : tree[x]) {
+        if (seen[y]) continue;
+        seen[y] = 1;
+        if (x == int(r)) top.push_back(y);
+        else { parent[y] = x; children[x].push_back(y); }
+        stack.push_back(y);
       }
-    if (parent[i] < 0 || best > feats[i].size()) {
-      parent[i] = -1;
-      top.push_back(int(i));
-    } else {
-      children[parent[i]].push_back(int(i));
     }
   }
   // Preorder, and the intervals over which each feature is present.

@@ -1,6 +1,8 @@
 // A static centred interval tree on half-open integer intervals [lo, hi), each carrying a
-// 32-bit value: stabbing queries in O(log n + k). Built once; 16 bytes per interval plus
-// 16 per node (each node keeps its intervals twice, by lo ascending and by hi descending).
+// 32-bit value: stabbing queries in O(log n + k + B). Built once. Every interval is stored
+// once (12 bytes); a node keeps the intervals containing its centre sorted by lo, plus,
+// when they are more than B, their order by hi (4 bytes each); sets of at most B intervals
+// are leaves, scanned whole (B = 32).
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -19,10 +21,10 @@ class IntervalTree {
     intervals.erase(std::remove_if(intervals.begin(), intervals.end(), [](const Interval& i) { return i.lo >= i.hi; }),
                     intervals.end());
     size_ = intervals.size();
-    by_lo_.reserve(size_);
-    by_hi_.reserve(size_);
+    entries_.reserve(size_);
     if (!intervals.empty()) root_ = build(intervals);
     nodes_.shrink_to_fit();
+    by_hi_.shrink_to_fit();
   }
 
   /// Calls f(value) for every interval containing x.
@@ -30,31 +32,43 @@ class IntervalTree {
   void stab(uint32_t x, F&& f) const {
     for (int32_t n = root_; n >= 0;) {
       const Node& node = nodes_[n];
-      if (x < node.center) {
-        for (uint32_t i = node.begin, e = node.begin + node.count; i < e && by_lo_[i].key <= x; ++i) f(by_lo_[i].value);
-        n = node.left;
+      const Interval* e = entries_.data() + node.begin;
+      if (node.leaf || node.count <= kLeaf) {
+        for (uint32_t i = 0; i < node.count; ++i)
+          if (e[i].lo <= x && x < e[i].hi) f(e[i].value);
+        if (node.leaf) return;
+      } else if (x < node.center) {
+        for (uint32_t i = 0; i < node.count && e[i].lo <= x; ++i) f(e[i].value);
       } else {
-        for (uint32_t i = node.begin, e = node.begin + node.count; i < e && by_hi_[i].key > x; ++i) f(by_hi_[i].value);
-        n = node.right;
+        const uint32_t* h = by_hi_.data() + node.hi_begin;
+        for (uint32_t i = 0; i < node.count && e[h[i]].hi > x; ++i) f(e[h[i]].value);
       }
+      n = x < node.center ? node.left : node.right;
     }
   }
 
   size_t size() const { return size_; }
   size_t bytes() const {
-    return sizeof(*this) + nodes_.capacity() * sizeof(Node) + (by_lo_.capacity() + by_hi_.capacity()) * sizeof(Entry);
+    return sizeof(*this) + nodes_.capacity() * sizeof(Node) + entries_.capacity() * sizeof(Interval) +
+           by_hi_.capacity() * sizeof(uint32_t);
   }
 
  private:
+  static constexpr uint32_t kLeaf = 32;
   struct Node {
-    uint32_t center = 0, begin = 0, count = 0;
+    uint32_t center = 0, begin = 0, count = 0, hi_begin = 0;
     int32_t left = -1, right = -1;
-  };
-  struct Entry {
-    uint32_t key, value;
+    bool leaf = false;
   };
 
   int32_t build(std::vector<Interval>& iv) {
+    const int32_t id = int32_t(nodes_.size());
+    nodes_.push_back({});
+    if (iv.size() <= kLeaf) {
+      nodes_[id] = {0, uint32_t(entries_.size()), uint32_t(iv.size()), 0, -1, -1, true};
+      entries_.insert(entries_.end(), iv.begin(), iv.end());
+      return id;
+    }
     // Centre: the median of the midpoints, which the median interval itself contains.
     std::vector<uint32_t> mids;
     mids.reserve(iv.size());
@@ -65,19 +79,24 @@ class IntervalTree {
     for (const Interval& i : iv) (i.hi <= c ? left : i.lo > c ? right : here).push_back(i);
     iv.clear();
     iv.shrink_to_fit();
-    const int32_t id = int32_t(nodes_.size());
-    nodes_.push_back({c, uint32_t(by_lo_.size()), uint32_t(here.size()), -1, -1});
     std::sort(here.begin(), here.end(), [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
-    for (const Interval& i : here) by_lo_.push_back({i.lo, i.value});
-    std::sort(here.begin(), here.end(), [](const Interval& a, const Interval& b) { return a.hi > b.hi; });
-    for (const Interval& i : here) by_hi_.push_back({i.hi, i.value});
+    Node node{c, uint32_t(entries_.size()), uint32_t(here.size()), uint32_t(by_hi_.size()), -1, -1, false};
+    entries_.insert(entries_.end(), here.begin(), here.end());
+    if (here.size() > kLeaf) {
+      std::vector<uint32_t> order(here.size());
+      for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return here[a].hi > here[b].hi; });
+      by_hi_.insert(by_hi_.end(), order.begin(), order.end());
+    }
+    nodes_[id] = node;
     if (!left.empty()) { const int32_t l = build(left); nodes_[id].left = l; }
     if (!right.empty()) { const int32_t r = build(right); nodes_[id].right = r; }
     return id;
   }
 
   std::vector<Node> nodes_;
-  std::vector<Entry> by_lo_, by_hi_;
+  std::vector<Interval> entries_;
+  std::vector<uint32_t> by_hi_;
   int32_t root_ = -1;
   size_t size_ = 0;
 };
