@@ -40,7 +40,8 @@ std::vector<std::string> scene_paths() {
   std::vector<std::string> out;
   for (const fs::path& d : {dir, dir / "hard"})
     for (const auto& e : fs::directory_iterator(d))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb")
+        if (!std::getenv("MESH_SCENE") || e.path().filename() == std::getenv("MESH_SCENE")) out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -261,6 +262,19 @@ TEST(DiscontinuityMesh, CurvesAreCoveredByElementEdges) {
         ++samples;
         worst = std::max(worst, d / diag);
         missed += d > 1e-8 * diag;
+        if (d > 1e-8 * diag && std::getenv("MESH_DEBUG"))
+          std::printf("miss %s face %d order %s kind %s a (%g %g %g) b (%g %g %g) t %.3f d %g elem %d\n", l.name.c_str(),
+                      c.face, to_string(c.order), to_string(c.kind), c.a.x, c.a.y, c.a.z, c.b.x, c.b.y, c.b.z,
+                      (k + 0.5) / 16, d, e);
+        if (d > 1e-8 * diag && std::getenv("MESH_DEBUG")) {
+          double bd = INFINITY;
+          for (int e2 : dm.face_elements[c.face]) {
+            const MeshElement& el2 = dm.elements[e2];
+            for (int i = 0; i < 3; ++i)
+              bd = std::min(bd, point_segment_distance(p, dm.nodes[el2.nodes[i]].position, dm.nodes[el2.nodes[(i + 1) % 3]].position));
+          }
+          std::printf("   brute force nearest edge %g; bary %g %g %g\n", bd, b[0], b[1], b[2]);
+        }
       }
     EXPECT_EQ(missed, 0) << l.name << ": " << missed << " of " << samples << " curve points off every edge (worst "
                          << worst << " × diagonal)";
@@ -282,33 +296,50 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
     std::vector<std::vector<const Curve*>> d0(mesh.faces.size());
     int d0_curves = 0;
     for (const Curve& c : l.curves)
-      if (c.order == Order::d0) { d0[c.face].push_back(&c); ++d0_curves; }
-    EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
-    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0;
-    for (const MeshNode& n : dm.nodes) {
-      const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
-      bool on_d0_interior = false, near_d0 = false;
-      for (const Curve* c : d0[n.face]) {
-        double t;
-        const double d = point_segment_distance(n.position, c->a, c->b, &t);
-        if (d < tol) {
-          near_d0 = true;
-          const double len = length(c->b - c->a);
-          on_d0_interior |= t * len > 1e-6 * diag && (1 - t) * len > 1e-6 * diag;
-        }
+      if (c.order == Order::d0) {
+        d0[c.face].push_back(&c);
+        ++d0_curves;
+        if (std::getenv("MESH_DEBUG"))
+          std::printf("D0 %s face %d %s (%.9g %.9g %.9g) (%.9g %.9g %.9g)\n", name, c.face, to_string(c.kind), c.a.x, c.a.y, c.a.z, c.b.x, c.b.y, c.b.z);
       }
-      if (on_d0_interior && boundary_distance(mesh, n.face, n.position) > 1e-6 * diag) {
+    EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
+    // Inside one contact line (at least 1e-6 × diagonal from every D0 curve's end points,
+    // so corners and junctions of contact lines, where end points meet a few roundings
+    // apart, are left out and counted) a node has exactly two copies, one per side; on
+    // D1/D2 curves at least 1e-6 × diagonal from every D0 curve, exactly one.
+    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0, junctions = 0;
+    const double away = 1e-6 * diag;
+    for (const MeshNode& n : dm.nodes) {
+      if (boundary_distance(mesh, n.face, n.position) < away) continue;
+      const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
+      bool inside_line = false, near_end = false, near_d0 = false;
+      for (const Curve* c : d0[n.face]) {
+        const double d = point_segment_distance(n.position, c->a, c->b);
+        near_d0 |= d < away;
+        near_end |= length(n.position - c->a) < away || length(n.position - c->b) < away;
+        inside_line |= d < tol;
+      }
+      if (near_end) { ++junctions; continue; }
+      if (inside_line) {
         ++pairs;
         not_pairs += k != 2;
+        if (k != 2 && std::getenv("MESH_DEBUG"))
+          std::printf("node face %d (%.9g %.9g %.9g) on a D0 line: %d copies\n", n.face, n.position.x, n.position.y, n.position.z, k);
         continue;
       }
-      if (near_d0 || boundary_distance(mesh, n.face, n.position) < 1e-6 * diag) continue;
+      if (near_d0) continue;
       bool on_smooth = false;
       for (const Curve& c : l.curves)
         if (c.face == n.face && c.order != Order::d0 && point_segment_distance(n.position, c.a, c.b) < tol) on_smooth = true;
-      if (on_smooth) { ++singles; not_singles += k != 1; }
+      if (on_smooth) {
+        ++singles;
+        not_singles += k != 1;
+        if (k != 1 && std::getenv("MESH_DEBUG"))
+          std::printf("node face %d (%.9g %.9g %.9g) on a D1/D2 curve: %d copies\n", n.face, n.position.x, n.position.y, n.position.z, k);
+      }
     }
-    std::printf("%s: %d nodes inside D0 curves (%d not in a pair), %d on D1/D2 curves (%d duplicated); "
+    std::printf("%s: %d nodes at D0 end points/junctions not checked\n", name, junctions);
+    std::printf("%s: %d nodes inside one D0 line (%d with the wrong count of copies), %d on D1/D2 curves (%d duplicated); "
                 "d0_duplicated_nodes %zu\n", name, pairs, not_pairs, singles, not_singles, dm.stats.d0_duplicated_nodes);
     EXPECT_GT(pairs, 0) << name;
     EXPECT_EQ(not_pairs, 0) << name;

@@ -20,6 +20,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 namespace penumbra {
@@ -335,31 +336,65 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
         if (drop) { ++fm.curves_dropped; continue; }
         segs.push_back({a, b, Point2(a.x, a.y), Point2(b.x, b.y), c->order == Order::d0 ? kD0 : kSmooth});
       }
-    // T-junctions a rounding apart: an end point within `snap` of the interior of a boundary
-    // edge or of another curve moves onto it — to the exact projection (Epeck), so the
-    // constraints meet exactly instead of leaving a sliver or a stub.
-    // An end point near two crossing constraints goes to their exact crossing.
-    for (size_t i = 0; i < segs.size(); ++i)
-      for (int end = 0; end < 2; ++end) {
-        const P2 e = end ? segs[i].b : segs[i].a;
-        std::vector<K::Line_2> near;
-        auto consider = [&](P2 a, P2 b) {
-          if (near.size() >= 2 || dist2(e, a) <= snap * snap || dist2(e, b) <= snap * snap || seg_dist(e, a, b) > snap) return;
-          const Point2 pa(a.x, a.y), pb(b.x, b.y);
-          if (pa == pb) return;
-          K::Line_2 line(pa, pb);
-          if (!near.empty() && CGAL::parallel(near[0], line)) return;
-          near.push_back(line);
-        };
-        for (size_t k = 0; k < boundary.size(); ++k) consider(boundary[k].first, boundary[k].second);
-        for (size_t k = 0; k < segs.size(); ++k)
-          if (k != i) consider(segs[k].a, segs[k].b);
-        if (near.empty()) continue;
-        Point2& target = end ? segs[i].eb : segs[i].ea;
-        if (near.size() == 1) { target = near[0].projection(target); continue; }
-        if (auto x = CGAL::intersection(near[0], near[1]))
-          if (const Point2* q = boost::get<Point2>(&*x)) target = *q;
+    // Curves that should lie on one line (several surfaces through one contact edge, pieces
+    // of one shadow line) miss each other by roundings and would cross at tiny angles into
+    // zero-area slivers. So: clusters of near-collinear segments (both end points within
+    // `snap` of the line of the cluster's longest segment), one exact line per cluster, and
+    // every end point moved exactly onto its cluster's line — at its exact crossing with a
+    // boundary edge or another cluster's line that passes within `snap` (a T-junction or a
+    // corner a rounding apart).
+    std::sort(segs.begin(), segs.end(), [](const Seg& x, const Seg& y) { return dist2(x.a, x.b) > dist2(y.a, y.b); });
+    struct Cluster { P2 a, b; K::Line_2 line; };
+    std::vector<Cluster> clusters;
+    std::vector<int> cluster_of(segs.size());
+    auto line_dist = [](P2 p, P2 a, P2 b) { return std::fabs(cross2(a, b, p)) / std::sqrt(dist2(a, b)); };
+    for (size_t i = 0; i < segs.size(); ++i) {
+      int found = -1;
+      for (size_t k = 0; k < clusters.size() && found < 0; ++k)
+        if (line_dist(segs[i].a, clusters[k].a, clusters[k].b) <= snap && line_dist(segs[i].b, clusters[k].a, clusters[k].b) <= snap)
+          found = int(k);
+      if (found < 0) {
+        found = int(clusters.size());
+        clusters.push_back({segs[i].a, segs[i].b, K::Line_2(Point2(segs[i].a.x, segs[i].a.y), Point2(segs[i].b.x, segs[i].b.y))});
       }
+      cluster_of[i] = found;
+    }
+    // One exact point per (snapped) end point, shared by every segment ending there: the
+    // crossing of the first two lines through it (a boundary edge first, then clusters in
+    // order), or the projection onto the only one.
+    std::map<std::pair<double, double>, Point2> canonical;
+    auto canonical_point = [&](P2 e) {
+      auto found = canonical.find({e.x, e.y});
+      if (found != canonical.end()) return found->second;
+      std::vector<K::Line_2> lines;
+      for (size_t k = 0; k < boundary.size() && lines.empty(); ++k)
+        if (seg_dist(e, boundary[k].first, boundary[k].second) <= snap)
+          lines.emplace_back(Point2(boundary[k].first.x, boundary[k].first.y), Point2(boundary[k].second.x, boundary[k].second.y));
+      std::vector<char> seen(clusters.size(), 0);
+      for (size_t k = 0; k < segs.size(); ++k)
+        if (!seen[cluster_of[k]] && seg_dist(e, segs[k].a, segs[k].b) <= snap) {
+          seen[cluster_of[k]] = 1;
+          lines.push_back(clusters[cluster_of[k]].line);
+        }
+      Point2 q(e.x, e.y);
+      bool crossed = false;
+      for (size_t i = 0; i < lines.size() && !crossed; ++i)
+        for (size_t j = i + 1; j < lines.size() && !crossed; ++j) {
+          if (CGAL::parallel(lines[i], lines[j])) continue;
+          if (auto x = CGAL::intersection(lines[i], lines[j]))
+            if (const Point2* p = boost::get<Point2>(&*x); p && dist2(approx(*p), e) <= 4 * snap * snap) {
+              q = *p;
+              crossed = true;
+            }
+        }
+      if (!crossed && !lines.empty()) q = lines[0].projection(q);
+      canonical.emplace(std::pair<double, double>(e.x, e.y), q);
+      return q;
+    };
+    for (Seg& sg : segs) {
+      sg.ea = canonical_point(sg.a);
+      sg.eb = canonical_point(sg.b);
+    }
     for (const Seg& sg : segs) {
       if (sg.ea == sg.eb) { ++fm.curves_dropped; continue; }
       auto id = fm.cdt.insert_constraint(sg.ea, sg.eb);
@@ -386,6 +421,7 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
     for (FaceH f : fm.domain)
       for (int i = 0; i < 3; ++i) f->info().node[i] = -1;
     auto keep = [&](FaceH f) { return f->info().in_domain() && fm.area_of(f) >= std::max(fm.area_tol, 0.0) && fm.area_of(f) > 0; };
+    std::map<std::pair<double, double>, int> smooth_nodes;
     // Around each vertex, the incident in-domain faces in fans separated by D0 edges and by
     // the outside; one node per fan that holds a kept element.
     for (auto v = fm.cdt.finite_vertices_begin(); v != fm.cdt.finite_vertices_end(); ++v) {
@@ -413,8 +449,17 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
         FaceH a = around[j];
         if (a->info().in_domain() && keep(a)) {
           if (node < 0) {
-            node = int(nodes[k].size());
-            nodes[k].push_back({fm.to3(q), int(k)});
+            // Two vertices a rounding apart (crossings of three curves computed from different
+            // pairs) round to one position: off D0 curves the light is continuous there, so
+            // they are one node.
+            auto same = v->info().on_d0 ? smooth_nodes.end() : smooth_nodes.find({q.x, q.y});
+            if (same != smooth_nodes.end()) {
+              node = same->second;
+            } else {
+              node = int(nodes[k].size());
+              nodes[k].push_back({fm.to3(q), int(k)});
+              if (!v->info().on_d0) smooth_nodes.emplace(std::pair<double, double>(q.x, q.y), node);
+            }
             ++fans_with_nodes;
           }
           a->info().node[a->index(v)] = node;
