@@ -22,6 +22,8 @@ AspectIrradiance::AspectIrradiance(const Polyhedra& mesh, const std::vector<Area
     to.check = options.check;
     to.keep_materialized = options.materialize;
     auto t = std::make_unique<BackprojectionTraversal>(graphs_.back(), to);
+    const TraversalStats& st = t->stats();
+    graphs_.back().set_traversal_stats(st.seconds, st.fallbacks, st.bytes_traversal, st.bytes_materialized);
     if (options.materialize) {
       auto structures = t->take_materialized();
       for (size_t i = 0; i < structures.size(); ++i) graphs_.back().set_structure(int(i), std::move(structures[i]));

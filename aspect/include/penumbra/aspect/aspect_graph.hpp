@@ -29,6 +29,12 @@ struct AspectStats {
   CastStats cast;
   size_t lit_faces = 0, curves = 0, regions = 0, arrangement_vertices = 0, arrangement_edges = 0;
   double seconds_cast = 0, seconds_arrange = 0, seconds_structures = 0;
+  /// Set when the structures came from the Gigus–Canny–Seidel traversal
+  /// (radiosity/backprojection_traversal.hpp; seconds_structures is then its time).
+  bool structures_by_traversal = false;
+  size_t structure_fallbacks = 0;      ///< regions beyond the first per face that needed the oracle
+  size_t bytes_structures_tree = 0;    ///< the traversal's interval-tree storage
+  size_t bytes_structures_materialized = 0;  ///< every region's Structure
 };
 
 struct AspectGraphOptions {
@@ -80,6 +86,14 @@ class AspectGraph {
 
   /// Replaces a region's structure (e.g. one retrieved by the traversal).
   void set_structure(int region, Structure s);
+  /// Records how the structures were retrieved (see AspectStats).
+  void set_traversal_stats(double seconds, size_t fallbacks, size_t bytes_tree, size_t bytes_materialized) {
+    stats_.structures_by_traversal = true;
+    stats_.seconds_structures = seconds;
+    stats_.structure_fallbacks = fallbacks;
+    stats_.bytes_structures_tree = bytes_tree;
+    stats_.bytes_structures_materialized = bytes_materialized;
+  }
 
   const Polyhedra& mesh() const { return mesh_; }
 
