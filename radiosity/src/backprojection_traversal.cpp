@@ -1038,7 +1038,8 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       materialized_[id] = canonical(structure_of(occluders.backprojection(R.sample, mesh.faces[R.face].normal, R.face)));
       oracle_seconds += since(t);
     };
-    std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0), deferred(size_t(hi - lo), 0);
+    std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0);
+    std::vector<int> tried_with(size_t(hi - lo), -1);  // resolved neighbours at the last failed try
     int next_order = lo;
     for (int root = lo; root < hi; ++root) {
       if (resolved[root - lo]) continue;
@@ -1166,12 +1167,12 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
             two_step += accepted == 1;
           }
         }
-        if (accepted != 1 && !deferred[id - lo]) {
+        if (accepted != 1) {
           // Try again once the walk has reached more of its neighbours.
           bool more = false;
           for (const auto& [nb, k] : adjacent[id]) more |= !resolved[nb - lo];
-          if (more) {
-            deferred[id - lo] = 1;
+          if (more && int(sources.size()) > tried_with[id - lo]) {
+            tried_with[id - lo] = int(sources.size());
             queue.push_back(id);
             continue;
           }
