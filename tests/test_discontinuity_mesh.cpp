@@ -142,8 +142,9 @@ bool inside_face(const Polyhedra& mesh, int f, Vec3 p) {
 
 // Max and 99th-percentile relative error of linear interpolation of the light over the mesh
 // at random points (area-weighted over the whole scene), relative to the largest light value
-// met. Node values are the light a hair inside each element (so D0 nodes take their side's
-// limit), which is what a solver storing the direct light per node would interpolate.
+// met. Node values are the light at node_sample_point (a hair inside each element, so D0
+// nodes take their side's limit), which is what a solver storing the direct light per node
+// would interpolate.
 struct InterpolationError {
   double max = 0, p99 = 0, mean = 0;
 };
@@ -163,14 +164,8 @@ InterpolationError interpolation_error(const Lit& l, const DiscontinuityMesh& dm
     std::array<double, 3> b;
     const int e = loc.locate(f, p, b);
     if (e < 0) continue;
-    const MeshElement& el = dm.elements[e];
-    Vec3 c{};
-    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
     double interp = 0;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 x = dm.nodes[el.nodes[i]].position;
-      interp += b[i] * l.light(f, x + 1e-6 * (c - x));
-    }
+    for (int i = 0; i < 3; ++i) interp += b[i] * l.light(f, node_sample_point(dm, e, i, mesh.diagonal()));
     const double truth = l.light(f, p);
     scale = std::max(scale, truth);
     errors.push_back(std::fabs(interp - truth));
@@ -349,14 +344,22 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
   }
 }
 
-// (5) Refinement reduces the interpolation error on the Cornell box: the max relative error
-// at 4000 random points falls as the budget grows, and with curves it is below what the
-// plain (curve-free) mesh of the same procedure reaches.
-// Measured (tolerance 0.01): see the printed table; numbers are in the report/README.
+// (5) Refinement reduces the interpolation error on the Cornell box (tolerance 0.01, errors
+// relative to the largest light met, at 4000 random points area-weighted over the scene).
+// Measured on this machine:
+//   budget   curves: elements  max     p99      | no curves: elements  max     p99
+//   300              499       0.208   0.177    |            300       0.104   0.030
+//   1000             999       0.0097  0.0082   |            999       0.097   0.0126
+//   3000             1344      0.0097  0.0081   |            2999      0.080   0.0078
+//   16000            2576      0.0088  0.0067   |            16000     0.029   0.0068
+// With curves 300 is below the constrained triangulation itself (499 elements, no
+// refinement); from 1000 on the refinement stops by itself once every element is within
+// the tolerance or at the minimum edge. Without curves the error falls with the budget but
+// stays at shadow boundaries: at 16000 elements it is 3× the curve mesh's at 999.
 TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
   const Lit& l = lit(cornell());
   std::vector<InterpolationError> with, without;
-  const size_t budgets[] = {1000, 4000, 16000};
+  const size_t budgets[] = {300, 1000, 3000, 16000};
   for (size_t budget : budgets) {
     for (bool conform : {true, false}) {
       MeshParams p;
@@ -373,10 +376,12 @@ TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
                   dm.stats.max_error_estimate, e.max, e.p99, e.mean);
     }
   }
-  EXPECT_LT(with[2].max, with[0].max);
-  EXPECT_LT(with[2].p99, with[0].p99);
-  EXPECT_LT(without[2].p99, without[0].p99);
-  EXPECT_LT(with[2].p99, without[2].p99);
+  EXPECT_LT(with[1].max, with[0].max);
+  EXPECT_LT(with[1].p99, with[0].p99);
+  EXPECT_LT(with[3].max, 0.01);            // below the tolerance where the budget allows
+  EXPECT_LT(without[3].max, without[0].max);
+  EXPECT_LT(without[3].p99, without[0].p99);
+  EXPECT_LT(with[1].max, 0.5 * without[1].max);  // equal element count (999)
 }
 
 // (6) The locator finds, for random points on every face, an element of that face whose
@@ -497,5 +502,39 @@ TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
     std::printf("square: %zu elements, %zu nodes, %d pairs on the contact line, dropped %zu (area %.2g), "
                 "%zu curves dropped\n", dm.stats.elements, dm.stats.nodes, on_line, dm.stats.dropped_elements,
                 dm.stats.dropped_area, dm.stats.curves_dropped);
+  }
+}
+
+TEST(DiscontinuityMeshDebug, WorstElements) {
+  if (!std::getenv("MESH_DEBUG")) GTEST_SKIP();
+  const Lit& l = lit(cornell());
+  MeshParams p;
+  p.max_elements = 16000;
+  p.tolerance = 0.01;
+  const DiscontinuityMesh dm = build_discontinuity_mesh(l.scene.mesh, l.curves, l.light, p);
+  std::vector<std::pair<double, int>> worst;
+  auto worst_e = [](size_t e) { return int(e); };
+  double scale = 0;
+  for (size_t e = 0; e < dm.elements.size(); ++e) {
+    const MeshElement& el = dm.elements[e];
+    Vec3 c{};
+    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
+    double interp = 0;
+    for (int i = 0; i < 3; ++i) interp += l.light(el.face, node_sample_point(dm, worst_e(e), i, l.scene.mesh.diagonal())) / 3;
+    const double t = l.light(el.face, c);
+    scale = std::max(scale, t);
+    worst.push_back({std::fabs(t - interp), int(e)});
+  }
+  std::sort(worst.rbegin(), worst.rend());
+  for (int i = 0; i < 8; ++i) {
+    const MeshElement& el = dm.elements[worst[i].second];
+    std::printf("err %.3f face %d area %.3g nodes", worst[i].first / scale, el.face, el.area);
+    for (int n : el.nodes) {
+      const Vec3 x = dm.nodes[n].position;
+      std::printf(" (%.5f %.5f %.5f: %.3f)", x.x, x.y, x.z, l.light(el.face, x) / scale);
+    }
+    Vec3 c{};
+    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
+    std::printf(" centre %.3f\n", l.light(el.face, c) / scale);
   }
 }

@@ -33,6 +33,7 @@ struct VInfo {
   double value = 0;
   bool has_value = false;
   bool on_d0 = false;   // an end of a constrained edge that lies on a D0 curve
+  bool on_boundary = false;  // on the face's boundary, where the light may be evaluated as 0
 };
 struct FInfo {
   int nesting = -1;     // boundary crossings from the infinite face; odd: inside the face
@@ -69,6 +70,13 @@ double seg_dist(P2 p, P2 a, P2 b) {
   return std::sqrt(dist2(p, {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}));
 }
 
+// How far towards the centroid a node's light sample moves: past the σ-aspect graph's
+// snap-rounding pixel (1e-9 × diagonal; closer to a curve its regions are unreliable), yet a
+// small part of the element.
+double inward_fraction(double to_centroid, double diagonal) {
+  return to_centroid > 0 ? std::clamp(1e-7 * diagonal / to_centroid, 1e-6, 0.05) : 0.0;
+}
+
 enum ConstraintKind : char { kBoundary = 0, kD0 = 1, kSmooth = 2 };
 
 // One face: its triangulation and what the refinement needs to know about it.
@@ -77,7 +85,7 @@ struct FaceMesher {
   FaceFrame frame;
   CDTP cdt;
   std::unordered_map<const void*, char> kind;   // constraint (vertex list) → ConstraintKind
-  double area = 0, area_tol = 0;
+  double area = 0, area_tol = 0, diagonal = 1;
   size_t constraint_segments = 0, curves_dropped = 0, elements = 0;
   size_t evaluations = 0, steps = 0;
   double max_value = 0;
@@ -107,7 +115,8 @@ struct FaceMesher {
   // Flood fill from the infinite face, counting boundary crossings; D0 flags on vertices.
   void mark() {
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
-    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info().on_d0 = false;
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+      v->info().on_d0 = v->info().on_boundary = false;
     std::deque<FaceH> queue;
     cdt.infinite_face()->info().nesting = 0;
     queue.push_back(cdt.infinite_face());
@@ -121,6 +130,10 @@ struct FaceMesher {
         if (d0) {
           f->vertex(CDTP::cw(i))->info().on_d0 = true;
           f->vertex(CDTP::ccw(i))->info().on_d0 = true;
+        }
+        if (toggles) {
+          f->vertex(CDTP::cw(i))->info().on_boundary = true;
+          f->vertex(CDTP::ccw(i))->info().on_boundary = true;
         }
         if (n->info().nesting != -1) continue;
         n->info().nesting = f->info().nesting + (toggles ? 1 : 0);
@@ -186,8 +199,10 @@ Point2 split_point(FaceMesher& fm, FaceH f, double& longest) {
 using LightFn = std::function<double(int, Vec3)>;
 
 // Absolute error of linear interpolation over f: at the edge midpoints and the centroid.
-// Values at vertices on a D0 curve (and the samples) are taken a hair inside f: the light
-// jumps there and f interpolates its own side's limit.
+// Values at vertices on a D0 curve or on the face boundary (and the samples) are taken a
+// hair inside f: across D0 curves the light jumps and f interpolates its own side's limit;
+// exactly on a face's edge the light can come out as that of the grazing neighbour face (0
+// on the top of a block: the block's side face lies in the horizon plane).
 double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
   P2 p[3];
   for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
@@ -198,11 +213,14 @@ double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
     fm.max_value = std::max(fm.max_value, l);
     return l;
   };
-  auto inside = [&](P2 q) { return P2{q.x + 1e-6 * (c.x - q.x), q.y + 1e-6 * (c.y - q.y)}; };
+  auto inside = [&](P2 q) {
+    const double t = inward_fraction(std::sqrt(dist2(q, c)), fm.diagonal);
+    return P2{q.x + t * (c.x - q.x), q.y + t * (c.y - q.y)};
+  };
   double val[3];
   for (int i = 0; i < 3; ++i) {
     VInfo& vi = f->vertex(i)->info();
-    if (vi.on_d0) {
+    if (vi.on_d0 || vi.on_boundary) {
       val[i] = eval(inside(p[i]));
     } else {
       if (!vi.has_value) { vi.value = eval(p[i]); vi.has_value = true; }
@@ -284,6 +302,7 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
     fm.frame = FaceFrame::of(mesh, int(f));
     fm.area = face.area;
     fm.area_tol = params.area_tolerance * face.area;
+    fm.diagonal = r.diagonal;
     std::vector<P2> corners;
     std::vector<std::pair<P2, P2>> boundary;
     for (const auto& loop : face.loops) {
@@ -498,6 +517,13 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
 }
 
 }  // namespace
+
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal) {
+  const MeshElement& e = dmesh.elements[element];
+  const Vec3 x = dmesh.nodes[e.nodes[corner]].position;
+  const Vec3 c = (dmesh.nodes[e.nodes[0]].position + dmesh.nodes[e.nodes[1]].position + dmesh.nodes[e.nodes[2]].position) / 3.0;
+  return x + inward_fraction(length(c - x), diagonal) * (c - x);
+}
 
 FaceFrame FaceFrame::of(const Polyhedra& mesh, int face) {
   const Face& f = mesh.faces[face];

@@ -68,6 +68,13 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
                                            const std::function<double(int face, Vec3 p)>& light,
                                            const MeshParams& params);
 
+/// Where to evaluate the light for corner `corner` of `element` (diagonal: the scene's): a
+/// hair inside the element, towards its centroid (by 1e-7 × diagonal, between 1e-6 and 5% of
+/// the way). Across a D0 curve each copy of a node so gets its own side's limit, and on a face
+/// boundary the face's own light (exactly on a face's edge the light can come out as that of
+/// the grazing neighbour: 0 along the top edges of a block).
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal);
+
 /// A plain quality mesh (similar-size triangles, no curves, no light) with about
 /// `target_elements` elements over all faces, each face's share proportional to its area
 /// (every face keeps at least its boundary's triangulation).
