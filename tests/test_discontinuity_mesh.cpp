@@ -35,6 +35,7 @@ struct Lit {
   double seconds_graphs = 0;
 };
 
+// Every committed scene (MESH_SCENE=<file name> restricts the list, for debugging one).
 std::vector<std::string> scene_paths() {
   const fs::path dir = fs::path(PENUMBRA_SOURCE_DIR) / "scenes";
   std::vector<std::string> out;
@@ -407,6 +408,36 @@ TEST(DiscontinuityMesh, LocatorFindsContainingElement) {
         bad += length(q - p) > 1e-9 * diag || std::min({b[0], b[1], b[2]}) < -1e-9;
       }
     EXPECT_EQ(bad, 0) << l.name;
+    if (l.name == "cornell.gltf") {
+      std::vector<std::pair<int, Vec3>> pts;
+      for (int s = 0; s < 200000; ++s) {
+        const int f = int(rng() % mesh.faces.size());
+        pts.push_back({f, random_point(mesh, f, rng)});
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      long long sum = 0;
+      for (const auto& [f, p] : pts) {
+        std::array<double, 3> b;
+        sum += loc.locate(f, p, b);
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("cornell: locate %.0f ns per point (%zu elements; checksum %lld)\n", 1e9 * s / double(pts.size()),
+                  dm.elements.size(), sum);
+      // Shape: the smallest angle of each element.
+      int below10 = 0, below20 = 0;
+      for (const MeshElement& el : dm.elements) {
+        double mn = 180;
+        for (int i = 0; i < 3; ++i) {
+          const Vec3 a = dm.nodes[el.nodes[i]].position, b = dm.nodes[el.nodes[(i + 1) % 3]].position,
+                     c = dm.nodes[el.nodes[(i + 2) % 3]].position;
+          mn = std::min(mn, std::acos(std::clamp(dot(normalize(b - a), normalize(c - a)), -1.0, 1.0)) * 180 / M_PI);
+        }
+        below10 += mn < 10;
+        below20 += mn < 20;
+      }
+      std::printf("cornell: %.1f%% of elements with an angle below 10 degrees, %.1f%% below 20\n",
+                  100.0 * below10 / double(dm.elements.size()), 100.0 * below20 / double(dm.elements.size()));
+    }
     // Just outside a boundary vertex: the nearest element, barycentrics clamped to it.
     const Face& face = mesh.faces[0];
     const Vec3 v = mesh.vertices[face.loops[0][0]];
@@ -505,36 +536,3 @@ TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
   }
 }
 
-TEST(DiscontinuityMeshDebug, WorstElements) {
-  if (!std::getenv("MESH_DEBUG")) GTEST_SKIP();
-  const Lit& l = lit(cornell());
-  MeshParams p;
-  p.max_elements = 16000;
-  p.tolerance = 0.01;
-  const DiscontinuityMesh dm = build_discontinuity_mesh(l.scene.mesh, l.curves, l.light, p);
-  std::vector<std::pair<double, int>> worst;
-  auto worst_e = [](size_t e) { return int(e); };
-  double scale = 0;
-  for (size_t e = 0; e < dm.elements.size(); ++e) {
-    const MeshElement& el = dm.elements[e];
-    Vec3 c{};
-    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
-    double interp = 0;
-    for (int i = 0; i < 3; ++i) interp += l.light(el.face, node_sample_point(dm, worst_e(e), i, l.scene.mesh.diagonal())) / 3;
-    const double t = l.light(el.face, c);
-    scale = std::max(scale, t);
-    worst.push_back({std::fabs(t - interp), int(e)});
-  }
-  std::sort(worst.rbegin(), worst.rend());
-  for (int i = 0; i < 8; ++i) {
-    const MeshElement& el = dm.elements[worst[i].second];
-    std::printf("err %.3f face %d area %.3g nodes", worst[i].first / scale, el.face, el.area);
-    for (int n : el.nodes) {
-      const Vec3 x = dm.nodes[n].position;
-      std::printf(" (%.5f %.5f %.5f: %.3f)", x.x, x.y, x.z, l.light(el.face, x) / scale);
-    }
-    Vec3 c{};
-    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
-    std::printf(" centre %.3f\n", l.light(el.face, c) / scale);
-  }
-}

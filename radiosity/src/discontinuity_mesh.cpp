@@ -247,6 +247,10 @@ struct Refiner {
   // or the element budget is spent.
   template <class Priority>
   size_t rounds(size_t budget, const Priority& priority) {
+    return rounds(budget, priority, [](FaceMesher& fm, FaceH f) { double l; return split_point(fm, f, l); });
+  }
+  template <class Priority, class Split>
+  size_t rounds(size_t budget, const Priority& priority, const Split& split) {
     size_t steps = 0, last_elements = 0;
     for (int round = 0; round < 10000; ++round) {
       std::vector<std::vector<Candidate>> per_face(faces.size());
@@ -255,9 +259,7 @@ struct Refiner {
         for (FaceH f : fm.domain) {
           const double pr = priority(fm, f);
           if (pr <= 1) continue;
-          double longest;
-          Point2 s = split_point(fm, f, longest);
-          per_face[k].push_back({pr, int(k), s});
+          per_face[k].push_back({pr, int(k), split(fm, f)});
         }
       });
       std::vector<Candidate> all;
@@ -577,6 +579,58 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
         if (std::sqrt(l) <= min_edge) return 0.0;
         return err / (params.tolerance * scale);
       });
+    // Shape: elements with an angle below `min_angle` split at their circumcentre (largest
+    // first), within another `quality_budget` × the elements so far: near curves that
+    // meet at a small angle no split helps, so this must not eat the whole budget.
+    {
+      size_t now = 0;
+      for (const FaceMesher& fm : r.faces) now += fm.elements;
+      const size_t cap = std::min(params.max_elements, now + size_t(params.quality_budget * double(now)));
+      const double sin_min = std::sin(params.min_angle * M_PI / 180);
+      r.rounds(cap, [&](FaceMesher& fm, FaceH f) {
+        P2 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
+        double l[3], longest = 0;
+        for (int i = 0; i < 3; ++i) longest = std::max(longest, l[i] = std::sqrt(dist2(p[(i + 1) % 3], p[(i + 2) % 3])));
+        if (longest <= 4 * min_edge) return 0.0;
+        // sin of the smallest angle = 2·area / (the two longest edges' product).
+        std::sort(l, l + 3);
+        const double s = std::fabs(cross2(p[0], p[1], p[2])) / (l[1] * l[2]);
+        // Among the bad ones the largest first: small angles between curves can't be
+        // helped, and the small elements there must not use up the quality budget.
+        return s < sin_min ? 1 + longest / r.diagonal : 0.0;
+      }, [&](FaceMesher& fm, FaceH f) {
+        // Chew/Ruppert: the circumcentre, unless it falls outside the face or inside the
+        // diametral circle of a constrained edge nearby — then that edge's midpoint (or the
+        // longest edge's).
+        double longest;
+        const Point2 fallback = split_point(fm, f, longest);
+        P2 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
+        const double d = 2 * cross2(p[0], p[1], p[2]);
+        if (!(std::fabs(d) > 0)) return fallback;
+        const double b2 = (p[1].x - p[0].x) * (p[1].x - p[0].x) + (p[1].y - p[0].y) * (p[1].y - p[0].y);
+        const double c2 = (p[2].x - p[0].x) * (p[2].x - p[0].x) + (p[2].y - p[0].y) * (p[2].y - p[0].y);
+        const P2 cc{p[0].x + ((p[2].y - p[0].y) * b2 - (p[1].y - p[0].y) * c2) / d,
+                    p[0].y + ((p[1].x - p[0].x) * c2 - (p[2].x - p[0].x) * b2) / d};
+        if (!std::isfinite(cc.x) || !std::isfinite(cc.y)) return fallback;
+        CDTP::Locate_type lt;
+        int li;
+        const Point2 c(cc.x, cc.y);
+        FaceH g = fm.cdt.locate(c, lt, li, f);
+        if (lt == CDTP::OUTSIDE_CONVEX_HULL || lt == CDTP::OUTSIDE_AFFINE_HULL || fm.cdt.is_infinite(g) ||
+            !g->info().in_domain())
+          return fallback;
+        for (FaceH h : {g, f})
+          for (int i = 0; i < 3; ++i) {
+            if (!fm.cdt.is_constrained(CDTP::Edge(h, i))) continue;
+            const P2 a = fm.pt(h, CDTP::cw(i)), b = fm.pt(h, CDTP::ccw(i));
+            if ((cc.x - a.x) * (cc.x - b.x) + (cc.y - a.y) * (cc.y - b.y) < 0)
+              return CGAL::midpoint(h->vertex(CDTP::cw(i))->point(), h->vertex(CDTP::ccw(i))->point());
+          }
+        return c;
+      });
+    }
     // The error left: every element's estimate (the last round's new elements too).
     std::vector<double> worst(r.faces.size(), 0);
     tbb::parallel_for(size_t(0), r.faces.size(), [&](size_t k) {

@@ -38,6 +38,10 @@ struct MeshParams {
   /// Never split an edge shorter than this × scene diagonal (the light jumps across D0 curves
   /// and, without curves, across every shadow boundary: refinement must stop somewhere).
   double min_edge = 1e-4;
+  /// Then shape: elements with an angle below min_angle (degrees) and edges longer than
+  /// 4 × min_edge are split too, adding at most quality_budget × the elements so far.
+  double min_angle = 20;
+  double quality_budget = 0.3;
   /// Curve end points closer than this × scene diagonal to a face vertex or to another end
   /// point are moved onto it (their floating-point end points miss by roundings).
   double snap = 1e-9;
