@@ -35,12 +35,14 @@ struct Lit {
   double seconds_graphs = 0;
 };
 
+// Every committed scene (MESH_SCENE=<file name> restricts the list, for debugging one).
 std::vector<std::string> scene_paths() {
   const fs::path dir = fs::path(PENUMBRA_SOURCE_DIR) / "scenes";
   std::vector<std::string> out;
   for (const fs::path& d : {dir, dir / "hard"})
     for (const auto& e : fs::directory_iterator(d))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb")
+        if (!std::getenv("MESH_SCENE") || e.path().filename() == std::getenv("MESH_SCENE")) out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -141,8 +143,9 @@ bool inside_face(const Polyhedra& mesh, int f, Vec3 p) {
 
 // Max and 99th-percentile relative error of linear interpolation of the light over the mesh
 // at random points (area-weighted over the whole scene), relative to the largest light value
-// met. Node values are the light a hair inside each element (so D0 nodes take their side's
-// limit), which is what a solver storing the direct light per node would interpolate.
+// met. Node values are the light at node_sample_point (a hair inside each element, so D0
+// nodes take their side's limit), which is what a solver storing the direct light per node
+// would interpolate.
 struct InterpolationError {
   double max = 0, p99 = 0, mean = 0;
 };
@@ -162,14 +165,8 @@ InterpolationError interpolation_error(const Lit& l, const DiscontinuityMesh& dm
     std::array<double, 3> b;
     const int e = loc.locate(f, p, b);
     if (e < 0) continue;
-    const MeshElement& el = dm.elements[e];
-    Vec3 c{};
-    for (int n : el.nodes) c += dm.nodes[n].position / 3.0;
     double interp = 0;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 x = dm.nodes[el.nodes[i]].position;
-      interp += b[i] * l.light(f, x + 1e-6 * (c - x));
-    }
+    for (int i = 0; i < 3; ++i) interp += b[i] * l.light(f, node_sample_point(dm, e, i, mesh.diagonal()));
     const double truth = l.light(f, p);
     scale = std::max(scale, truth);
     errors.push_back(std::fabs(interp - truth));
@@ -261,6 +258,19 @@ TEST(DiscontinuityMesh, CurvesAreCoveredByElementEdges) {
         ++samples;
         worst = std::max(worst, d / diag);
         missed += d > 1e-8 * diag;
+        if (d > 1e-8 * diag && std::getenv("MESH_DEBUG"))
+          std::printf("miss %s face %d order %s kind %s a (%g %g %g) b (%g %g %g) t %.3f d %g elem %d\n", l.name.c_str(),
+                      c.face, to_string(c.order), to_string(c.kind), c.a.x, c.a.y, c.a.z, c.b.x, c.b.y, c.b.z,
+                      (k + 0.5) / 16, d, e);
+        if (d > 1e-8 * diag && std::getenv("MESH_DEBUG")) {
+          double bd = INFINITY;
+          for (int e2 : dm.face_elements[c.face]) {
+            const MeshElement& el2 = dm.elements[e2];
+            for (int i = 0; i < 3; ++i)
+              bd = std::min(bd, point_segment_distance(p, dm.nodes[el2.nodes[i]].position, dm.nodes[el2.nodes[(i + 1) % 3]].position));
+          }
+          std::printf("   brute force nearest edge %g; bary %g %g %g\n", bd, b[0], b[1], b[2]);
+        }
       }
     EXPECT_EQ(missed, 0) << l.name << ": " << missed << " of " << samples << " curve points off every edge (worst "
                          << worst << " × diagonal)";
@@ -282,33 +292,50 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
     std::vector<std::vector<const Curve*>> d0(mesh.faces.size());
     int d0_curves = 0;
     for (const Curve& c : l.curves)
-      if (c.order == Order::d0) { d0[c.face].push_back(&c); ++d0_curves; }
-    EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
-    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0;
-    for (const MeshNode& n : dm.nodes) {
-      const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
-      bool on_d0_interior = false, near_d0 = false;
-      for (const Curve* c : d0[n.face]) {
-        double t;
-        const double d = point_segment_distance(n.position, c->a, c->b, &t);
-        if (d < tol) {
-          near_d0 = true;
-          const double len = length(c->b - c->a);
-          on_d0_interior |= t * len > 1e-6 * diag && (1 - t) * len > 1e-6 * diag;
-        }
+      if (c.order == Order::d0) {
+        d0[c.face].push_back(&c);
+        ++d0_curves;
+        if (std::getenv("MESH_DEBUG"))
+          std::printf("D0 %s face %d %s (%.9g %.9g %.9g) (%.9g %.9g %.9g)\n", name, c.face, to_string(c.kind), c.a.x, c.a.y, c.a.z, c.b.x, c.b.y, c.b.z);
       }
-      if (on_d0_interior && boundary_distance(mesh, n.face, n.position) > 1e-6 * diag) {
+    EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
+    // Inside one contact line (at least 1e-6 × diagonal from every D0 curve's end points,
+    // so corners and junctions of contact lines, where end points meet a few roundings
+    // apart, are left out and counted) a node has exactly two copies, one per side; on
+    // D1/D2 curves at least 1e-6 × diagonal from every D0 curve, exactly one.
+    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0, junctions = 0;
+    const double away = 1e-6 * diag;
+    for (const MeshNode& n : dm.nodes) {
+      if (boundary_distance(mesh, n.face, n.position) < away) continue;
+      const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
+      bool inside_line = false, near_end = false, near_d0 = false;
+      for (const Curve* c : d0[n.face]) {
+        const double d = point_segment_distance(n.position, c->a, c->b);
+        near_d0 |= d < away;
+        near_end |= length(n.position - c->a) < away || length(n.position - c->b) < away;
+        inside_line |= d < tol;
+      }
+      if (near_end) { ++junctions; continue; }
+      if (inside_line) {
         ++pairs;
         not_pairs += k != 2;
+        if (k != 2 && std::getenv("MESH_DEBUG"))
+          std::printf("node face %d (%.9g %.9g %.9g) on a D0 line: %d copies\n", n.face, n.position.x, n.position.y, n.position.z, k);
         continue;
       }
-      if (near_d0 || boundary_distance(mesh, n.face, n.position) < 1e-6 * diag) continue;
+      if (near_d0) continue;
       bool on_smooth = false;
       for (const Curve& c : l.curves)
         if (c.face == n.face && c.order != Order::d0 && point_segment_distance(n.position, c.a, c.b) < tol) on_smooth = true;
-      if (on_smooth) { ++singles; not_singles += k != 1; }
+      if (on_smooth) {
+        ++singles;
+        not_singles += k != 1;
+        if (k != 1 && std::getenv("MESH_DEBUG"))
+          std::printf("node face %d (%.9g %.9g %.9g) on a D1/D2 curve: %d copies\n", n.face, n.position.x, n.position.y, n.position.z, k);
+      }
     }
-    std::printf("%s: %d nodes inside D0 curves (%d not in a pair), %d on D1/D2 curves (%d duplicated); "
+    std::printf("%s: %d nodes at D0 end points/junctions not checked\n", name, junctions);
+    std::printf("%s: %d nodes inside one D0 line (%d with the wrong count of copies), %d on D1/D2 curves (%d duplicated); "
                 "d0_duplicated_nodes %zu\n", name, pairs, not_pairs, singles, not_singles, dm.stats.d0_duplicated_nodes);
     EXPECT_GT(pairs, 0) << name;
     EXPECT_EQ(not_pairs, 0) << name;
@@ -318,14 +345,22 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
   }
 }
 
-// (5) Refinement reduces the interpolation error on the Cornell box: the max relative error
-// at 4000 random points falls as the budget grows, and with curves it is below what the
-// plain (curve-free) mesh of the same procedure reaches.
-// Measured (tolerance 0.01): see the printed table; numbers are in the report/README.
+// (5) Refinement reduces the interpolation error on the Cornell box (tolerance 0.01, errors
+// relative to the largest light met, at 4000 random points area-weighted over the scene).
+// Measured on this machine:
+//   budget   curves: elements  max     p99      | no curves: elements  max     p99
+//   300              499       0.208   0.177    |            300       0.104   0.030
+//   1000             999       0.0097  0.0082   |            999       0.097   0.0126
+//   3000             1344      0.0097  0.0081   |            2999      0.080   0.0078
+//   16000            2576      0.0088  0.0067   |            16000     0.029   0.0068
+// With curves 300 is below the constrained triangulation itself (499 elements, no
+// refinement); from 1000 on the refinement stops by itself once every element is within
+// the tolerance or at the minimum edge. Without curves the error falls with the budget but
+// stays at shadow boundaries: at 16000 elements it is 3× the curve mesh's at 999.
 TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
   const Lit& l = lit(cornell());
   std::vector<InterpolationError> with, without;
-  const size_t budgets[] = {1000, 4000, 16000};
+  const size_t budgets[] = {300, 1000, 3000, 16000};
   for (size_t budget : budgets) {
     for (bool conform : {true, false}) {
       MeshParams p;
@@ -342,10 +377,12 @@ TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
                   dm.stats.max_error_estimate, e.max, e.p99, e.mean);
     }
   }
-  EXPECT_LT(with[2].max, with[0].max);
-  EXPECT_LT(with[2].p99, with[0].p99);
-  EXPECT_LT(without[2].p99, without[0].p99);
-  EXPECT_LT(with[2].p99, without[2].p99);
+  EXPECT_LT(with[1].max, with[0].max);
+  EXPECT_LT(with[1].p99, with[0].p99);
+  EXPECT_LT(with[3].max, 0.01);            // below the tolerance where the budget allows
+  EXPECT_LT(without[3].max, without[0].max);
+  EXPECT_LT(without[3].p99, without[0].p99);
+  EXPECT_LT(with[1].max, 0.5 * without[1].max);  // equal element count (999)
 }
 
 // (6) The locator finds, for random points on every face, an element of that face whose
@@ -371,6 +408,36 @@ TEST(DiscontinuityMesh, LocatorFindsContainingElement) {
         bad += length(q - p) > 1e-9 * diag || std::min({b[0], b[1], b[2]}) < -1e-9;
       }
     EXPECT_EQ(bad, 0) << l.name;
+    if (l.name == "cornell.gltf") {
+      std::vector<std::pair<int, Vec3>> pts;
+      for (int s = 0; s < 200000; ++s) {
+        const int f = int(rng() % mesh.faces.size());
+        pts.push_back({f, random_point(mesh, f, rng)});
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      long long sum = 0;
+      for (const auto& [f, p] : pts) {
+        std::array<double, 3> b;
+        sum += loc.locate(f, p, b);
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("cornell: locate %.0f ns per point (%zu elements; checksum %lld)\n", 1e9 * s / double(pts.size()),
+                  dm.elements.size(), sum);
+      // Shape: the smallest angle of each element.
+      int below10 = 0, below20 = 0;
+      for (const MeshElement& el : dm.elements) {
+        double mn = 180;
+        for (int i = 0; i < 3; ++i) {
+          const Vec3 a = dm.nodes[el.nodes[i]].position, b = dm.nodes[el.nodes[(i + 1) % 3]].position,
+                     c = dm.nodes[el.nodes[(i + 2) % 3]].position;
+          mn = std::min(mn, std::acos(std::clamp(dot(normalize(b - a), normalize(c - a)), -1.0, 1.0)) * 180 / M_PI);
+        }
+        below10 += mn < 10;
+        below20 += mn < 20;
+      }
+      std::printf("cornell: %.1f%% of elements with an angle below 10 degrees, %.1f%% below 20\n",
+                  100.0 * below10 / double(dm.elements.size()), 100.0 * below20 / double(dm.elements.size()));
+    }
     // Just outside a boundary vertex: the nearest element, barycentrics clamped to it.
     const Face& face = mesh.faces[0];
     const Vec3 v = mesh.vertices[face.loops[0][0]];
@@ -468,3 +535,4 @@ TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
                 dm.stats.dropped_area, dm.stats.curves_dropped);
   }
 }
+

@@ -20,6 +20,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 namespace penumbra {
@@ -32,6 +33,7 @@ struct VInfo {
   double value = 0;
   bool has_value = false;
   bool on_d0 = false;   // an end of a constrained edge that lies on a D0 curve
+  bool on_boundary = false;  // on the face's boundary, where the light may be evaluated as 0
 };
 struct FInfo {
   int nesting = -1;     // boundary crossings from the infinite face; odd: inside the face
@@ -68,6 +70,13 @@ double seg_dist(P2 p, P2 a, P2 b) {
   return std::sqrt(dist2(p, {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}));
 }
 
+// How far towards the centroid a node's light sample moves: past the σ-aspect graph's
+// snap-rounding pixel (1e-9 × diagonal; closer to a curve its regions are unreliable), yet a
+// small part of the element.
+double inward_fraction(double to_centroid, double diagonal) {
+  return to_centroid > 0 ? std::clamp(1e-7 * diagonal / to_centroid, 1e-6, 0.05) : 0.0;
+}
+
 enum ConstraintKind : char { kBoundary = 0, kD0 = 1, kSmooth = 2 };
 
 // One face: its triangulation and what the refinement needs to know about it.
@@ -76,7 +85,7 @@ struct FaceMesher {
   FaceFrame frame;
   CDTP cdt;
   std::unordered_map<const void*, char> kind;   // constraint (vertex list) → ConstraintKind
-  double area = 0, area_tol = 0;
+  double area = 0, area_tol = 0, diagonal = 1;
   size_t constraint_segments = 0, curves_dropped = 0, elements = 0;
   size_t evaluations = 0, steps = 0;
   double max_value = 0;
@@ -106,7 +115,8 @@ struct FaceMesher {
   // Flood fill from the infinite face, counting boundary crossings; D0 flags on vertices.
   void mark() {
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
-    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info().on_d0 = false;
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+      v->info().on_d0 = v->info().on_boundary = false;
     std::deque<FaceH> queue;
     cdt.infinite_face()->info().nesting = 0;
     queue.push_back(cdt.infinite_face());
@@ -120,6 +130,10 @@ struct FaceMesher {
         if (d0) {
           f->vertex(CDTP::cw(i))->info().on_d0 = true;
           f->vertex(CDTP::ccw(i))->info().on_d0 = true;
+        }
+        if (toggles) {
+          f->vertex(CDTP::cw(i))->info().on_boundary = true;
+          f->vertex(CDTP::ccw(i))->info().on_boundary = true;
         }
         if (n->info().nesting != -1) continue;
         n->info().nesting = f->info().nesting + (toggles ? 1 : 0);
@@ -185,8 +199,10 @@ Point2 split_point(FaceMesher& fm, FaceH f, double& longest) {
 using LightFn = std::function<double(int, Vec3)>;
 
 // Absolute error of linear interpolation over f: at the edge midpoints and the centroid.
-// Values at vertices on a D0 curve (and the samples) are taken a hair inside f: the light
-// jumps there and f interpolates its own side's limit.
+// Values at vertices on a D0 curve or on the face boundary (and the samples) are taken a
+// hair inside f: across D0 curves the light jumps and f interpolates its own side's limit;
+// exactly on a face's edge the light can come out as that of the grazing neighbour face (0
+// on the top of a block: the block's side face lies in the horizon plane).
 double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
   P2 p[3];
   for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
@@ -197,11 +213,14 @@ double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
     fm.max_value = std::max(fm.max_value, l);
     return l;
   };
-  auto inside = [&](P2 q) { return P2{q.x + 1e-6 * (c.x - q.x), q.y + 1e-6 * (c.y - q.y)}; };
+  auto inside = [&](P2 q) {
+    const double t = inward_fraction(std::sqrt(dist2(q, c)), fm.diagonal);
+    return P2{q.x + t * (c.x - q.x), q.y + t * (c.y - q.y)};
+  };
   double val[3];
   for (int i = 0; i < 3; ++i) {
     VInfo& vi = f->vertex(i)->info();
-    if (vi.on_d0) {
+    if (vi.on_d0 || vi.on_boundary) {
       val[i] = eval(inside(p[i]));
     } else {
       if (!vi.has_value) { vi.value = eval(p[i]); vi.has_value = true; }
@@ -228,6 +247,10 @@ struct Refiner {
   // or the element budget is spent.
   template <class Priority>
   size_t rounds(size_t budget, const Priority& priority) {
+    return rounds(budget, priority, [](FaceMesher& fm, FaceH f) { double l; return split_point(fm, f, l); });
+  }
+  template <class Priority, class Split>
+  size_t rounds(size_t budget, const Priority& priority, const Split& split) {
     size_t steps = 0, last_elements = 0;
     for (int round = 0; round < 10000; ++round) {
       std::vector<std::vector<Candidate>> per_face(faces.size());
@@ -236,9 +259,7 @@ struct Refiner {
         for (FaceH f : fm.domain) {
           const double pr = priority(fm, f);
           if (pr <= 1) continue;
-          double longest;
-          Point2 s = split_point(fm, f, longest);
-          per_face[k].push_back({pr, int(k), s});
+          per_face[k].push_back({pr, int(k), split(fm, f)});
         }
       });
       std::vector<Candidate> all;
@@ -283,6 +304,7 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
     fm.frame = FaceFrame::of(mesh, int(f));
     fm.area = face.area;
     fm.area_tol = params.area_tolerance * face.area;
+    fm.diagonal = r.diagonal;
     std::vector<P2> corners;
     std::vector<std::pair<P2, P2>> boundary;
     for (const auto& loop : face.loops) {
@@ -335,31 +357,65 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
         if (drop) { ++fm.curves_dropped; continue; }
         segs.push_back({a, b, Point2(a.x, a.y), Point2(b.x, b.y), c->order == Order::d0 ? kD0 : kSmooth});
       }
-    // T-junctions a rounding apart: an end point within `snap` of the interior of a boundary
-    // edge or of another curve moves onto it — to the exact projection (Epeck), so the
-    // constraints meet exactly instead of leaving a sliver or a stub.
-    // An end point near two crossing constraints goes to their exact crossing.
-    for (size_t i = 0; i < segs.size(); ++i)
-      for (int end = 0; end < 2; ++end) {
-        const P2 e = end ? segs[i].b : segs[i].a;
-        std::vector<K::Line_2> near;
-        auto consider = [&](P2 a, P2 b) {
-          if (near.size() >= 2 || dist2(e, a) <= snap * snap || dist2(e, b) <= snap * snap || seg_dist(e, a, b) > snap) return;
-          const Point2 pa(a.x, a.y), pb(b.x, b.y);
-          if (pa == pb) return;
-          K::Line_2 line(pa, pb);
-          if (!near.empty() && CGAL::parallel(near[0], line)) return;
-          near.push_back(line);
-        };
-        for (size_t k = 0; k < boundary.size(); ++k) consider(boundary[k].first, boundary[k].second);
-        for (size_t k = 0; k < segs.size(); ++k)
-          if (k != i) consider(segs[k].a, segs[k].b);
-        if (near.empty()) continue;
-        Point2& target = end ? segs[i].eb : segs[i].ea;
-        if (near.size() == 1) { target = near[0].projection(target); continue; }
-        if (auto x = CGAL::intersection(near[0], near[1]))
-          if (const Point2* q = boost::get<Point2>(&*x)) target = *q;
+    // Curves that should lie on one line (several surfaces through one contact edge, pieces
+    // of one shadow line) miss each other by roundings and would cross at tiny angles into
+    // zero-area slivers. So: clusters of near-collinear segments (both end points within
+    // `snap` of the line of the cluster's longest segment), one exact line per cluster, and
+    // every end point moved exactly onto its cluster's line — at its exact crossing with a
+    // boundary edge or another cluster's line that passes within `snap` (a T-junction or a
+    // corner a rounding apart).
+    std::sort(segs.begin(), segs.end(), [](const Seg& x, const Seg& y) { return dist2(x.a, x.b) > dist2(y.a, y.b); });
+    struct Cluster { P2 a, b; K::Line_2 line; };
+    std::vector<Cluster> clusters;
+    std::vector<int> cluster_of(segs.size());
+    auto line_dist = [](P2 p, P2 a, P2 b) { return std::fabs(cross2(a, b, p)) / std::sqrt(dist2(a, b)); };
+    for (size_t i = 0; i < segs.size(); ++i) {
+      int found = -1;
+      for (size_t k = 0; k < clusters.size() && found < 0; ++k)
+        if (line_dist(segs[i].a, clusters[k].a, clusters[k].b) <= snap && line_dist(segs[i].b, clusters[k].a, clusters[k].b) <= snap)
+          found = int(k);
+      if (found < 0) {
+        found = int(clusters.size());
+        clusters.push_back({segs[i].a, segs[i].b, K::Line_2(Point2(segs[i].a.x, segs[i].a.y), Point2(segs[i].b.x, segs[i].b.y))});
       }
+      cluster_of[i] = found;
+    }
+    // One exact point per (snapped) end point, shared by every segment ending there: the
+    // crossing of the first two lines through it (a boundary edge first, then clusters in
+    // order), or the projection onto the only one.
+    std::map<std::pair<double, double>, Point2> canonical;
+    auto canonical_point = [&](P2 e) {
+      auto found = canonical.find({e.x, e.y});
+      if (found != canonical.end()) return found->second;
+      std::vector<K::Line_2> lines;
+      for (size_t k = 0; k < boundary.size() && lines.empty(); ++k)
+        if (seg_dist(e, boundary[k].first, boundary[k].second) <= snap)
+          lines.emplace_back(Point2(boundary[k].first.x, boundary[k].first.y), Point2(boundary[k].second.x, boundary[k].second.y));
+      std::vector<char> seen(clusters.size(), 0);
+      for (size_t k = 0; k < segs.size(); ++k)
+        if (!seen[cluster_of[k]] && seg_dist(e, segs[k].a, segs[k].b) <= snap) {
+          seen[cluster_of[k]] = 1;
+          lines.push_back(clusters[cluster_of[k]].line);
+        }
+      Point2 q(e.x, e.y);
+      bool crossed = false;
+      for (size_t i = 0; i < lines.size() && !crossed; ++i)
+        for (size_t j = i + 1; j < lines.size() && !crossed; ++j) {
+          if (CGAL::parallel(lines[i], lines[j])) continue;
+          if (auto x = CGAL::intersection(lines[i], lines[j]))
+            if (const Point2* p = boost::get<Point2>(&*x); p && dist2(approx(*p), e) <= 4 * snap * snap) {
+              q = *p;
+              crossed = true;
+            }
+        }
+      if (!crossed && !lines.empty()) q = lines[0].projection(q);
+      canonical.emplace(std::pair<double, double>(e.x, e.y), q);
+      return q;
+    };
+    for (Seg& sg : segs) {
+      sg.ea = canonical_point(sg.a);
+      sg.eb = canonical_point(sg.b);
+    }
     for (const Seg& sg : segs) {
       if (sg.ea == sg.eb) { ++fm.curves_dropped; continue; }
       auto id = fm.cdt.insert_constraint(sg.ea, sg.eb);
@@ -386,6 +442,7 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
     for (FaceH f : fm.domain)
       for (int i = 0; i < 3; ++i) f->info().node[i] = -1;
     auto keep = [&](FaceH f) { return f->info().in_domain() && fm.area_of(f) >= std::max(fm.area_tol, 0.0) && fm.area_of(f) > 0; };
+    std::map<std::pair<double, double>, int> smooth_nodes;
     // Around each vertex, the incident in-domain faces in fans separated by D0 edges and by
     // the outside; one node per fan that holds a kept element.
     for (auto v = fm.cdt.finite_vertices_begin(); v != fm.cdt.finite_vertices_end(); ++v) {
@@ -413,8 +470,17 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
         FaceH a = around[j];
         if (a->info().in_domain() && keep(a)) {
           if (node < 0) {
-            node = int(nodes[k].size());
-            nodes[k].push_back({fm.to3(q), int(k)});
+            // Two vertices a rounding apart (crossings of three curves computed from different
+            // pairs) round to one position: off D0 curves the light is continuous there, so
+            // they are one node.
+            auto same = v->info().on_d0 ? smooth_nodes.end() : smooth_nodes.find({q.x, q.y});
+            if (same != smooth_nodes.end()) {
+              node = same->second;
+            } else {
+              node = int(nodes[k].size());
+              nodes[k].push_back({fm.to3(q), int(k)});
+              if (!v->info().on_d0) smooth_nodes.emplace(std::pair<double, double>(q.x, q.y), node);
+            }
             ++fans_with_nodes;
           }
           a->info().node[a->index(v)] = node;
@@ -453,6 +519,13 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
 }
 
 }  // namespace
+
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal) {
+  const MeshElement& e = dmesh.elements[element];
+  const Vec3 x = dmesh.nodes[e.nodes[corner]].position;
+  const Vec3 c = (dmesh.nodes[e.nodes[0]].position + dmesh.nodes[e.nodes[1]].position + dmesh.nodes[e.nodes[2]].position) / 3.0;
+  return x + inward_fraction(length(c - x), diagonal) * (c - x);
+}
 
 FaceFrame FaceFrame::of(const Polyhedra& mesh, int face) {
   const Face& f = mesh.faces[face];
@@ -512,6 +585,58 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
         // uniform mesh).
         return err / (params.tolerance * scale) * std::sqrt(fm.area_of(f) / base_area);
       });
+    // Shape: elements with an angle below `min_angle` split at their circumcentre (largest
+    // first), within another `quality_budget` × the elements so far: near curves that
+    // meet at a small angle no split helps, so this must not eat the whole budget.
+    {
+      size_t now = 0;
+      for (const FaceMesher& fm : r.faces) now += fm.elements;
+      const size_t cap = std::min(params.max_elements, now + size_t(params.quality_budget * double(now)));
+      const double sin_min = std::sin(params.min_angle * M_PI / 180);
+      r.rounds(cap, [&](FaceMesher& fm, FaceH f) {
+        P2 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
+        double l[3], longest = 0;
+        for (int i = 0; i < 3; ++i) longest = std::max(longest, l[i] = std::sqrt(dist2(p[(i + 1) % 3], p[(i + 2) % 3])));
+        if (longest <= 4 * min_edge) return 0.0;
+        // sin of the smallest angle = 2·area / (the two longest edges' product).
+        std::sort(l, l + 3);
+        const double s = std::fabs(cross2(p[0], p[1], p[2])) / (l[1] * l[2]);
+        // Among the bad ones the largest first: small angles between curves can't be
+        // helped, and the small elements there must not use up the quality budget.
+        return s < sin_min ? 1 + longest / r.diagonal : 0.0;
+      }, [&](FaceMesher& fm, FaceH f) {
+        // Chew/Ruppert: the circumcentre, unless it falls outside the face or inside the
+        // diametral circle of a constrained edge nearby — then that edge's midpoint (or the
+        // longest edge's).
+        double longest;
+        const Point2 fallback = split_point(fm, f, longest);
+        P2 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = fm.pt(f, i);
+        const double d = 2 * cross2(p[0], p[1], p[2]);
+        if (!(std::fabs(d) > 0)) return fallback;
+        const double b2 = (p[1].x - p[0].x) * (p[1].x - p[0].x) + (p[1].y - p[0].y) * (p[1].y - p[0].y);
+        const double c2 = (p[2].x - p[0].x) * (p[2].x - p[0].x) + (p[2].y - p[0].y) * (p[2].y - p[0].y);
+        const P2 cc{p[0].x + ((p[2].y - p[0].y) * b2 - (p[1].y - p[0].y) * c2) / d,
+                    p[0].y + ((p[1].x - p[0].x) * c2 - (p[2].x - p[0].x) * b2) / d};
+        if (!std::isfinite(cc.x) || !std::isfinite(cc.y)) return fallback;
+        CDTP::Locate_type lt;
+        int li;
+        const Point2 c(cc.x, cc.y);
+        FaceH g = fm.cdt.locate(c, lt, li, f);
+        if (lt == CDTP::OUTSIDE_CONVEX_HULL || lt == CDTP::OUTSIDE_AFFINE_HULL || fm.cdt.is_infinite(g) ||
+            !g->info().in_domain())
+          return fallback;
+        for (FaceH h : {g, f})
+          for (int i = 0; i < 3; ++i) {
+            if (!fm.cdt.is_constrained(CDTP::Edge(h, i))) continue;
+            const P2 a = fm.pt(h, CDTP::cw(i)), b = fm.pt(h, CDTP::ccw(i));
+            if ((cc.x - a.x) * (cc.x - b.x) + (cc.y - a.y) * (cc.y - b.y) < 0)
+              return CGAL::midpoint(h->vertex(CDTP::cw(i))->point(), h->vertex(CDTP::ccw(i))->point());
+          }
+        return c;
+      });
+    }
     // The error left: every element's estimate (the last round's new elements too).
     std::vector<double> worst(r.faces.size(), 0);
     tbb::parallel_for(size_t(0), r.faces.size(), [&](size_t k) {

@@ -38,6 +38,10 @@ struct MeshParams {
   /// Never split an edge shorter than this × scene diagonal (the light jumps across D0 curves
   /// and, without curves, across every shadow boundary: refinement must stop somewhere).
   double min_edge = 1e-4;
+  /// Then shape: elements with an angle below min_angle (degrees) and edges longer than
+  /// 4 × min_edge are split too, adding at most quality_budget × the elements so far.
+  double min_angle = 20;
+  double quality_budget = 0.3;
   /// Curve end points closer than this × scene diagonal to a face vertex or to another end
   /// point are moved onto it (their floating-point end points miss by roundings).
   double snap = 1e-9;
@@ -67,6 +71,13 @@ struct DiscontinuityMesh {
 DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vector<Curve>& curves,
                                            const std::function<double(int face, Vec3 p)>& light,
                                            const MeshParams& params);
+
+/// Where to evaluate the light for corner `corner` of `element` (diagonal: the scene's): a
+/// hair inside the element, towards its centroid (by 1e-7 × diagonal, between 1e-6 and 5% of
+/// the way). Across a D0 curve each copy of a node so gets its own side's limit, and on a face
+/// boundary the face's own light (exactly on a face's edge the light can come out as that of
+/// the grazing neighbour: 0 along the top edges of a block).
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal);
 
 /// A plain quality mesh (similar-size triangles, no curves, no light) with about
 /// `target_elements` elements over all faces, each face's share proportional to its area
