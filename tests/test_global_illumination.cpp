@@ -103,22 +103,20 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
               points, footprint, 100 * sum_abs / sum_e, within, 100 * indirect_bias);
   EXPECT_GT(points, 100);
   EXPECT_GE(within, int(0.9 * points));
-  // Measured −2.8% at 4,000 elements, −2.1% at 12,000 (16 visibility rays per pair instead
-  // of 4: −2.9%, so it is the discretization, converging slowly with the element count).
+  // Measured −2.8 to −3.3% at 4,000 elements, −2.1% at 12,000 (16 visibility rays per pair
+  // instead of 4: −2.9%, so it is the discretization, converging slowly with the count).
   EXPECT_LT(std::fabs(indirect_bias), 0.05);
 }
 
 // With the same budget, the mesh that follows the discontinuity curves reproduces the
 // shadows better than a uniform one: the interpolated B against the exact ρ·E_d at random
 // points (direct light only, so interpolation is the only error), on the floor, where the
-// blocks' contact and penumbra boundaries are. Measured at 4,000 elements (tolerance
-// 0.005): floor 2.7/69 vs 4.1/69 (−34%); over the whole box 1.78% vs 1.77% — the smooth
-// walls come out worse on the discontinuity mesh at equal count (back wall 1.6% vs 0.9%),
-// which the note records as open.
+// blocks' contact and penumbra boundaries are, and over every face. Measured at 4,000
+// elements each: floor 0.77% vs 5.78%, every face 0.44% vs 1.75%.
 TEST(GlobalIllumination, DiscontinuityMeshResolvesShadowsBetterThanUniform) {
   LitScene s(kScenes + "cornell.gltf");
   GlobalIlluminationParams p = quiet_params(4000);
-  p.mesh.tolerance = 0.005;
+  p.mesh.tolerance = 1e-4;  // the budget, not the tolerance, stops the refinement: equal counts
   p.solve.bounces = 0;
   const GlobalIllumination dm(s.scene, s.tracer, s.direct, p);
   p.uniform_mesh = true;
@@ -145,8 +143,8 @@ TEST(GlobalIllumination, DiscontinuityMeshResolvesShadowsBetterThanUniform) {
               "%.2f%%, every face %.2f%% vs %.2f%%\n",
               dm.mesh().elements.size(), um.mesh().elements.size(), 100 * floor_dm, 100 * floor_um, 100 * all_dm,
               100 * all_um);
-  EXPECT_LT(floor_dm, 0.8 * floor_um);
-  EXPECT_LT(all_dm, 1.2 * all_um);
+  EXPECT_LT(floor_dm, 0.5 * floor_um);
+  EXPECT_LT(all_dm, 0.5 * all_um);
   const double ratio = double(dm.mesh().elements.size()) / double(um.mesh().elements.size());
   EXPECT_GT(ratio, 0.7);
   EXPECT_LT(ratio, 1.4);
@@ -189,7 +187,8 @@ TEST(GlobalIllumination, BakeWritesAReadablePly) {
             0);
   const LitPly ply = read_lit_ply(out);
   const Scene scene = load_gltf(kScenes + "single_occluder.gltf");
-  EXPECT_GT(ply.triangles.size(), 1000u);
+  EXPECT_GT(ply.triangles.size(), 300u);   // the tolerance (0.005) stops it first: 643 measured
+  EXPECT_LE(ply.triangles.size(), 1650u);  // the budget, 1500, holds
   ASSERT_EQ(ply.positions.size(), ply.radiance.size());
   double brightest = 0;
   for (size_t v = 0; v < ply.positions.size(); ++v) {
