@@ -38,6 +38,9 @@ options:
   --size N        image width and height (default 64)
   --ref-spp N     paths per pixel of the global-illumination reference (default 4096)
   --csv FILE      write the rows here (default speed_error.csv)
+  --spp N         camera samples per pixel of exact and radiosity (default 256: enough that
+                  the sampling of shadow edges inside pixels stays below the methods' own
+                  error; the reference and mc use their own counts)
   --quick         fewer and cheaper settings (a smoke run)
 )";
 
@@ -87,7 +90,7 @@ Image average(const Image& a, const Image& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int size = 64, ref_spp = 4096;
+  int size = 64, ref_spp = 4096, spp = 256;
   bool quick = false;
   std::string csv = "speed_error.csv";
   std::vector<std::string> scenes;
@@ -101,6 +104,7 @@ int main(int argc, char** argv) {
     if (s == "--size") size = std::atoi(value().c_str());
     else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
     else if (s == "--csv") csv = value();
+    else if (s == "--spp") spp = std::atoi(value().c_str());
     else if (s == "--quick") quick = true;
     else if (s.rfind("--", 0) == 0) { std::fprintf(stderr, "bench_gi: unknown option %s\n\n%s", s.c_str(), kUsage); return 2; }
     else scenes.push_back(s);
@@ -175,7 +179,6 @@ int main(int argc, char** argv) {
     const Image gi_ref = average(half_a, half_b);
     const double ref_noise = 0.5 * relative_rms(half_a, half_b, mask);
     row("gi", "mc", "reference " + std::to_string(2 * p.spp) + " spp", ta + tb, 0, 0, 2 * p.spp, ref_noise);
-    const int spp = 16;
     for (int s : quick ? std::vector<int>{16, 64} : std::vector<int>{4, 16, 64, 256, 1024}) {
       RenderParams q = base;
       q.method = RenderMethod::mc;
@@ -188,6 +191,7 @@ int main(int argc, char** argv) {
       q.method = RenderMethod::exact;
       q.spp = spp;
       q.elements = q.solve_elements = elements;
+      q.mesh_tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
       RenderStats st;
       const auto [img, t] = run(q, &st);
       row("gi", "exact", std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp,
@@ -201,6 +205,7 @@ int main(int argc, char** argv) {
         q.uniform_mesh = uniform;
         q.elements = elements;
         q.solve_elements = std::min<size_t>(elements, 4000);
+        q.mesh_tolerance = 1e-4;
         RenderStats st;
         const auto [img, t] = run(q, &st);
         row("gi", uniform ? "radiosity-uniform" : "radiosity", std::to_string(elements) + " elements", t,
