@@ -35,7 +35,7 @@ struct Totals {
 
 // Every light of the scene: the traversal with the check on, the tree against the
 // materialized structures, and the brute force's time for every region (the check).
-Totals run(const Scene& scene, const std::string& name) {
+Totals run(const Scene& scene, const std::string& name, int points = 0) {
   Totals t;
   for (size_t k = 0; k < scene.lights.size(); ++k) {
     AspectGraphOptions go;
@@ -47,6 +47,11 @@ Totals run(const Scene& scene, const std::string& name) {
     const TraversalStats& st = tr.stats();
     size_t tree_bad = 0;
     for (size_t i = 0; i < g.regions().size(); ++i) tree_bad += tr.structure(int(i)) != tr.materialized(int(i));
+    const auto tq = Clock::now();
+    size_t sink = 0;
+    for (size_t i = 0; i < g.regions().size(); ++i) sink += tr.structure(int(i)).size();
+    const double stab_us = 1e6 * since(tq) / std::max<size_t>(g.regions().size(), 1);
+    std::printf("%-32s light %zu: stabbing query %.2f µs per region (%zu cycles)\n", name.c_str(), k, stab_us, sink);
     std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
                 "%zu mismatches, tree≠materialized %zu; %.3f s (oracle %.3f s) vs brute force %.3f s; "
                 "bytes/region %.1f (tree) vs %.1f (materialized; %.1f with malloc overhead), %zu intervals, %zu features, "
@@ -65,6 +70,41 @@ Totals run(const Scene& scene, const std::string& name) {
                   to_string(tr.materialized(id)).c_str(),
                   to_string(canonical(structure_of(occ.backprojection(R.sample, scene.mesh.faces[R.face].normal, R.face))))
                       .c_str());
+    }
+    if (points > 0) {
+      // Irradiance at random points through the retrieved structures against the brute
+      // force, and against what the brute-force graph stores (the oracle's structure at the
+      // region's sample): the traversal's mismatches should cost no more than the graph's gaps.
+      const OccluderSet occ(scene.mesh, g.light());
+      Pcg32 rng(11);
+      int n = 0, agree_trav = 0, agree_graph = 0;
+      double err_trav = 0, err_graph = 0, sum = 0;
+      for (int tries = 0; n < points && tries < 100 * points; ++tries) {
+        const int f = int(rng.next() % scene.mesh.faces.size());
+        if (!g.lit(f)) continue;
+        const Face& face = scene.mesh.faces[f];
+        const auto& tri = face.triangles[rng.next() % face.triangles.size()];
+        double b1 = rng.uniform(), b2 = rng.uniform();
+        if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+        const Vec3 p = (1 - b1 - b2) * scene.mesh.vertices[tri[0]] + b1 * scene.mesh.vertices[tri[1]] +
+                       b2 * scene.mesh.vertices[tri[2]];
+        const int r = g.locate(f, p);
+        if (r < 0) continue;
+        ++n;
+        const Region& R = g.region(r);
+        const double exact = form_factor(p, face.normal, occ.backprojection(p, face.normal, f).rings);
+        const Structure old = structure_of(occ.backprojection(R.sample, face.normal, f));
+        const double ft = form_factor(p, face.normal, instantiate(tr.materialized(r), g.light(), scene.mesh, p, face.normal));
+        const double fg = form_factor(p, face.normal, instantiate(old, g.light(), scene.mesh, p, face.normal));
+        agree_trav += std::fabs(ft - exact) <= 1e-9 * std::max(exact, 1e-6);
+        agree_graph += std::fabs(fg - exact) <= 1e-9 * std::max(exact, 1e-6);
+        err_trav += std::fabs(ft - exact);
+        err_graph += std::fabs(fg - exact);
+        sum += exact;
+      }
+      std::printf("   %d points: traversal agrees %.1f%% (mean rel. error %.2g), brute-force graph %.1f%% (%.2g)\n", n,
+                  100.0 * agree_trav / std::max(n, 1), err_trav / std::max(sum, 1e-300), 100.0 * agree_graph / std::max(n, 1),
+                  err_graph / std::max(sum, 1e-300));
     }
     t.regions += st.regions;
     t.roots += st.roots;
@@ -148,7 +188,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
 // crossing may change more than its curve says; the traversal then falls back or (rarely)
 // derives a structure the brute force at the sample does not have. Measured and bounded.
 TEST(Traversal, SkewBars) {
-  const Totals t = run(committed("skew_bars.gltf"), "skew_bars");
+  const Totals t = run(committed("skew_bars.gltf"), "skew_bars", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.25);
   EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
@@ -163,7 +203,7 @@ TEST(Traversal, RandomBoxes10) {
 
 // The 40-box scaling scene: exact, and the interval tree against every region's structure.
 TEST(Traversal, RandomBoxes40) {
-  const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40");
+  const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_LE(double(t.mismatches), 0.01 * double(t.regions));
   EXPECT_LE(t.fallback_fraction(), 0.1);

@@ -6,11 +6,18 @@
 // chosen among the candidates as the only one geometrically valid at the region's sample
 // point — or, when none or several are, from the oracle (counted as a fallback).
 //
-// Storage: the regions are numbered in the preorder of a spanning tree of the region
-// adjacency (each region's parent the neighbour with the smallest change), every feature
-// of a structure (a dart g → next, and for a generator occurring twice its predecessor too)
-// lives over a few preorder intervals, and a region's structure is the stabbing query at
-// its index, O(log r + size). The materialized structures can be kept as a cache.
+// Validation is geometric, at the region's sample point, without Booleans: the candidate's
+// rings instantiated, their edges along their lines with the visible side on the left,
+// vertices on their features and hidden by no occluder, no occluder edge inside, probes of
+// σ inside exactly where a ray finds them visible; several fitting candidates are told
+// apart by rays where they differ (aspect/README.md, "Backprojections by traversal").
+//
+// Storage: the regions are numbered in the preorder of a minimum spanning forest (weight:
+// the number of features that differ) over the region adjacency and over regions alike in
+// structure; every feature of a structure (a dart g → next, and for a generator occurring
+// twice its predecessor too) lives over a few preorder intervals, and a region's structure
+// is the stabbing query at its index, O(log r + size). The materialized structures can be
+// kept as a cache.
 #pragma once
 #include <cstdint>
 #include <unordered_map>
@@ -75,7 +82,7 @@ class BackprojectionTraversal {
 
   /// The region's index in the walk (the preorder of the spanning tree).
   uint32_t walk_index(int id) const { return preorder_[id]; }
-  /// The region the walk derived `id` from, -1 for roots and fallbacks.
+  /// The neighbour whose structure the walk changed into `id`'s, -1 for roots and fallbacks.
   int derived_from(int id) const { return derived_from_[id]; }
   const TraversalStats& stats() const { return stats_; }
 

@@ -1,8 +1,9 @@
 // A static centred interval tree on half-open integer intervals [lo, hi), each carrying a
 // 32-bit value: stabbing queries in O(log n + k + B). Built once. Every interval is stored
-// once (12 bytes); a node keeps the intervals containing its centre sorted by lo, plus,
-// when they are more than B, their order by hi (4 bytes each); sets of at most B intervals
-// are leaves, scanned whole (B = 32).
+// once: 8 bytes (lo, hi and value bit-packed) when their ranges fit in 64 bits, else 12;
+// a node keeps the intervals containing its centre sorted by lo, plus, when they are more
+// than B, their order by hi (4 bytes each); sets of at most B intervals are leaves,
+// scanned whole (B = 32).
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -22,35 +23,41 @@ class IntervalTree {
                     intervals.end());
     size_ = intervals.size();
     entries_.reserve(size_);
+    uint32_t max_pos = 0, max_value = 0;
+    for (const Interval& i : intervals) { max_pos = std::max(max_pos, i.hi); max_value = std::max(max_value, i.value); }
     if (!intervals.empty()) root_ = build(intervals);
     nodes_.shrink_to_fit();
     by_hi_.shrink_to_fit();
+    auto bits = [](uint32_t v) { unsigned b = 1; while (b < 32 && (uint64_t(1) << b) <= v) ++b; return b; };
+    pos_bits_ = bits(max_pos);
+    value_bits_ = bits(max_value);
+    if (2 * pos_bits_ + value_bits_ <= 64) {
+      packed_.reserve(entries_.size());
+      for (const Interval& i : entries_)
+        packed_.push_back(uint64_t(i.lo) | (uint64_t(i.hi) << pos_bits_) | (uint64_t(i.value) << (2 * pos_bits_)));
+      entries_.clear();
+      entries_.shrink_to_fit();
+    }
   }
 
   /// Calls f(value) for every interval containing x.
   template <class F>
   void stab(uint32_t x, F&& f) const {
-    for (int32_t n = root_; n >= 0;) {
-      const Node& node = nodes_[n];
-      const Interval* e = entries_.data() + node.begin;
-      if (node.leaf || node.count <= kLeaf) {
-        for (uint32_t i = 0; i < node.count; ++i)
-          if (e[i].lo <= x && x < e[i].hi) f(e[i].value);
-        if (node.leaf) return;
-      } else if (x < node.center) {
-        for (uint32_t i = 0; i < node.count && e[i].lo <= x; ++i) f(e[i].value);
-      } else {
-        const uint32_t* h = by_hi_.data() + node.hi_begin;
-        for (uint32_t i = 0; i < node.count && e[h[i]].hi > x; ++i) f(e[h[i]].value);
-      }
-      n = x < node.center ? node.left : node.right;
+    if (!packed_.empty()) {
+      const uint64_t pm = (uint64_t(1) << pos_bits_) - 1;
+      const unsigned ps = pos_bits_, vs = 2 * pos_bits_;
+      stab_with(x, f, [&](uint32_t i) {
+        const uint64_t w = packed_[i];
+        return Interval{uint32_t(w & pm), uint32_t((w >> ps) & pm), uint32_t(w >> vs)};
+      });
+    } else {
+      stab_with(x, f, [&](uint32_t i) { return entries_[i]; });
     }
   }
-
   size_t size() const { return size_; }
   size_t bytes() const {
     return sizeof(*this) + nodes_.capacity() * sizeof(Node) + entries_.capacity() * sizeof(Interval) +
-           by_hi_.capacity() * sizeof(uint32_t);
+           packed_.capacity() * sizeof(uint64_t) + by_hi_.capacity() * sizeof(uint32_t);
   }
 
  private:
@@ -60,6 +67,35 @@ class IntervalTree {
     int32_t left = -1, right = -1;
     bool leaf = false;
   };
+
+  template <class F, class At>
+  void stab_with(uint32_t x, F& f, At&& at) const {
+    for (int32_t n = root_; n >= 0;) {
+      const Node& node = nodes_[n];
+      const uint32_t b = node.begin;
+      if (node.leaf || node.count <= kLeaf) {
+        for (uint32_t i = 0; i < node.count; ++i) {
+          const Interval e = at(b + i);
+          if (e.lo <= x && x < e.hi) f(e.value);
+        }
+        if (node.leaf) return;
+      } else if (x < node.center) {
+        for (uint32_t i = 0; i < node.count; ++i) {
+          const Interval e = at(b + i);
+          if (e.lo > x) break;
+          f(e.value);
+        }
+      } else {
+        const uint32_t* h = by_hi_.data() + node.hi_begin;
+        for (uint32_t i = 0; i < node.count; ++i) {
+          const Interval e = at(b + h[i]);
+          if (e.hi <= x) break;
+          f(e.value);
+        }
+      }
+      n = x < node.center ? node.left : node.right;
+    }
+  }
 
   int32_t build(std::vector<Interval>& iv) {
     const int32_t id = int32_t(nodes_.size());
@@ -95,7 +131,9 @@ class IntervalTree {
   }
 
   std::vector<Node> nodes_;
-  std::vector<Interval> entries_;
+  std::vector<Interval> entries_;   // unpacked, when the ranges do not fit 64 bits
+  std::vector<uint64_t> packed_;    // lo | hi << pos_bits | value << 2·pos_bits
+  unsigned pos_bits_ = 32, value_bits_ = 32;
   std::vector<uint32_t> by_hi_;
   int32_t root_ = -1;
   size_t size_ = 0;
