@@ -12,6 +12,7 @@
 #include <mutex>
 #include <set>
 #include <tuple>
+#include <type_traits>
 #include <unordered_map>
 
 #include "penumbra/aspect/backprojection.hpp"
@@ -919,9 +920,21 @@ size_t symmetric_difference(const std::vector<uint32_t>& x, const std::vector<ui
 
 bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure& out) {
   out.clear();
+  // Darts sorted by (from, to, k) and triples by (prev, at, next, k): the darts out of a
+  // generator, and the triples at it, are contiguous ranges.
   std::vector<const Feature*> darts, triples;
+  darts.reserve(fs.size());
   for (const Feature& f : fs) (f.c == kNone ? darts : triples).push_back(&f);
+  auto less = [](const Feature* x, const Feature* y) { return std::tie(x->a, x->b, x->c, x->k) < std::tie(y->a, y->b, y->c, y->k); };
+  std::sort(darts.begin(), darts.end(), less);
+  std::sort(triples.begin(), triples.end(), less);
   std::vector<char> used(darts.size(), 0), tused(triples.size(), 0);
+  auto from = [&](uint32_t g) {
+    return std::equal_range(darts.begin(), darts.end(), g, [](const auto& x, const auto& y) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(x)>, uint32_t>) return x < y->a;
+      else return x->a < y;
+    });
+  };
   for (size_t start = 0; start < darts.size(); ++start) {
     if (used[start]) continue;
     used[start] = 1;
@@ -929,17 +942,25 @@ bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure&
     uint32_t prev = darts[start]->a, cur = darts[start]->b;
     for (size_t guard = 0;; ++guard) {
       if (guard > darts.size()) return false;
-      // The darts out of cur: unused ones, and the start dart if it leaves cur (closing).
+      // The darts out of cur: unused ones, and the start dart (closing the cycle).
+      const auto [lo, hi] = from(cur);
       int choice = -1, options = 0;
       uint32_t next = kNone;
-      for (size_t d = 0; d < darts.size(); ++d)
-        if (darts[d]->a == cur && (!used[d] || d == start)) {
-          if (options == 0) { ++options; next = darts[d]->b; choice = int(d); }
-          else if (darts[d]->b != next) ++options;
-          else if (size_t(choice) == start) choice = int(d);  // an unused copy before closing
-        }
+      for (auto it = lo; it != hi; ++it) {
+        const size_t d = size_t(it - darts.begin());
+        if (used[d] && d != start) continue;
+        if (options == 0) { ++options; next = darts[d]->b; choice = int(d); }
+        else if (darts[d]->b != next) ++options;
+        else if (size_t(choice) == start) choice = int(d);  // an unused copy before closing
+      }
+      // The triples at (prev, cur).
+      auto tfind = [&](uint32_t n) -> int {
+        for (size_t t = 0; t < triples.size(); ++t)  // few: only repeated generators have them
+          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur && (n == kNone || triples[t]->c == n))
+            return int(t);
+        return -1;
+      };
       if (options > 1) {  // a repeated generator: the triple (prev, cur, next) decides
-        choice = -1;
         int t_choice = -1, t_options = 0;
         for (size_t t = 0; t < triples.size(); ++t)
           if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur) {
@@ -949,18 +970,16 @@ bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure&
         if (t_options != 1) return false;
         tused[t_choice] = 1;
         next = triples[t_choice]->c;
-        // Prefer an unused dart cur → next; the start dart only when it is the one.
-        for (size_t d = 0; d < darts.size(); ++d)
-          if (darts[d]->a == cur && darts[d]->b == next && !used[d]) { choice = int(d); break; }
+        choice = -1;
+        for (auto it = lo; it != hi; ++it) {
+          const size_t d = size_t(it - darts.begin());
+          if (darts[d]->b == next && !used[d]) { choice = int(d); break; }
+        }
         if (choice < 0 && darts[start]->a == cur && darts[start]->b == next) choice = int(start);
         if (choice < 0) return false;
       } else if (options == 1) {
-        // Consume the matching triple too, if any (keeps the accounting exact).
-        for (size_t t = 0; t < triples.size(); ++t)
-          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur && triples[t]->c == next) {
-            tused[t] = 1;
-            break;
-          }
+        if (!triples.empty())
+          if (const int t = tfind(next); t >= 0) tused[t] = 1;  // keeps the accounting exact
       } else {
         return false;
       }
