@@ -192,6 +192,8 @@ TEST(Traversal, SkewBars) {
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.25);
   EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
+  // Large structures: the tree stores ~1/6 of them (measured 58 vs 362 bytes per region).
+  EXPECT_LE(double(t.bytes_traversal), 0.2 * double(t.bytes_materialized));
 }
 
 TEST(Traversal, RandomBoxes10) {
@@ -207,6 +209,10 @@ TEST(Traversal, RandomBoxes40) {
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_LE(double(t.mismatches), 0.01 * double(t.regions));
   EXPECT_LE(t.fallback_fraction(), 0.1);
+  // Measured 42 vs 152 bytes per region (0.28; 0.24 counting malloc's overhead): about
+  // three features change per crossing, so ~3 packed intervals (8 bytes) per region plus
+  // the feature table and the preorder index — short of the 1/5 target on this scene.
+  EXPECT_LE(double(t.bytes_traversal), 0.3 * double(t.bytes_materialized));
   std::printf("random boxes 40: traversal %.1f bytes/region, materialized %.1f (%.1f with malloc): ratio %.2f (%.2f)\n",
               double(t.bytes_traversal) / t.regions, double(t.bytes_materialized) / t.regions,
               double(t.bytes_materialized_heap) / t.regions, double(t.bytes_traversal) / t.bytes_materialized,
