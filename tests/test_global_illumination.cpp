@@ -66,7 +66,7 @@ int run(const std::string& args) {
 // unbiased estimate (4,096 paths: NEE + cosine bounces + Russian roulette) at 150 random
 // points of the Cornell box away from face edges. The radiosity side's own errors (element
 // means near concave corners, visibility sampling, linear interpolation) are what is
-// measured: the summed indirect light must agree within 5%, 90% of the points within
+// measured: the summed indirect light must agree within 3%, 95% of the points within
 // 5σ + 3% of E, every point within 5σ + 25% — except inside the light's footprint on the
 // ceiling (the light hangs 0.1 mm under it: the ceiling there sees only the light's black
 // back, and an element spanning the footprint interpolates light from its rim; the camera
@@ -102,10 +102,11 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
               "within 5 sigma + 3%%: %d, indirect light radiosity / path tracer - 1 = %+.2f%%\n",
               points, footprint, 100 * sum_abs / sum_e, within, 100 * indirect_bias);
   EXPECT_GT(points, 100);
-  EXPECT_GE(within, int(0.9 * points));
-  // Measured −2.8 to −3.3% at 4,000 elements, −2.1% at 12,000 (16 visibility rays per pair
-  // instead of 4: −2.9%, so it is the discretization, converging slowly with the count).
-  EXPECT_LT(std::fabs(indirect_bias), 0.05);
+  EXPECT_GE(within, int(0.95 * points));
+  // Measured −1.2% (146 of 146 points within 5σ + 3%, mean |difference| 1.1% of E) on the
+  // solve's mesh (D0 curves, even sizes); −2.8% when the solve mesh followed the direct
+  // light's refinement instead.
+  EXPECT_LT(std::fabs(indirect_bias), 0.03);
 }
 
 // With the same budget, the mesh that follows the discontinuity curves reproduces the
@@ -116,6 +117,7 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
 TEST(GlobalIllumination, DiscontinuityMeshResolvesShadowsBetterThanUniform) {
   LitScene s(kScenes + "cornell.gltf");
   GlobalIlluminationParams p = quiet_params(4000);
+  p.solve_elements = 1000;  // two passes: the shading mesh is the one that follows the curves
   p.mesh.tolerance = 1e-4;  // the budget, not the tolerance, stops the refinement: equal counts
   p.solve.bounces = 0;
   const GlobalIllumination dm(s.scene, s.tracer, s.direct, p);

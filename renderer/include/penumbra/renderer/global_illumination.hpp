@@ -15,10 +15,13 @@
 
 namespace penumbra {
 
-/// Two passes when mesh.max_elements > solve_elements: interreflection solved on a mesh of
-/// solve_elements (indirect light is smooth), then one final gather onto the finer mesh,
-/// whose nodes get exact direct light — the shading mesh resolves the shadows without the
-/// cost of iterating on it.
+/// The interreflection is solved on a mesh of solve_elements that conforms to the D0 curves
+/// only (indirect light is smooth elsewhere). When mesh.max_elements > solve_elements a
+/// second, finer mesh conforming to every curve (refined where the direct light varies) is
+/// shaded from the solve by one final gather, its nodes getting exact direct light — it
+/// resolves the shadows without the cost of iterating on it (`--method radiosity`, bake).
+/// Otherwise the solve's mesh is the shading mesh (`--method exact`, which takes only the
+/// indirect light from it).
 struct GlobalIlluminationParams {
   MeshParams mesh;                ///< element budget (of the shading mesh) and refinement tolerance
   size_t solve_elements = 4000;   ///< element budget of the mesh the interreflection is solved on
@@ -33,7 +36,7 @@ struct GlobalIlluminationStats {
   MeshStats solve_mesh;           ///< the mesh solved on (the same as `mesh` in one pass)
   RadiosityStats solve;
   bool two_pass = false;
-  std::string solve_constraints = "every curve";  ///< or "D0 curves only", "none (uniform)"
+  std::string solve_constraints = "D0 curves";  ///< or "none (uniform)"
   double seconds_final_gather = 0;  ///< direct light at the shading nodes + the gather
 };
 
