@@ -48,6 +48,15 @@ add_test(NAME Regression.CornellAspectMatchesBruteForce
   COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_aspect_64.exr
           ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_direct_64.exr 1e-6 64 64 --
           ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method aspect)
+# Full global illumination, the default method: the σ-aspect graph's exact direct light plus
+# the radiosity solution's indirect light. Deterministic (fixed seeds, per-node parallel
+# work), so the committed reference is matched to 1e-4 (pixel values 0.001–17): only
+# compiler/library rounding may differ. Its agreement with the path tracer is
+# test_global_illumination's.
+add_test(NAME Regression.CornellExactGlobalIllumination
+  COMMAND bash ${COMPARE} $<TARGET_FILE:penumbra> ${OUT}/cornell_exact_64.exr
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/cornell_exact_64.exr 1e-4 64 64 --
+          ${PROJECT_SOURCE_DIR}/scenes/cornell.gltf --spp 4 --method exact)
 add_test(NAME Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/irradiance_methods.sh $<TARGET_FILE:penumbra>
           ${PROJECT_SOURCE_DIR}/scenes/single_occluder.gltf ${PROJECT_BINARY_DIR}/test-irradiance)
