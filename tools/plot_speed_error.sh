@@ -13,19 +13,20 @@ trap 'rm -rf "$tmp"' EXIT
 scenes=$(tail -n +2 "$csv" | cut -d, -f1 | awk '!seen[$0]++')
 n=$(echo "$scenes" | wc -l)
 methods="exact radiosity radiosity-uniform mc"
-# One data file per scene, light and method (the references left out; an error of 0 drawn
+# One data file per scene, light and method, in the order of the settings (the references
+# left out; an error of 0 drawn
 # at 1e-15, the floor of the plot).
 for s in $scenes; do
   for light in direct gi; do
     for m in $methods; do
       awk -F, -v s="$s" -v l="$light" -v m="$m" '$1 == s && $2 == l && $3 == m && $4 !~ /^reference/ { print $5, ($6 > 1e-15 ? $6 : 1e-15) }' "$csv" \
-        | sort -g > "$tmp/$s.$light.$m.dat"
+        > "$tmp/$s.$light.$m.dat"
     done
     awk -F, -v s="$s" -v l="$light" '$1 == s && $2 == l && $9 > 0 { print $9; exit }' "$csv" > "$tmp/$s.$light.noise"
   done
 done
 {
-  echo "set terminal pngcairo size 1200,$((360 * n)) font 'sans,10'"
+  echo "set terminal pngcairo noenhanced size 1200,$((360 * n)) font 'sans,10'"
   echo "set output '$png'"
   echo "set multiplot layout $n,2"
   echo "set logscale xy; set grid; set key top right"
