@@ -953,20 +953,21 @@ bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure&
         else if (darts[d]->b != next) ++options;
         else if (size_t(choice) == start) choice = int(d);  // an unused copy before closing
       }
-      // The triples at (prev, cur).
-      auto tfind = [&](uint32_t n) -> int {
-        for (size_t t = 0; t < triples.size(); ++t)  // few: only repeated generators have them
-          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur && (n == kNone || triples[t]->c == n))
-            return int(t);
-        return -1;
-      };
+      // The triples at (prev, cur): a contiguous range.
+      const auto [tlo, thi] = std::equal_range(
+          triples.begin(), triples.end(), std::pair(prev, cur), [](const auto& x, const auto& y) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::pair<uint32_t, uint32_t>>)
+              return x < std::pair(y->a, y->b);
+            else return std::pair(x->a, x->b) < y;
+          });
       if (options > 1) {  // a repeated generator: the triple (prev, cur, next) decides
         int t_choice = -1, t_options = 0;
-        for (size_t t = 0; t < triples.size(); ++t)
-          if (!tused[t] && triples[t]->a == prev && triples[t]->b == cur) {
-            if (t_choice < 0 || triples[t]->c != triples[t_choice]->c) ++t_options;
-            if (t_choice < 0) t_choice = int(t);
-          }
+        for (auto it = tlo; it != thi; ++it) {
+          const size_t t = size_t(it - triples.begin());
+          if (tused[t]) continue;
+          if (t_choice < 0 || triples[t]->c != triples[t_choice]->c) ++t_options;
+          if (t_choice < 0) t_choice = int(t);
+        }
         if (t_options != 1) return false;
         tused[t_choice] = 1;
         next = triples[t_choice]->c;
@@ -978,8 +979,10 @@ bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure&
         if (choice < 0 && darts[start]->a == cur && darts[start]->b == next) choice = int(start);
         if (choice < 0) return false;
       } else if (options == 1) {
-        if (!triples.empty())
-          if (const int t = tfind(next); t >= 0) tused[t] = 1;  // keeps the accounting exact
+        for (auto it = tlo; it != thi; ++it) {  // keeps the accounting exact
+          const size_t t = size_t(it - triples.begin());
+          if (!tused[t] && triples[t]->c == next) { tused[t] = 1; break; }
+        }
       } else {
         return false;
       }
