@@ -113,7 +113,7 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
 // shadows better than a uniform one: the interpolated B against the exact ρ·E_d at random
 // points (direct light only, so interpolation is the only error), on the floor, where the
 // blocks' contact and penumbra boundaries are, and over every face. Measured at 4,000
-// elements each: floor 0.77% vs 5.78%, every face 0.44% vs 1.75%.
+// elements each: floor 0.60% vs 5.78%, every face 0.52% vs 1.75%.
 TEST(GlobalIllumination, DiscontinuityMeshResolvesShadowsBetterThanUniform) {
   LitScene s(kScenes + "cornell.gltf");
   GlobalIlluminationParams p = quiet_params(4000);

@@ -554,7 +554,6 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
     return l > min_edge ? l / h : 0.0;
   });
   // Refinement where the light varies: error / (tolerance × the largest light seen).
-  const double base_area = 0.5 * h * h;
   double scale = 0, max_error = 0;
   if (light) {
     auto estimate = [&](FaceMesher& fm, FaceH f) {
@@ -578,12 +577,7 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
         double l = 0;
         for (int i = 0; i < 3; ++i) l = std::max(l, dist2(fm.pt(f, CDTP::cw(i)), fm.pt(f, CDTP::ccw(i))));
         if (std::sqrt(l) <= min_edge) return 0.0;
-        // Weighted by the element's size (√(area / a base element's)): what an element adds
-        // to the integrated error, so that the budget is not spent on ever smaller elements
-        // around a jump while smooth faces keep errors of a few percent (measured on the
-        // Cornell box at 4,000 elements: mean error 2.5% unweighted, against 1.8% for a
-        // uniform mesh).
-        return err / (params.tolerance * scale) * std::sqrt(fm.area_of(f) / base_area);
+        return err / (params.tolerance * scale);
       });
     // Shape: elements with an angle below `min_angle` split at their circumcentre (largest
     // first), within another `quality_budget` × the elements so far: near curves that

@@ -27,7 +27,7 @@ struct MeshElement {
 
 struct MeshParams {
   size_t max_elements = 20000;    ///< budget over all faces
-  double tolerance = 0.005;       ///< refine while linear interpolation misses the light by more (relative)
+  double tolerance = 0.02;        ///< refine while linear interpolation misses the light by more (relative)
   bool conform_to_curves = true;  ///< false: ignore the curves (a plain mesh, for comparison)
   /// The error of an element is max |light − linear interpolation of its nodes| over its edge
   /// midpoints and centroid, divided by the largest light value seen anywhere in the scene.
