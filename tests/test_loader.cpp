@@ -678,3 +678,23 @@ TEST_F(Cli, IrradianceOnCornellFloorGivesFiniteNonNegativeValues) {
   EXPECT_EQ(n, pts.size());
   EXPECT_GT(total, 0);  // the light sees most of the floor
 }
+
+// `penumbra mesh`: the σ-aspect graph as JSON (faces, curves with kind/order/generators,
+// regions with a sample point and a structure), the curves as OBJ lines, and --stats with
+// the traversal's counts; an out-of-range --light is an input error.
+TEST_F(Cli, MeshWritesJsonObjAndStats) {
+  const fs::path dir = test_dir();
+  const std::string json = (dir / "graph.json").string(), obj = (dir / "curves.obj").string();
+  const CliResult r = run_cli({"mesh", (kScenes / "single_occluder.gltf").string(), "-o", json, "--obj", obj, "--stats"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = slurp(json), o = slurp(obj);
+  for (const char* key : {"\"faces\"", "\"curves\"", "\"regions\"", "\"structure\"", "\"order\"", "\"kind\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+  size_t lines = 0;
+  for (size_t at = o.find("\nl "); at != std::string::npos; at = o.find("\nl ", at + 1)) ++lines;
+  EXPECT_GT(lines, 4u);
+  EXPECT_NE(r.err.find("structures by traversal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("chord tolerance"), std::string::npos) << r.err;
+  const CliResult bad = run_cli({"mesh", (kScenes / "single_occluder.gltf").string(), "--light", "7", "--stats"});
+  EXPECT_EQ(bad.code, 1) << bad.err;
+}

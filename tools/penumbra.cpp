@@ -16,6 +16,7 @@
 
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/aspect_export.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
@@ -410,6 +411,7 @@ int cmd_mesh(int argc, char** argv) {
   }
   std::vector<std::unique_ptr<AspectGraph>> owned;
   std::vector<const AspectGraph*> graphs;
+  std::vector<TraversalStats> traversal_stats;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k : lights) {
     // One bar per stage that has many steps (arrangements per face, structures per region).
@@ -426,9 +428,20 @@ int cmd_mesh(int argc, char** argv) {
       }
       bar->advance();
     };
-    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, progress));
+    // Region structures by the Gigus–Canny–Seidel traversal (the oracle at one region per
+    // connected part of a face and at fallbacks), as `render --method aspect` has them.
+    AspectGraphOptions go;
+    go.brute_force_structures = false;
+    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, go, progress));
     if (bar) bar->finish();
-    graphs.push_back(owned.back().get());
+    AspectGraph& graph = *owned.back();
+    BackprojectionTraversal traversal(graph);
+    const TraversalStats& ts = traversal.stats();
+    graph.set_traversal_stats(ts.seconds, ts.fallbacks, ts.bytes_traversal, ts.bytes_materialized);
+    traversal_stats.push_back(ts);
+    auto structures = traversal.take_materialized();
+    for (size_t i = 0; i < structures.size(); ++i) graph.set_structure(int(i), std::move(structures[i]));
+    graphs.push_back(&graph);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool want_json = a.options.count("--output") || (!a.options.count("--obj") && !has_flag(a, "--stats"));
@@ -461,6 +474,12 @@ int cmd_mesh(int argc, char** argv) {
 
       std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
                    st.seconds_arrange, st.seconds_structures);
+      const TraversalStats& ts = traversal_stats[i];
+      std::fprintf(stderr,
+                   "    structures by traversal: %zu roots (oracle), %zu derived across curves, %zu fallbacks "
+                   "(%.2f%%); storage %zu bytes in the interval tree vs %zu materialized (%.2fx)\n",
+                   ts.roots, ts.derived, ts.fallbacks, 100 * ts.fallback_fraction(), ts.bytes_traversal,
+                   ts.bytes_materialized, ts.bytes_materialized ? double(ts.bytes_traversal) / ts.bytes_materialized : 0.0);
     }
   }
   return 0;
