@@ -41,6 +41,7 @@ options:
   --spp N         camera samples per pixel of exact and radiosity (default 256: enough that
                   the sampling of shadow edges inside pixels stays below the methods' own
                   error; the reference and mc use their own counts)
+  --direct-only   only the direct-light comparison (cheap at large sizes)
   --quick         fewer and cheaper settings (a smoke run)
 )";
 
@@ -91,7 +92,7 @@ Image average(const Image& a, const Image& b) {
 
 int main(int argc, char** argv) {
   int size = 64, ref_spp = 4096, spp = 256;
-  bool quick = false;
+  bool quick = false, direct_only = false;
   std::string csv = "speed_error.csv";
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
     else if (s == "--csv") csv = value();
     else if (s == "--spp") spp = std::atoi(value().c_str());
     else if (s == "--quick") quick = true;
+    else if (s == "--direct-only") direct_only = true;
     else if (s.rfind("--", 0) == 0) { std::fprintf(stderr, "bench_gi: unknown option %s\n\n%s", s.c_str(), kUsage); return 2; }
     else scenes.push_back(s);
   }
@@ -167,6 +169,7 @@ int main(int argc, char** argv) {
           direct_spp, 0);
     }
 
+    if (direct_only) continue;
     // Global illumination: the reference from two independent halves (their difference
     // estimates its noise: the RMS of the mean of two is half that of their difference).
     p = base;
