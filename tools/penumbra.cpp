@@ -64,8 +64,8 @@ options:
   --method M              exact (default): direct light exact per sample from the σ-aspect
                             graph, indirect from the radiosity solution on the
                             discontinuity mesh
-                          radiosity: the radiosity solution alone, interpolated (as the
-                            viewer shows it)
+                          radiosity: the radiosity solution alone, interpolated over
+                            the discontinuity mesh (as 'penumbra view --lit' shows a bake)
                           mc: Monte Carlo path tracing with next-event estimation on every
                             light (the reference; --spp paths per pixel)
                           aspect: direct light only, through the σ-aspect graph

@@ -18,7 +18,7 @@ bool parse_direct_method(const std::string& s, DirectMethod& out);
 /// What a render computes per camera sample:
 /// - exact: direct light exact at the sample (σ-aspect graph), indirect interpolated from
 ///   the radiosity solution on the discontinuity mesh — shadow edges exact at any size;
-/// - radiosity: the radiosity solution alone, interpolated (what the viewer shows);
+/// - radiosity: the radiosity solution alone, interpolated (what a bake holds);
 /// - mc: a Monte Carlo path tracer (next-event estimation on σ), the reference;
 /// - aspect, bruteforce: exact direct light only (no interreflection), through the graph
 ///   or by the per-point oracle.
