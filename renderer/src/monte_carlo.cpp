@@ -8,24 +8,13 @@ namespace penumbra {
 
 MonteCarloDirect::MonteCarloDirect(const Scene& scene, const RayTracer& tracer)
     : scene_(scene), tracer_(tracer), offset_(1e-6 * scene.mesh.diagonal()) {
-  for (const AreaLight& light : scene.lights) {
-    LightSampler s;
-    s.triangles = light.polygon.triangles;
-    s.normal = light.polygon.normal;
-    s.face = light.polygon.face;
-    for (const auto& t : s.triangles) {
-      s.area += 0.5 * length(cross(t[1] - t[0], t[2] - t[0]));
-      s.cdf.push_back(s.area);
-    }
-    for (double& c : s.cdf) c /= s.area;
-    samplers_.push_back(std::move(s));
-  }
+  for (const AreaLight& light : scene.lights) samplers_.emplace_back(light);
 }
 
 Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, int samples,
                                        Pcg32& rng) const {
   const LightSampler& s = samplers_[k];
-  if (receiver == s.face || samples <= 0) return {};
+  if (receiver == s.face || samples <= 0 || !(s.area > 0)) return {};
   // Stratify the unit square (a jittered √N × √N grid, or N × 1 strata when N is not a
   // square), pick the triangle by the first coordinate through the area CDF and reuse the
   // remainder, then warp to the triangle.
@@ -57,13 +46,7 @@ Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, i
       u1 = (i + rng.uniform()) / samples;
       u2 = rng.uniform();
     }
-    const size_t t = std::min(size_t(std::lower_bound(s.cdf.begin(), s.cdf.end(), u1) - s.cdf.begin()),
-                              s.cdf.size() - 1);
-    const double lo = t == 0 ? 0 : s.cdf[t - 1];
-    const double u = std::clamp((u1 - lo) / std::max(s.cdf[t] - lo, 1e-300), 0.0, 1.0);
-    const double su = std::sqrt(u);
-    const auto& tri = s.triangles[t];
-    const Vec3 x = (1 - su) * tri[0] + (su * (1 - u2)) * tri[1] + (su * u2) * tri[2];
+    const Vec3 x = s.point(u1, u2);
     const Vec3 d = x - p;
     const double d2 = dot(d, d);
     const double cos_p = dot(n, d), cos_s = -dot(s.normal, d);

@@ -51,22 +51,7 @@ std::string to_string(const PathParams& p) {
 
 PathTracer::PathTracer(const Scene& scene, const RayTracer& tracer)
     : scene_(scene), tracer_(tracer), offset_(1e-6 * scene.mesh.diagonal()) {
-  for (const AreaLight& light : scene.lights) {
-    LightSampler s;
-    s.triangles = light.polygon.triangles;
-    s.normal = light.polygon.normal;
-    s.radiance = light.radiance;
-    s.face = light.polygon.face;
-    for (const auto& t : s.triangles) {
-      s.area += 0.5 * length(cross(t[1] - t[0], t[2] - t[0]));
-      s.cdf.push_back(s.area);
-    }
-    if (s.area > 0 && length(s.normal) > 0.5)
-      for (double& c : s.cdf) c /= s.area;
-    else
-      s.area = 0;  // degenerate: emits nothing
-    lights_.push_back(std::move(s));
-  }
+  for (const AreaLight& light : scene.lights) lights_.emplace_back(light);  // area 0: degenerate, emits nothing
 }
 
 double PathTracer::cosine_weight(size_t k, Vec3 from, Vec3 x, double pdf, int light_samples) const {
@@ -90,13 +75,7 @@ Rgb PathTracer::direct(Vec3 p, Vec3 origin, Vec3 n, int face, int samples, bool 
     double sum = 0;
     for (int j = 0; j < samples; ++j) {
       const double u1 = (j + rng.uniform()) / samples, u2 = rng.uniform();
-      const size_t t = std::min(size_t(std::lower_bound(s.cdf.begin(), s.cdf.end(), u1) - s.cdf.begin()),
-                                s.cdf.size() - 1);
-      const double lo = t == 0 ? 0 : s.cdf[t - 1];
-      const double u = std::clamp((u1 - lo) / std::max(s.cdf[t] - lo, 1e-300), 0.0, 1.0);
-      const double su = std::sqrt(u);
-      const auto& tri = s.triangles[t];
-      const Vec3 x = (1 - su) * tri[0] + (su * (1 - u2)) * tri[1] + (su * u2) * tri[2];
+      const Vec3 x = s.point(u1, u2);
       const Vec3 d = x - p;
       const double d2 = dot(d, d);
       const double cos_p = dot(n, d), cos_s = -dot(s.normal, d);

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <vector>
+#include "penumbra/renderer/light_sampler.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -47,13 +48,6 @@ class MonteCarloDirect {
   RgbEstimate irradiance(Vec3 p, Vec3 n, int receiver, int samples, Pcg32& rng) const;
 
  private:
-  struct LightSampler {
-    std::vector<std::array<Vec3, 3>> triangles;
-    std::vector<double> cdf;   ///< cumulative area fractions
-    double area = 0;
-    Vec3 normal;
-    int face = -1;
-  };
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<LightSampler> samplers_;

@@ -77,14 +77,6 @@ class PathTracer {
                          PathStats* stats = nullptr) const;
 
  private:
-  struct LightSampler {
-    std::vector<std::array<Vec3, 3>> triangles;
-    std::vector<double> cdf;   ///< cumulative area fractions
-    double area = 0;
-    Vec3 normal;
-    Rgb radiance;
-    int face = -1;
-  };
   /// A ray leaving the surface point `from` (on face from_face, −1: a camera) in direction
   /// dir (unit, except for camera rays), sampled with solid-angle pdf `pdf` (cosine rays).
   struct Ray {
