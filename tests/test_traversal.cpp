@@ -16,6 +16,7 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/random_boxes.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 using namespace penumbra;
@@ -121,41 +122,6 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
 }
 
 Scene committed(const std::string& name) { return load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
-
-
-void quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int g) {
-  s.triangles.push_back({a, b, c}); s.group.push_back(g);
-  s.triangles.push_back({a, c, d}); s.group.push_back(g);
-}
-
-// tools/bench_aspect.cpp's scaling scene: n random boxes on a 6 × 6 m floor under a 1 m
-// square light at y = 3.
-Scene random_boxes(int n, uint64_t seed) {
-  Pcg32 rng(seed);
-  TriangleSoup s;
-  quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
-  quad(s, {-0.5, 3, -0.5}, {0.5, 3, -0.5}, {0.5, 3, 0.5}, {-0.5, 3, 0.5}, 1);
-  for (int i = 0; i < n; ++i) {
-    const double w = 0.1 + 0.3 * rng.uniform(), d = 0.1 + 0.3 * rng.uniform(), h = 0.1 + 0.4 * rng.uniform();
-    const double cx = -2.5 + 5 * rng.uniform(), cz = -2.5 + 5 * rng.uniform();
-    const double y0 = i % 3 == 0 ? 0.0 : 0.2 + 1.8 * rng.uniform();
-    const double a = M_PI * rng.uniform(), ca = std::cos(a), sa = std::sin(a);
-    auto P = [&](double x, double y, double z) { return Vec3{cx + ca * x - sa * z, y0 + y, cz + sa * x + ca * z}; };
-    const double X = w / 2, Z = d / 2;
-    quad(s, P(-X, h, -Z), P(-X, h, Z), P(X, h, Z), P(X, h, -Z), 0);
-    quad(s, P(-X, 0, -Z), P(X, 0, -Z), P(X, 0, Z), P(-X, 0, Z), 0);
-    quad(s, P(-X, 0, Z), P(X, 0, Z), P(X, h, Z), P(-X, h, Z), 0);
-    quad(s, P(X, 0, -Z), P(-X, 0, -Z), P(-X, h, -Z), P(X, h, -Z), 0);
-    quad(s, P(X, 0, Z), P(X, 0, -Z), P(X, h, -Z), P(X, h, Z), 0);
-    quad(s, P(-X, 0, -Z), P(-X, 0, Z), P(-X, h, Z), P(-X, h, -Z), 0);
-  }
-  Scene scene;
-  scene.path = "random_boxes_" + std::to_string(n);
-  scene.materials = {Material{"white", {0.7, 0.7, 0.7}, {}, false}, Material{"light", {0, 0, 0}, {10, 10, 10}, false}};
-  std::vector<std::string> names(s.triangles.size(), "box");
-  finish_scene(scene, s, names);
-  return scene;
-}
 
 }  // namespace
 

@@ -195,13 +195,39 @@ Scene load_scene(const std::string& path, bool quiet) {
   return scene;
 }
 
+// The interreflection options `render` and `bake` share.
+struct GiOptions {
+  int bounces = -1;
+  size_t elements = 0, solve_elements = 4000;
+  double mesh_tolerance = 0.005;
+  bool uniform_mesh = false;
+  int visibility_samples = 4;
+};
+
+std::map<std::string, bool> with_gi_options(std::map<std::string, bool> known) {
+  known.insert({{"--bounces", true}, {"--elements", true}, {"--solve-elements", true}, {"--mesh-tolerance", true},
+                {"--uniform-mesh", false}, {"--visibility-samples", true}});
+  return known;
+}
+
+GiOptions gi_options(const Args& a, long long default_elements, const char* usage) {
+  GiOptions g;
+  g.bounces = int(int_option(a, "--bounces", -1, -1, 1000, usage));
+  g.elements = size_t(int_option(a, "--elements", default_elements, 10, 10000000, usage));
+  g.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, usage));
+  g.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, usage));
+  if (g.visibility_samples != 1 && g.visibility_samples != 4 && g.visibility_samples != 16)
+    usage_error("--visibility-samples must be 1, 4 or 16", usage);
+  g.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, usage);
+  g.uniform_mesh = has_flag(a, "--uniform-mesh");
+  return g;
+}
+
 int cmd_render(int argc, char** argv) {
   const Args a = parse(argc, argv,
-                       {{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
-                        {"--method", true}, {"--light-samples", true}, {"--seed", true},
-                        {"--bounces", true}, {"--elements", true}, {"--mesh-tolerance", true},
-                        {"--uniform-mesh", false}, {"--visibility-samples", true}, {"--solve-elements", true},
-                        {"--png", true}, {"--quiet", false}},
+                       with_gi_options({{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
+                                        {"--method", true}, {"--light-samples", true}, {"--seed", true},
+                                        {"--png", true}, {"--quiet", false}}),
                        kRenderUsage);
   const std::string path = scene_arg(a, kRenderUsage);
   if (!a.options.count("--output")) usage_error("missing -o OUT.exr", kRenderUsage);
@@ -211,14 +237,13 @@ int cmd_render(int argc, char** argv) {
   p.spp = int(int_option(a, "--spp", 4, 1, 65536, kRenderUsage));
   p.light_samples = int(int_option(a, "--light-samples", 1, 1, 1 << 24, kRenderUsage));
   p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
-  p.bounces = int(int_option(a, "--bounces", -1, -1, 1000, kRenderUsage));
-  p.elements = size_t(int_option(a, "--elements", 0, 10, 10000000, kRenderUsage));
-  p.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, kRenderUsage));
-  p.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kRenderUsage));
-  if (p.visibility_samples != 1 && p.visibility_samples != 4 && p.visibility_samples != 16)
-    usage_error("--visibility-samples must be 1, 4 or 16", kRenderUsage);
-  p.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, kRenderUsage);
-  p.uniform_mesh = has_flag(a, "--uniform-mesh");
+  const GiOptions g = gi_options(a, 0, kRenderUsage);  // 0: the method's default budget
+  p.bounces = g.bounces;
+  p.elements = g.elements;
+  p.solve_elements = g.solve_elements;
+  p.visibility_samples = g.visibility_samples;
+  p.mesh_tolerance = g.mesh_tolerance;
+  p.uniform_mesh = g.uniform_mesh;
   if (a.options.count("--method") && !parse_render_method(a.options.at("--method"), p.method))
     usage_error("unknown --method '" + a.options.at("--method") + "' (exact, radiosity, mc, aspect or bruteforce)",
                 kRenderUsage);
@@ -550,21 +575,17 @@ options:
 
 int cmd_bake(int argc, char** argv) {
   const Args a = parse(argc, argv,
-                       {{"--output", true}, {"--bounces", true}, {"--elements", true}, {"--mesh-tolerance", true},
-                        {"--uniform-mesh", false}, {"--visibility-samples", true}, {"--solve-elements", true},
-                        {"--quiet", false}},
-                       kBakeUsage);
+                       with_gi_options({{"--output", true}, {"--quiet", false}}), kBakeUsage);
   const std::string path = scene_arg(a, kBakeUsage);
   if (!a.options.count("--output")) usage_error("missing -o LIT.ply", kBakeUsage);
   GlobalIlluminationParams gp;
-  gp.solve.bounces = int(int_option(a, "--bounces", -1, -1, 1000, kBakeUsage));
-  gp.mesh.max_elements = size_t(int_option(a, "--elements", 20000, 10, 10000000, kBakeUsage));
-  gp.solve_elements = size_t(int_option(a, "--solve-elements", 4000, 10, 10000000, kBakeUsage));
-  gp.mesh.tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, kBakeUsage);
-  gp.uniform_mesh = has_flag(a, "--uniform-mesh");
-  gp.solve.visibility_samples = int(int_option(a, "--visibility-samples", 4, 1, 16, kBakeUsage));
-  if (gp.solve.visibility_samples != 1 && gp.solve.visibility_samples != 4 && gp.solve.visibility_samples != 16)
-    usage_error("--visibility-samples must be 1, 4 or 16", kBakeUsage);
+  const GiOptions g = gi_options(a, 20000, kBakeUsage);
+  gp.solve.bounces = g.bounces;
+  gp.mesh.max_elements = g.elements;
+  gp.solve_elements = g.solve_elements;
+  gp.mesh.tolerance = g.mesh_tolerance;
+  gp.uniform_mesh = g.uniform_mesh;
+  gp.solve.visibility_samples = g.visibility_samples;
   const bool quiet = has_flag(a, "--quiet");
   gp.progress = !quiet;
   const auto t0 = std::chrono::steady_clock::now();

@@ -53,79 +53,92 @@ double kernel_weight(Vec3 x, Vec3 n, Vec3 y, Vec3 ny) {
 
 int subdivision_level(int samples) { return samples >= 16 ? 2 : samples >= 4 ? 1 : 0; }
 
-// One row of the gather: the elements node x sees, with F·V. The visibility rays of a row
-// go out in packets of up to 16 (Embree's stream), flushed as they fill.
-struct RowBuilder {
-  Vec3 x, n, origin;
-  double lift;
-  const DiscontinuityMesh& mesh;
-  const Polyhedra& polyhedra;
-  const Visibility& visibility;
-  int level;
-  double far_form_factor;
-  std::vector<std::pair<int, float>>& row;
+// One row of the gather: the elements point x sees, each with F·V, handed to a sink
+// (int element, double F·V). The visibility rays go out in packets of up to 16 (Embree's
+// stream), flushed as they fill; pairs whose rays are all blocked are not handed on.
+class RowBuilder {
+ public:
+  RowBuilder(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const Polyhedra& polyhedra, const Visibility& visibility,
+             int visibility_samples, double far_form_factor)
+      : x_(x), n_(n), origin_(x + ray_offset(polyhedra) * n), lift_(target_lift(polyhedra)), mesh_(mesh),
+        polyhedra_(polyhedra), visibility_(visibility),
+        level_(visibility_samples <= 0 ? -1 : subdivision_level(visibility_samples)),
+        far_form_factor_(far_form_factor) {}
+
+  /// Every element not on `own_face` (a planar face does not see itself; −1: none skipped).
+  template <class Sink>
+  void build(int own_face, Sink&& sink) {
+    for (int e = 0; e < int(mesh_.elements.size()); ++e)
+      if (mesh_.elements[e].face != own_face) add(e, sink);
+    flush(sink);
+  }
+
+  template <class Sink>
+  void add(int e, Sink& sink) {
+    ++examined;
+    const MeshElement& el = mesh_.elements[e];
+    const Vec3 a = mesh_.nodes[el.nodes[0]].position, b = mesh_.nodes[el.nodes[1]].position,
+               c = mesh_.nodes[el.nodes[2]].position;
+    const Vec3 ne = polyhedra_.faces[el.face].normal;
+    // One-sided: x must be in front of the element (form_factor clips to x's horizon).
+    if (dot(ne, x_ - a) <= 0) return;
+    const double f = form_factor(x_, n_, a, b, c);
+    if (!(f > 0)) return;
+    if (level_ < 0) {  // no occlusion
+      sink(e, f);
+      return;
+    }
+    // Elements that send little (F below far_form_factor) get one ray at their centroid:
+    // their visibility errors average out over the many of them, and they are most pairs.
+    const int level = f < far_form_factor_ ? 0 : level_;
+    if (batch_ + (1 << (2 * level)) > 16) flush(sink);
+    int count = 0;
+    stratified_points(a, b, c, level, targets_ + batch_, count);
+    for (int i = 0; i < count; ++i) {
+      weight_[batch_ + i] = kernel_weight(x_, n_, targets_[batch_ + i], ne);
+      targets_[batch_ + i] += lift_ * ne;
+      owner_[batch_ + i] = int(pending_.size());
+    }
+    batch_ += count;
+    pending_.push_back({e, f});
+  }
+
+  template <class Sink>
+  void flush(Sink& sink) {
+    if (batch_ == 0) return;
+    visibility_.visible(origin_, targets_, batch_, seen_);
+    rays += batch_;
+    seen_weight_.assign(pending_.size(), 0);
+    total_weight_.assign(pending_.size(), 0);
+    for (int i = 0; i < batch_; ++i) {
+      total_weight_[owner_[i]] += weight_[i];
+      if (seen_[i] > 0.5f) seen_weight_[owner_[i]] += weight_[i];
+    }
+    for (size_t k = 0; k < pending_.size(); ++k) {
+      const double fraction = total_weight_[k] > 0 ? seen_weight_[k] / total_weight_[k] : 1.0;
+      if (fraction > 0) sink(pending_[k].first, pending_[k].second * fraction);
+    }
+    pending_.clear();
+    batch_ = 0;
+  }
+
   long long rays = 0, examined = 0;
 
-  /// Row of a node of `mesh` itself (own_face: its face) or of any point (own_face: the face
-  /// it lies on, whose elements are skipped as coplanar).
-  void build(int own_face) {
-    Vec3 targets[16];
-    int owner[16];       // which pending pair a target belongs to
-    float seen[16];
-    double weight[16];
-    std::vector<std::pair<int, double>> pending;  // element, unoccluded F, over the batch
-    std::vector<double> seen_weight, total_weight;
-    int batch = 0;
-    auto flush = [&]() {
-      if (batch == 0 && pending.empty()) return;
-      if (batch > 0) visibility.visible(origin, targets, batch, seen);
-      rays += batch;
-      seen_weight.assign(pending.size(), 0);
-      total_weight.assign(pending.size(), 0);
-      for (int i = 0; i < batch; ++i) {
-        total_weight[owner[i]] += weight[i];
-        if (seen[i] > 0.5f) seen_weight[owner[i]] += weight[i];
-      }
-      for (size_t k = 0; k < pending.size(); ++k) {
-        const double fraction = total_weight[k] > 0 ? seen_weight[k] / total_weight[k] : 1.0;
-        if (fraction > 0) row.push_back({pending[k].first, float(pending[k].second * fraction)});
-      }
-      pending.clear();
-      batch = 0;
-    };
-    for (int e = 0; e < int(mesh.elements.size()); ++e) {
-      const MeshElement& el = mesh.elements[e];
-      if (el.face == own_face) continue;  // a planar face does not see itself
-      ++examined;
-      const Vec3 a = mesh.nodes[el.nodes[0]].position, b = mesh.nodes[el.nodes[1]].position,
-                 c = mesh.nodes[el.nodes[2]].position;
-      const Vec3 ne = polyhedra.faces[el.face].normal;
-      // One-sided: x must be in front of the element, and the element above x's horizon.
-      if (dot(ne, x - a) <= 0) continue;
-      const double ha = dot(n, a - x), hb = dot(n, b - x), hc = dot(n, c - x);
-      if (ha <= 0 && hb <= 0 && hc <= 0) continue;
-      const double f = form_factor(x, n, a, b, c);
-      if (!(f > 0)) continue;
-      if (level < 0) {  // no occlusion
-        row.push_back({e, float(f)});
-        continue;
-      }
-      // Elements that send little (F below far_form_factor) get one ray at their centroid:
-      // their visibility errors average out over the many of them, and they are most pairs.
-      const int pair_level = f < far_form_factor ? 0 : level;
-      if (batch + (1 << (2 * pair_level)) > 16) flush();
-      int count = 0;
-      stratified_points(a, b, c, pair_level, targets + batch, count);
-      for (int i = 0; i < count; ++i) {
-        weight[batch + i] = kernel_weight(x, n, targets[batch + i], ne);
-        targets[batch + i] += lift * ne;
-        owner[batch + i] = int(pending.size());
-      }
-      batch += count;
-      pending.push_back({e, f});
-    }
-    flush();
-  }
+ private:
+  Vec3 x_, n_, origin_;
+  double lift_;
+  const DiscontinuityMesh& mesh_;
+  const Polyhedra& polyhedra_;
+  const Visibility& visibility_;
+  int level_;
+  double far_form_factor_;
+  Vec3 targets_[16];
+  int owner_[16];     // which pending pair a target belongs to
+  float seen_[16];
+  double weight_[16];
+  int batch_ = 0;
+  std::vector<std::pair<int, double>> pending_;  // element, unoccluded F, over the batch
+  std::vector<double> seen_weight_, total_weight_;
 };
 
 }  // namespace
@@ -149,30 +162,12 @@ std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
 
 double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const Polyhedra& polyhedra,
                            int element, const Visibility& visibility, int visibility_samples) {
-  const MeshElement& el = mesh.elements[element];
-  const Vec3 a = mesh.nodes[el.nodes[0]].position, b = mesh.nodes[el.nodes[1]].position,
-             c = mesh.nodes[el.nodes[2]].position;
-  if (dot(polyhedra.faces[el.face].normal, x - a) <= 0) return 0;
-  const double f = form_factor(x, n, a, b, c);
-  if (!(f > 0) || visibility_samples <= 0) return std::max(f, 0.0);
-  const int level = subdivision_level(visibility_samples);
-  Vec3 targets[16];
-  float seen[16];
-  int count = 0;
-  stratified_points(a, b, c, level, targets, count);
-  const Vec3 ne = polyhedra.faces[el.face].normal;
-  double weight[16], total = 0, visible = 0;
-  for (int i = 0; i < count; ++i) {
-    weight[i] = kernel_weight(x, n, targets[i], ne);
-    targets[i] += target_lift(polyhedra) * ne;
-  }
-  const Vec3 origin = x + ray_offset(polyhedra) * n;
-  visibility.visible(origin, targets, count, seen);
-  for (int i = 0; i < count; ++i) {
-    total += weight[i];
-    if (seen[i] > 0.5f) visible += weight[i];
-  }
-  return total > 0 ? f * visible / total : f;
+  RowBuilder rb(x, n, mesh, polyhedra, visibility, visibility_samples, 0.0);
+  double out = 0;
+  auto sink = [&](int, double fv) { out = fv; };
+  rb.add(element, sink);
+  rb.flush(sink);
+  return out;
 }
 
 RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
@@ -197,23 +192,20 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   // The gather matrix, one compressed row per node.
   t0 = std::chrono::steady_clock::now();
   std::vector<std::vector<std::pair<int, float>>> rows(N);
-  const int level = params.visibility_samples <= 0 ? -1 : subdivision_level(params.visibility_samples);
-  const double offset = ray_offset(polyhedra);
-  std::atomic<long long> rays{0}, examined{0}, done{0};
+  std::atomic<long long> rays{0}, examined{0};
   if (params.bounces != 0)
     tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 16), [&](const tbb::blocked_range<size_t>& r) {
       long long local_rays = 0, local_examined = 0;
       for (size_t v = r.begin(); v < r.end(); ++v) {
-        const Vec3 n = normal(v);
-        RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), mesh, polyhedra, visibility, level, params.far_form_factor, rows[v]};
-        rb.build(mesh.nodes[v].face);
+        RowBuilder rb(points[v], normal(v), mesh, polyhedra, visibility, params.visibility_samples,
+                      params.far_form_factor);
+        rb.build(mesh.nodes[v].face, [&](int e, double fv) { rows[v].push_back({e, float(fv)}); });
         local_rays += rb.rays;
         local_examined += rb.examined;
       }
       rays += local_rays;
       examined += local_examined;
-      const long long d = done += (long long)(r.end() - r.begin());
-      if (params.progress) params.progress(d, (long long)N);
+      if (params.progress) params.progress((long long)(r.end() - r.begin()));
     });
   st.shadow_rays = rays;
   st.pairs_examined = examined;
@@ -283,24 +275,16 @@ std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<S
     element_mean[e] = (1.0 / 3) * sum + (-1.0) * emitted;  // reflected exitance only
   }
   const std::vector<Vec3> points = node_evaluation_points(target);
-  const int level = params.visibility_samples <= 0 ? -1 : subdivision_level(params.visibility_samples);
-  const double offset = ray_offset(polyhedra);
   std::vector<Rgb> out(target.nodes.size());
-  std::atomic<long long> done{0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, target.nodes.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<std::pair<int, float>> row;
     for (size_t v = r.begin(); v < r.end(); ++v) {
-      const Vec3 n = polyhedra.faces[target.nodes[v].face].normal;
-      row.clear();
-      RowBuilder rb{points[v], n, points[v] + offset * n, target_lift(polyhedra), source, polyhedra, visibility,
-                    level, params.far_form_factor, row};
-      rb.build(target.nodes[v].face);
+      RowBuilder rb(points[v], polyhedra.faces[target.nodes[v].face].normal, source, polyhedra, visibility,
+                    params.visibility_samples, params.far_form_factor);
       Rgb gathered;
-      for (const auto& [e, f] : row) gathered += double(f) * element_mean[e];
+      rb.build(target.nodes[v].face, [&](int e, double fv) { gathered += fv * element_mean[e]; });
       out[v] = gathered;
     }
-    const long long d = done += (long long)(r.end() - r.begin());
-    if (params.progress) params.progress(d, (long long)target.nodes.size());
+    if (params.progress) params.progress((long long)(r.end() - r.begin()));
   });
   return out;
 }

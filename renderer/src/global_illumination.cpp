@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <mutex>
 
 #include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/renderer/progress.hpp"
@@ -30,17 +29,6 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     curves.insert(curves.end(), direct.graph(k).curves().begin(), direct.graph(k).curves().end());
   const std::vector<Curve> contacts = contact_curves(scene.mesh);
   curves.insert(curves.end(), contacts.begin(), contacts.end());
-  // Refinement follows the luminance of the exact direct light.
-  auto light = [&](int face, Vec3 p) {
-    const Rgb e = direct.irradiance(p, scene.mesh.faces[face].normal, face);
-    return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b;
-  };
-  auto build = [&](size_t budget, const std::vector<Curve>& constraints) {
-    if (params.uniform_mesh) return build_uniform_mesh(scene.mesh, budget);
-    MeshParams mp = params.mesh;
-    mp.max_elements = budget;
-    return build_discontinuity_mesh(scene.mesh, constraints, light, mp);
-  };
   // The mesh the interreflection is solved on. Indirect light is smooth except where
   // surfaces touch (D0: a box on the floor, a light under the ceiling), so it conforms to
   // the D0 curves only and spreads its budget evenly — longest elements split first — rather
@@ -67,7 +55,15 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     solve_mesh_ = build_uniform_mesh(scene.mesh, solve_budget);
     stats_.solve_constraints = "none (uniform)";
   }
-  if (two_pass) mesh_ = build(params.mesh.max_elements, curves);
+  if (two_pass) {
+    // The shading mesh follows every curve, refined by the luminance of the exact direct light.
+    auto light = [&](int face, Vec3 p) {
+      const Rgb e = direct.irradiance(p, scene.mesh.faces[face].normal, face);
+      return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b;
+    };
+    mesh_ = params.uniform_mesh ? build_uniform_mesh(scene.mesh, params.mesh.max_elements)
+                                : build_discontinuity_mesh(scene.mesh, curves, light, params.mesh);
+  }
   stats_.seconds_mesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.solve_mesh = solve_mesh_.stats;
 
@@ -78,12 +74,7 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   {
     Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
                       params.progress && solve.bounces != 0);
-    long long last = 0;
-    std::mutex m;
-    solve.progress = [&](long long done, long long) {
-      std::lock_guard<std::mutex> lock(m);
-      if (done > last) { progress.advance(done - last); last = done; }
-    };
+    solve.progress = [&](long long nodes) { progress.advance(nodes); };
     solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
     progress.finish();
   }
@@ -104,12 +95,7 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     });
     if (solve.bounces != 0) {
       Progress progress("radiosity final gather", (long long)mesh_.nodes.size(), params.progress);
-      long long last = 0;
-      std::mutex m;
-      solve.progress = [&](long long done, long long) {
-        std::lock_guard<std::mutex> lock(m);
-        if (done > last) { progress.advance(done - last); last = done; }
-      };
+      solve.progress = [&](long long nodes) { progress.advance(nodes); };
       fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
       progress.finish();
     } else {

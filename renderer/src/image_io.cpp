@@ -8,12 +8,13 @@
 #include <stdexcept>
 
 namespace penumbra {
-namespace {
 
 float srgb_encode(float linear) {
   const float c = std::clamp(std::isfinite(linear) ? linear : 0.0f, 0.0f, 1.0f);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
+
+namespace {
 
 bool is_exr(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();

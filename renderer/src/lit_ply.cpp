@@ -6,16 +6,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/input_error.hpp"
 
 namespace penumbra {
 namespace {
 
-int srgb8(double linear) {
-  const double c = std::clamp(linear, 0.0, 1.0);
-  const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
-  return int(std::lround(255 * s));
-}
+int srgb8(double linear) { return int(std::lround(255.0f * srgb_encode(float(linear)))); }
 
 const char* kVertexProperties[] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue",
                                    "radiance_r", "radiance_g", "radiance_b", "face"};

@@ -115,7 +115,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const int spp = std::max(1, params.spp);
   const int side = int(std::lround(std::sqrt(double(spp))));
   const bool square = side * side == spp;
-  std::atomic<long long> shading_points{0}, shadow_rays{0};
+  std::atomic<long long> shading_points{0};
   tbb::combinable<BackprojectionStats> bp_stats;
   tbb::combinable<PathStats> path_stats;
   Progress progress("render " + std::to_string(width) + "x" + std::to_string(height) + " " +
@@ -125,7 +125,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& rows) {
     BackprojectionStats& local = bp_stats.local();
     PathStats& local_paths = path_stats.local();
-    long long points = 0, rays = 0;
+    long long points = 0;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
         // Camera jitter and light sampling draw from separate streams, so every method
@@ -188,14 +188,12 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
       progress.advance();
     }
     shading_points += points;
-    shadow_rays += rays;
   });
   progress.finish();
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->camera_rays = (long long)width * height * spp;
     stats->shading_points = shading_points;
-    stats->shadow_rays = shadow_rays;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
     stats->seconds_graph = seconds_graph;
     path_stats.combine_each([&](const PathStats& ps) {

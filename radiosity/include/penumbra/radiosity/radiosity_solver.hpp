@@ -47,8 +47,9 @@ struct RadiosityParams {
   /// Pairs whose unoccluded form factor is below this get a single ray (at the element's
   /// centroid) instead of visibility_samples; 0 gives every pair the full count.
   double far_form_factor = 1e-3;
-  /// Reports (done, total) nodes of the form-factor stage, from any thread; may be empty.
-  std::function<void(long long done, long long total)> progress;
+  /// Called with the number of nodes just finished (form factors, or a final gather), from
+  /// any thread; may be empty.
+  std::function<void(long long nodes)> progress;
 };
 
 struct RadiosityStats {

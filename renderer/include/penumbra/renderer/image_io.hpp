@@ -18,6 +18,9 @@ struct Image {
   }
 };
 
+/// IEC 61966-2-1 encoding of a linear value, clamped to [0, 1] (non-finite: 0).
+float srgb_encode(float linear);
+
 /// Writes the image; the format follows the extension (.exr is float, others 8-bit sRGB).
 /// Throws std::runtime_error naming the file on failure.
 void write_image(const Image& image, const std::string& path);
