@@ -97,6 +97,12 @@ int main(int argc, char** argv) {
   std::vector<int> boxes = {10, 20, 40, 80, 160};
   int queries = 2000;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
+      std::puts("usage: bench_aspect [--boxes 10,20,...] [--queries N] [REPO_ROOT]\n\n"
+                "Prints the σ-aspect graph's counts, stage times, memory and query costs for every scene in\n"
+                "REPO_ROOT/scenes and scenes/hard (default: the current directory) and for random-box scenes.");
+      return 0;
+    }
     if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
       boxes.clear();
       std::stringstream ss(argv[++i]);
@@ -116,6 +122,10 @@ int main(int argc, char** argv) {
               "LV", "LE", "SC", "EEE", "curves", "regions", "k", "cast s", "arr s", "struct s", "total s", "MiB", "bf us",
               "graph us", "agree", "graph err", "mc us", "mc err");
   std::vector<std::string> scenes;
+  if (!fs::is_directory(fs::path(root) / "scenes")) {
+    std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
+    return 2;
+  }
   for (const char* dir : {"scenes", "scenes/hard"})
     for (const auto& e : fs::directory_iterator(fs::path(root) / dir))
       if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") scenes.push_back(e.path().string());
