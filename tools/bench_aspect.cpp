@@ -113,6 +113,10 @@ int main(int argc, char** argv) {
       root = argv[i];
     }
   }
+  if (!fs::is_directory(fs::path(root) / "scenes")) {
+    std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
+    return 2;
+  }
   std::printf("σ-aspect graph, reference construction (see aspect/README.md for what is cast), light 0, 2 cores\n"
               "for the graph, one core for queries. Surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩, SC = ⟨edge, vertex⟩ and\n"
               "⟨face plane, vertex⟩, EEE = ⟨σ edge, edge, edge⟩ + ⟨edge, edge, edge⟩. k = arrangement vertices. Queries: µs per point;\n"
@@ -122,10 +126,6 @@ int main(int argc, char** argv) {
               "LV", "LE", "SC", "EEE", "curves", "regions", "k", "cast s", "arr s", "struct s", "total s", "MiB", "bf us",
               "graph us", "agree", "graph err", "mc us", "mc err");
   std::vector<std::string> scenes;
-  if (!fs::is_directory(fs::path(root) / "scenes")) {
-    std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
-    return 2;
-  }
   for (const char* dir : {"scenes", "scenes/hard"})
     for (const auto& e : fs::directory_iterator(fs::path(root) / dir))
       if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") scenes.push_back(e.path().string());
