@@ -150,6 +150,12 @@ struct FaceMesher {
   // A Steiner point a rounding beside a constrained edge goes exactly onto it (else it
   // would make a second vertex at the same rounded place and slivers); one a rounding from a
   // vertex is skipped.
+  // A refinement point within `snap` of a vertex is not inserted; within `snap` of a
+  // constrained edge it is moved exactly onto that edge's line. The edge may belong to a
+  // neighbour of the triangle holding the point (a point a rounding beside a D0 line falls
+  // into the thin triangle between the line and an earlier such point): left there, the
+  // points would grow a row of zero-area slivers along the line, and the nodes on it would
+  // lose their copy on the sliver side.
   void insert_steiner(Point2 p, double snap) {
     CDTP::Locate_type lt;
     int li;
@@ -157,13 +163,26 @@ struct FaceMesher {
     if (lt == CDTP::VERTEX) return;
     if (lt == CDTP::FACE && !cdt.is_infinite(fh)) {
       const P2 q = approx(p);
-      for (int i = 0; i < 3; ++i)
-        if (dist2(q, pt(fh, i)) <= snap * snap) return;
-      for (int i = 0; i < 3; ++i)
-        if (cdt.is_constrained(CDTP::Edge(fh, i)) && seg_dist(q, pt(fh, CDTP::cw(i)), pt(fh, CDTP::ccw(i))) <= snap) {
-          p = K::Line_2(fh->vertex(CDTP::cw(i))->point(), fh->vertex(CDTP::ccw(i))->point()).projection(p);
-          break;
+      std::vector<FaceH> near{fh};
+      for (int i = 0; i < 3; ++i) {
+        auto fc = cdt.incident_faces(fh->vertex(i)), done = fc;
+        do if (!cdt.is_infinite(fc)) near.push_back(fc); while (++fc != done);
+      }
+      double best = snap;
+      const Point2* a = nullptr;
+      const Point2* b = nullptr;
+      for (FaceH g : near)
+        for (int i = 0; i < 3; ++i) {
+          if (dist2(q, pt(g, i)) <= snap * snap) return;
+          if (!cdt.is_constrained(CDTP::Edge(g, i))) continue;
+          const double d = seg_dist(q, pt(g, CDTP::cw(i)), pt(g, CDTP::ccw(i)));
+          if (d <= best) {
+            best = d;
+            a = &g->vertex(CDTP::cw(i))->point();
+            b = &g->vertex(CDTP::ccw(i))->point();
+          }
         }
+      if (a) p = K::Line_2(*a, *b).projection(p);
     }
     cdt.insert(p);
   }
