@@ -17,6 +17,7 @@ penumbra_test(test_loader)
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)
+penumbra_test(test_snap_rounding)
 penumbra_test(test_aspect_graph)
 penumbra_test(test_eee)
 penumbra_test(test_traversal)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "penumbra/aspect/eee_caster.hpp"
+#include "penumbra/aspect/snap_rounding.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
@@ -487,8 +488,8 @@ int cmd_mesh(int argc, char** argv) {
   if (has_flag(a, "--stats")) {
     std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on 2 cores\n", path.c_str(), lights.size(), secs);
     std::fprintf(stderr, "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-5 x diagonal);"
-                 " snap-rounding pixel %.3g (1e-9 x diagonal)\n", EeeParams{}.chord_tolerance * scene.mesh.diagonal(),
-                 1e-9 * scene.mesh.diagonal());
+                 " snap-rounding pixel %.3g (power of two <= 1e-9 x diagonal)\n",
+                 EeeParams{}.chord_tolerance * scene.mesh.diagonal(), snap_pixel(scene.mesh.diagonal()));
     for (size_t i = 0; i < graphs.size(); ++i) {
       const AspectStats& st = graphs[i]->stats();
       std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges\n",

@@ -6,18 +6,16 @@
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Snap_rounding_2.h>
-#include <CGAL/Snap_rounding_traits_2.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <list>
 
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
+#include "penumbra/aspect/snap_rounding.hpp"
 
 namespace penumbra {
 namespace {
@@ -88,7 +86,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   t0 = std::chrono::steady_clock::now();
   const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
   faces_.resize(mesh.faces.size());
-  std::vector<std::vector<Segment2>> segments(mesh.faces.size());
+  std::vector<std::vector<SnapSegment>> segments(mesh.faces.size());
   std::vector<std::vector<int>> segment_curve(mesh.faces.size());  // -1: the face's boundary
   for (int f = 0; f < int(mesh.faces.size()); ++f) {
     const Face& face = mesh.faces[f];
@@ -107,7 +105,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       for (int v : loop) l2.push_back(fa->to2(mesh.vertices[v]));
       for (size_t i = 0; i < l2.size(); ++i) {
         const Vec2 a = l2[i], b = l2[(i + 1) % l2.size()];
-        segments[f].emplace_back(Point2(a.x, a.y), Point2(b.x, b.y));
+        segments[f].push_back({a, b});
         segment_curve[f].push_back(-1);
       }
       fa->loops.push_back(std::move(l2));
@@ -119,9 +117,8 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     const Curve& c = curves_[ci];
     if (!lit(c.face)) continue;
     const Vec2 a = faces_[c.face]->to2(c.a), b = faces_[c.face]->to2(c.b);
-    const Point2 pa(a.x, a.y), pb(b.x, b.y);
-    if (pa != pb) {
-      segments[c.face].emplace_back(pa, pb);
+    if (a.x != b.x || a.y != b.y) {
+      segments[c.face].push_back({a, b});
       segment_curve[c.face].push_back(ci);
     }
   }
@@ -129,7 +126,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   // scene face, with a sample point found next to one of its edges.
   std::vector<std::vector<Region>> face_regions(mesh.faces.size());
   std::atomic<long long> faces_done{0};
-  const double pixel = 1e-9 * std::max(mesh.diagonal(), 1e-300);
+  const double pixel = snap_pixel(mesh.diagonal());
   tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
     struct Done {  // counts every face, whichever way the body returns
       std::atomic<long long>& n; const decltype(report)& r; long long total;
@@ -137,25 +134,17 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     } done{faces_done, report, (long long)mesh.faces.size()};
     if (!faces_[f]) return;
     FaceArrangement& fa = *faces_[f];
-    // The curves' end points are computed in floating point, so curves that meet in theory
-    // (a T-junction where one shadow line ends on another, collinear pieces of one line from
-    // different surfaces) miss each other by rounding. Iterated snap rounding (CGAL) makes
-    // them meet: every segment becomes a polyline through the centres of the "hot pixels"
-    // (size `pixel` = 1e-9 × scene diagonal) it crosses, so nothing moves by more than a
-    // pixel and no two curves are left a rounding apart.
-    std::list<std::list<Point2>> polylines;
-    CGAL::snap_rounding_2<CGAL::Snap_rounding_traits_2<K>>(segments[f].begin(), segments[f].end(), polylines,
-                                                          pixel, true, false, 1);
-    // One output polyline per input segment, in input order: each piece keeps its curve.
-    const bool aligned = polylines.size() == segments[f].size();
+    // Curves that meet in theory miss each other by rounding; snap rounding makes them meet
+    // (snap_rounding.hpp): every segment becomes a polyline through the centres of the hot
+    // pixels it meets, so nothing moves by more than a pixel or two and no two curves are
+    // left a rounding apart. One output polyline per input segment: each piece keeps its curve.
+    const auto polylines = snap_round(segments[f], pixel);
     std::vector<Traits::Curve_2> snapped;
-    size_t input = 0;
-    for (const auto& pl : polylines) {
-      const int curve = aligned ? segment_curve[f][input] : -2;
-      ++input;
-      for (auto it = pl.begin(), nx = std::next(it); it != pl.end() && nx != pl.end(); ++it, ++nx)
-        if (*it != *nx) snapped.emplace_back(Segment2(*it, *nx), curve);
-    }
+    for (size_t s = 0; s < polylines.size(); ++s)
+      for (size_t k = 0; k + 1 < polylines[s].size(); ++k) {
+        const Vec2 a = polylines[s][k], b = polylines[s][k + 1];
+        if (a.x != b.x || a.y != b.y) snapped.emplace_back(Segment2(Point2(a.x, a.y), Point2(b.x, b.y)), segment_curve[f][s]);
+      }
     CGAL::insert(fa.arr, snapped.begin(), snapped.end());
     fa.locator = std::make_unique<PointLocation>(fa.arr);
     for (auto fit = fa.arr.faces_begin(); fit != fa.arr.faces_end(); ++fit) {
