@@ -28,7 +28,9 @@ void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group) {
 
 struct Agreement {
   int points = 0, same = 0;
-  double max_error = 0;  // |F_graph − F_bf| / F_unoccluded
+  int same_f = 0;         // points where |F_graph − F_bf| <= 1e-9 F_unoccluded
+  double max_error = 0;   // |F_graph − F_bf| / F_unoccluded
+  double sum_error = 0, sum_f = 0;  // Σ |F_graph − F_bf|, Σ F_bf
 };
 
 // Random points on the lit faces of light k's graph.
@@ -55,6 +57,9 @@ Agreement agreement(const Polyhedra& mesh, const AspectGraph& g, int count, uint
     const double fg = form_factor(p, face.normal, g.visible_part(f, p, face.normal));
     EXPECT_TRUE(std::isfinite(fg));
     if (full > 0) a.max_error = std::max(a.max_error, std::fabs(fg - fb) / full);
+    a.same_f += std::fabs(fg - fb) <= 1e-9 * full;
+    a.sum_error += std::fabs(fg - fb);
+    a.sum_f += fb;
   }
   return a;
 }
@@ -169,6 +174,25 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, EvOnlyScene,
                            std::string n = fs::path(info.param).stem().string();
                            return info.param.find("hard/") == 0 ? "hard_" + n : n;
                          });
+
+TEST(AspectGraph, SkewBarsIrradianceAgreesAlmostEverywhere) {
+  // Skew bars: thousands of EEE surfaces (light edge + two bar edges, three bar edges) whose
+  // curves are polylines, runs that pass over a bar's edge and down its side face between
+  // two samples, and runs that leave a face a graze short of its edge. The graph is not
+  // complete (EEE runs narrower than a sample step, from a stretch where no sample lands,
+  // are missed), so agreement is bounded, not exact: measured 994 of these 1000 points within
+  // 1e-9 and a mean error 3.3e-5 of the mean F (before runs were resolved between samples
+  // and put onto the edges they leave: 92.7% and 5.2e-4 in bench_aspect).
+  const Scene scene = committed("skew_bars.gltf");
+  const AspectIrradiance aspect(scene.mesh, scene.lights);
+  const AspectGraph& g = aspect.graph(0);
+  const Agreement a = agreement(scene.mesh, g, 1000, 17);
+  std::printf("  skew_bars: %zu curves, %zu regions, F within 1e-9 at %d/%d points, mean error %.2g of the mean F, "
+              "max %.2g of the unoccluded F\n", g.curves().size(), g.regions().size(), a.same_f, a.points,
+              a.sum_error / a.sum_f, a.max_error);
+  EXPECT_GE(a.same_f, 0.98 * a.points);
+  EXPECT_LE(a.sum_error, 1e-4 * a.sum_f);
+}
 
 TEST(AspectGraph, NoSpuriousCurvesBetweenRegions) {
   // Regions on either side of an arrangement edge have different structures: a curve that

@@ -167,16 +167,81 @@ class EeeCaster {
     return x0 <= sx1 + pad && sx0 <= x1 + pad && y0 <= sy1 + pad && sy0 <= y1 + pad;
   }
 
+  // p projected onto the nearest edge of face f's loops when within a few eps_ of it.
+  Vec3 onto_border(int f, Vec3 p) const {
+    double best = 4 * eps_;
+    Vec3 out = p;
+    for (const auto& loop : mesh_.faces[f].loops)
+      for (size_t k = 0; k < loop.size(); ++k) {
+        const Vec3 a = mesh_.vertices[loop[k]], b = mesh_.vertices[loop[(k + 1) % loop.size()]];
+        const Vec3 ab = b - a;
+        const double t = std::clamp(dot(p - a, ab) / std::max(dot(ab, ab), 1e-300), 0.0, 1.0);
+        const Vec3 q = a + t * ab;
+        if (length(q - p) < best) { best = length(q - p); out = q; }
+      }
+    return out;
+  }
+
   bool same(const Landing& a, const Landing& b) const { return a.valid && b.valid && a.face == b.face; }
 
-  // Bisect (lo valid-on-face f, hi not) to the boundary; returns the last good landing.
-  Landing bisect(const Triple& T, double lo, double hi, Landing good) const {
-    for (int it = 0; it < 40 && hi - lo > 1e-12; ++it) {
-      const double mid = 0.5 * (lo + hi);
+  struct Sample {
+    double t;
+    Landing l;
+  };
+
+  // Bisects from t_in (landing `good`) towards t_out (not the same) to the boundary: the
+  // last sample the same as `good`, and in `beyond` the nearest parameter known not to be.
+  Sample boundary(const Triple& T, double t_in, Landing good, double t_out, double& beyond) const {
+    double in = t_in, out = t_out;
+    for (int it = 0; it < 40 && std::fabs(in - out) > 1e-12; ++it) {
+      const double mid = 0.5 * (in + out);
       const Landing l = land(T, mid);
-      if (same(l, good)) { lo = mid; good = l; } else { hi = mid; }
+      if (same(l, good)) { in = mid; good = l; } else { out = mid; }
     }
-    return good;
+    beyond = out;
+    return {in, good};
+  }
+
+  // The samples with every transition resolved: between two neighbours that land
+  // differently (another face, or nothing), the boundary of each side by bisection, and
+  // when the two boundaries leave a gap, a sample inside it — a run on a third face that
+  // starts and ends between two samples (the line passing over a bar's edge and down its
+  // side face before it reaches the floor) — resolved in turn.
+  std::vector<Sample> resolve(const Triple& T, std::vector<Sample> in) const {
+    std::vector<Sample> out;
+    std::vector<std::pair<Sample, Sample>> todo;
+    for (size_t i = 0; i + 1 < in.size(); ++i) {
+      out.push_back(in[i]);
+      if (same(in[i].l, in[i + 1].l) || (!in[i].l.valid && !in[i + 1].l.valid)) continue;
+      todo.assign(1, {in[i], in[i + 1]});
+      std::vector<Sample> found;
+      while (!todo.empty()) {
+        auto [a, b] = todo.back();
+        todo.pop_back();
+        double lo = a.t, hi = b.t;  // the gap still unexplained
+        if (a.l.valid) {
+          const Sample e = boundary(T, a.t, a.l, b.t, lo);
+          found.push_back(e);
+          lo = std::max(lo, e.t);
+        }
+        if (b.l.valid) {
+          const Sample e = boundary(T, b.t, b.l, a.t, hi);
+          found.push_back(e);
+          hi = std::min(hi, e.t);
+        }
+        if (hi - lo <= 4e-12 || found.size() > 64) continue;
+        const Sample m{0.5 * (lo + hi), land(T, 0.5 * (lo + hi))};
+        if (!m.l.valid || same(m.l, a.l) || same(m.l, b.l)) continue;
+        found.push_back(m);
+        todo.push_back({a, m});
+        todo.push_back({m, b});
+      }
+      std::sort(found.begin(), found.end(), [](const Sample& x, const Sample& y) { return x.t < y.t; });
+      for (const Sample& f : found)
+        if (f.t > in[i].t && f.t < in[i + 1].t) out.push_back(f);
+    }
+    if (!in.empty()) out.push_back(in.back());
+    return out;
   }
 
   void refine(const Triple& T, double t0, const Landing& l0, double t1, const Landing& l1, std::vector<Vec3>& poly,
@@ -233,15 +298,17 @@ class EeeCaster {
     T.excluded.insert(T.excluded.end(), C.faces.begin(), C.faces.end());
     if (ea >= 0) T.excluded.insert(T.excluded.end(), mesh_.edges[ea].faces.begin(), mesh_.edges[ea].faces.end());
     const int K = params_.samples;
-    std::vector<Landing> samples(K + 1);
+    std::vector<Sample> samples(K + 1);
     bool any = false;
     for (int i = 0; i <= K; ++i) {
-      samples[i] = land(T, double(i) / K);
-      any |= samples[i].valid;
+      samples[i] = {double(i) / K, land(T, double(i) / K)};
+      any |= samples[i].l.valid;
     }
-    // A run entirely between two samples is missed: sampling is the stated limitation
-    // (a surface narrower than 1/K of the light edge in t).
+    // A run entirely inside a stretch where every sample lands nowhere is missed: sampling
+    // is the stated limitation (a surface narrower than 1/K of the edge in t). Runs between
+    // two samples that land on faces are found (resolve).
     if (!any) return;
+    samples = resolve(T, std::move(samples));
     Curve proto;
     proto.kind = kind;
     proto.order = Order::d2;
@@ -249,32 +316,24 @@ class EeeCaster {
                         Feature{Feature::Type::scene_edge, eb}, Feature{Feature::Type::scene_edge, ec}};
     proto.generator_count = 3;
     bool produced = false;
-    int i = 0;
-    while (i <= K) {
-      if (!samples[i].valid) { ++i; continue; }
-      // A run of samples landing on one face: [i, j].
-      int j = i;
-      while (j + 1 <= K && same(samples[j + 1], samples[i])) ++j;
-      std::vector<Vec3> poly;
-      double t_start = 0.0;
-      const Landing start = i > 0 ? bisect_back(T, double(i) / K, double(i - 1) / K, samples[i], t_start) : samples[i];
-      poly.push_back(start.point);
-      double tprev = t_start;
-      Landing lprev = start;
-      for (int k = i; k <= j; ++k) {
-        const double tk = double(k) / K;
-        if (tk > tprev) refine(T, tprev, lprev, tk, samples[k], poly, 0);
-        tprev = tk;
-        lprev = samples[k];
-      }
-      if (j < K) {
-        const Landing end = bisect(T, double(j) / K, double(j + 1) / K, samples[j]);
-        poly.push_back(end.point);
-      }
+    size_t i = 0;
+    while (i < samples.size()) {
+      if (!samples[i].l.valid) { ++i; continue; }
+      // A run of samples landing on one face, [i, j], its ends on the boundaries.
+      size_t j = i;
+      while (j + 1 < samples.size() && same(samples[j + 1].l, samples[i].l)) ++j;
+      std::vector<Vec3> poly{samples[i].l.point};
+      for (size_t k = i; k < j; ++k) refine(T, samples[k].t, samples[k].l, samples[k + 1].t, samples[k + 1].l, poly, 0);
+      // A run that leaves its face ends where the landing test stops accepting it: eps_
+      // inside the face's border (grazes pass), which is more than the arrangement's snap
+      // pixel — the curve would end a hair short of the edge, and the regions on its two
+      // sides would join around its end. Such ends go onto the edge.
+      if (i > 0) poly.front() = onto_border(samples[i].l.face, poly.front());
+      if (j + 1 < samples.size()) poly.back() = onto_border(samples[i].l.face, poly.back());
       for (size_t k = 0; k + 1 < poly.size(); ++k) {
         if (length(poly[k + 1] - poly[k]) <= eps_) continue;
         Curve c = proto;
-        c.face = samples[i].face;
+        c.face = samples[i].l.face;
         c.a = poly[k];
         c.b = poly[k + 1];
         out.push_back(c);
@@ -284,19 +343,6 @@ class EeeCaster {
       i = j + 1;
     }
     if (produced) ++st.surfaces[int(kind)];
-  }
-
-  // Bisect between t_in (valid, landing `good`) and t_out (not the same); the boundary
-  // parameter goes to `t_boundary`.
-  Landing bisect_back(const Triple& T, double t_in, double t_out, Landing good, double& t_boundary) const {
-    double in = t_in, outside = t_out;
-    for (int it = 0; it < 40 && std::fabs(in - outside) > 1e-12; ++it) {
-      const double mid = 0.5 * (in + outside);
-      const Landing l = land(T, mid);
-      if (same(l, good)) { in = mid; good = l; } else { outside = mid; }
-    }
-    t_boundary = in;
-    return good;
   }
 
   const Polyhedra& mesh_;
