@@ -150,8 +150,10 @@ TEST(AspectGraph, TriangleSheetUnderTriangleLightHasOnlyEvEvents) {
 class EvOnlyScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EvOnlyScene, RegionStructureAndIrradianceEqualBruteForce) {
-  // Scenes whose every discontinuity surface is an EV wedge (axis-aligned boxes parallel to
-  // the light, one occluder, or separated ones): at 1000 random points per light, the
+  // Scenes whose graph is complete (mostly EV wedges: axis-aligned boxes parallel to the
+  // light, one occluder, or separated ones; a few EEE surfaces on the Cornell box and
+  // vertex_on_ev_plane — whose last 3% of structure mismatches were zero-area antennas the
+  // Boolean operations leave along the horizon): at 1000 random points per light, the
   // region's structure is the brute-force structure, and F through the graph equals the
   // brute force to 1e-9 of the unoccluded F.
   const Scene scene = committed(GetParam());
@@ -169,7 +171,8 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, EvOnlyScene,
                          ::testing::Values("single_occluder.gltf", "two_lights.gltf", "hard/edge_in_light_plane.gltf",
                                            "hard/offset_1e4.gltf", "hard/receiver_coplanar_with_light.gltf",
                                            "hard/sliver.gltf", "hard/t_junctions.gltf", "hard/parallel_edges.gltf",
-                                           "hard/touching_light_plane.gltf", "cornell.gltf", "boxes_on_floor.glb"),
+                                           "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf", "cornell.gltf",
+                                           "boxes_on_floor.glb"),
                          [](const auto& info) {
                            std::string n = fs::path(info.param).stem().string();
                            return info.param.find("hard/") == 0 ? "hard_" + n : n;
@@ -231,7 +234,9 @@ TEST(AspectGraph, EveryHardSceneBuildsWithoutNaN) {
         ++per_face[r.face];
       }
       for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
-        if (g.lit(f)) EXPECT_GT(per_face[f], 0) << path << " face " << f;
+        if (g.lit(f)) {
+          EXPECT_GT(per_face[f], 0) << path << " face " << f;
+        }
       const Agreement a = agreement(scene.mesh, g, 500, 21 + k);
       std::printf("  %-50s light %zu: %4zu curves %5zu regions, structure agrees at %5.1f%% of %d points\n",
                   fs::relative(path, PENUMBRA_SOURCE_DIR).c_str(), k, g.curves().size(), g.regions().size(),

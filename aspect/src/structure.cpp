@@ -7,10 +7,22 @@ namespace penumbra {
 
 Structure structure_of(const Backprojection& bp) {
   Structure s;
-  for (const auto& gens : bp.generators) {
+  for (size_t r = 0; r < bp.generators.size(); ++r) {
+    const auto& gens = bp.generators[r];
+    const Ring* ring = r < bp.rings.size() && bp.rings[r].size() == gens.size() ? &bp.rings[r] : nullptr;
+    // Edges of zero length (1e-12 of the ring's extent) carry no generator: where the
+    // Boolean operations leave a ring touching σ's corner with a zero-area antenna along
+    // the horizon (H, then σ's edge for no length, then H back), the structure is the
+    // ring's without it, as at the points around.
+    double extent = 0;
+    if (ring)
+      for (const Vec3& p : *ring) extent = std::max(extent, length(p - (*ring)[0]));
     std::vector<Generator> cycle;
-    for (const Generator& g : gens)
+    for (size_t i = 0; i < gens.size(); ++i) {
+      const Generator& g = gens[i];
+      if (ring && gens.size() > 3 && length((*ring)[(i + 1) % gens.size()] - (*ring)[i]) <= 1e-12 * extent) continue;
       if (cycle.empty() || cycle.back() != g) cycle.push_back(g);
+    }
     while (cycle.size() > 1 && cycle.front() == cycle.back()) cycle.pop_back();
     if (cycle.empty()) continue;
     std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
