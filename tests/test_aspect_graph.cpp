@@ -183,9 +183,11 @@ TEST(AspectGraph, SkewBarsIrradianceAgreesAlmostEverywhere) {
   // curves are polylines, runs that pass over a bar's edge and down its side face between
   // two samples, and runs that leave a face a graze short of its edge. The graph is not
   // complete (EEE runs narrower than a sample step, from a stretch where no sample lands,
-  // are missed), so agreement is bounded, not exact: measured 994 of these 1000 points within
-  // 1e-9 and a mean error 3.3e-5 of the mean F (before runs were resolved between samples
-  // and put onto the edges they leave: 92.7% and 5.2e-4 in bench_aspect).
+  // are missed; points between a chord and its conic get the neighbour's structure), so
+  // agreement is bounded, not exact: measured 1000 of these 1000 points within 1e-9, mean
+  // error 2.9e-16 of the mean F (bench_chords, 2000 other points: 99.8%, 3.5e-9). Before
+  // runs were resolved between samples, put onto the edges they leave, and simplified to a
+  // 1e-6 chord tolerance: 92.7% and 5.2e-4.
   const Scene scene = committed("skew_bars.gltf");
   const AspectIrradiance aspect(scene.mesh, scene.lights);
   const AspectGraph& g = aspect.graph(0);
@@ -193,8 +195,8 @@ TEST(AspectGraph, SkewBarsIrradianceAgreesAlmostEverywhere) {
   std::printf("  skew_bars: %zu curves, %zu regions, F within 1e-9 at %d/%d points, mean error %.2g of the mean F, "
               "max %.2g of the unoccluded F\n", g.curves().size(), g.regions().size(), a.same_f, a.points,
               a.sum_error / a.sum_f, a.max_error);
-  EXPECT_GE(a.same_f, 0.98 * a.points);
-  EXPECT_LE(a.sum_error, 1e-4 * a.sum_f);
+  EXPECT_GE(a.same_f, 0.99 * a.points);
+  EXPECT_LE(a.sum_error, 1e-6 * a.sum_f);
 }
 
 TEST(AspectGraph, NoSpuriousCurvesBetweenRegions) {

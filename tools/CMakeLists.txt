@@ -9,3 +9,6 @@ target_link_libraries(bench_aspect PRIVATE penumbra_renderer TBB::tbb)
 
 add_executable(bench_gi bench_gi.cpp)
 target_link_libraries(bench_gi PRIVATE penumbra_renderer TBB::tbb)
+
+add_executable(bench_chords bench_chords.cpp)
+target_link_libraries(bench_chords PRIVATE penumbra_renderer TBB::tbb)

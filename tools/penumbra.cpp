@@ -406,7 +406,7 @@ const char* kMeshUsage = R"(usage: penumbra mesh SCENE [-o OUT.json] [--obj CURV
 Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on
 every face σ can light, and the regions of each face's arrangement with their
 backprojection structure. Reference construction: EV surfaces (with their degenerate
-families) and EEE surfaces (polylines within 1e-5 x diagonal of the exact conics); see
+families) and EEE surfaces (polylines within 1e-6 x diagonal of the exact conics); see
 aspect/README.md for what is not cast yet.
 
 options:
@@ -487,13 +487,14 @@ int cmd_mesh(int argc, char** argv) {
   }
   if (has_flag(a, "--stats")) {
     std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on 2 cores\n", path.c_str(), lights.size(), secs);
-    std::fprintf(stderr, "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-5 x diagonal);"
+    std::fprintf(stderr, "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-6 x diagonal);"
                  " snap-rounding pixel %.3g (power of two <= 1e-9 x diagonal)\n",
                  EeeParams{}.chord_tolerance * scene.mesh.diagonal(), snap_pixel(scene.mesh.diagonal()));
     for (size_t i = 0; i < graphs.size(); ++i) {
       const AspectStats& st = graphs[i]->stats();
-      std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges\n",
-                   lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices, st.arrangement_edges);
+      std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges, "
+                   "%zu dangling curve ends\n", lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices,
+                   st.arrangement_edges, st.dangling_ends);
       for (int kind = 0; kind < 5; ++kind)
         std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
                      to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);

@@ -76,7 +76,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   report("cast", 0, 1);
   auto t0 = std::chrono::steady_clock::now();
   curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
-  const auto eee = cast_eee_surfaces(mesh, light, {}, &stats_.cast);
+  const auto eee = cast_eee_surfaces(mesh, light, options.eee, &stats_.cast);
   curves_.insert(curves_.end(), eee.begin(), eee.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
@@ -199,6 +199,8 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
     stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
     stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
+    for (auto v = faces_[f]->arr.vertices_begin(); v != faces_[f]->arr.vertices_end(); ++v)
+      stats_.dangling_ends += v->degree() == 1;
   }
   stats_.regions = regions_.size();
   stats_.seconds_arrange = seconds_since(t0);

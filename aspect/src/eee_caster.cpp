@@ -167,6 +167,39 @@ class EeeCaster {
     return x0 <= sx1 + pad && sx0 <= x1 + pad && y0 <= sy1 + pad && sy0 <= y1 + pad;
   }
 
+  // Douglas–Peucker: the fewest of the points whose chords stay within `tol` of the ones
+  // dropped. The points (the samples, the boundaries, the refinement's) are themselves
+  // within tol of the conic along their chords (refine() at half the chord tolerance), so
+  // the result is within the chord tolerance; the samples alone would put a vertex every
+  // 1/48 of the edge whatever the tolerance.
+  static std::vector<Vec3> simplified(const std::vector<Vec3>& pts, double tol) {
+    if (pts.size() <= 2) return pts;
+    std::vector<char> keep(pts.size(), 0);
+    keep.front() = keep.back() = 1;
+    std::vector<std::pair<size_t, size_t>> todo{{0, pts.size() - 1}};
+    while (!todo.empty()) {
+      const auto [a, b] = todo.back();
+      todo.pop_back();
+      const Vec3 ab = pts[b] - pts[a];
+      const double l = length(ab);
+      double worst = -1;
+      size_t at = a;
+      for (size_t k = a + 1; k < b; ++k) {
+        const double d = l > 0 ? length(cross(pts[k] - pts[a], ab)) / l : length(pts[k] - pts[a]);
+        if (d > worst) { worst = d; at = k; }
+      }
+      if (worst > tol) {
+        keep[at] = 1;
+        todo.push_back({a, at});
+        todo.push_back({at, b});
+      }
+    }
+    std::vector<Vec3> out;
+    for (size_t k = 0; k < pts.size(); ++k)
+      if (keep[k]) out.push_back(pts[k]);
+    return out;
+  }
+
   // p projected onto the nearest edge of face f's loops when within a few eps_ of it.
   Vec3 onto_border(int f, Vec3 p) const {
     double best = 4 * eps_;
@@ -251,7 +284,7 @@ class EeeCaster {
     const Vec3 chord = l1.point - l0.point;
     const double cl = length(chord);
     const double dist = same(lm, l0) ? (cl > 0 ? length(cross(lm.point - l0.point, chord)) / cl : length(lm.point - l0.point)) : 0;
-    if (same(lm, l0) && dist > params_.chord_tolerance * mesh_.diagonal() && depth < 16) {
+    if (same(lm, l0) && dist > 0.5 * params_.chord_tolerance * mesh_.diagonal() && depth < 16) {
       refine(T, t0, l0, tm, lm, poly, depth + 1);
       refine(T, tm, lm, t1, l1, poly, depth + 1);
       return;
@@ -330,6 +363,7 @@ class EeeCaster {
       // sides would join around its end. Such ends go onto the edge.
       if (i > 0) poly.front() = onto_border(samples[i].l.face, poly.front());
       if (j + 1 < samples.size()) poly.back() = onto_border(samples[i].l.face, poly.back());
+      poly = simplified(poly, 0.5 * params_.chord_tolerance * mesh_.diagonal());
       for (size_t k = 0; k + 1 < poly.size(); ++k) {
         if (length(poly[k + 1] - poly[k]) <= eps_) continue;
         Curve c = proto;

@@ -16,6 +16,7 @@ AspectIrradiance::AspectIrradiance(const Polyhedra& mesh, const std::vector<Area
   for (const AreaLight& light : lights) {
     AspectGraphOptions go;
     go.brute_force_structures = !options.traversal;
+    go.eee = options.eee;
     graphs_.emplace_back(mesh, light.polygon, go);
     if (!options.traversal) continue;
     TraversalOptions to;

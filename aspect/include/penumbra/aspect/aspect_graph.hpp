@@ -13,6 +13,7 @@
 #include <vector>
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/aspect/discontinuity.hpp"
+#include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/ev_caster.hpp"
 #include "penumbra/aspect/structure.hpp"
 
@@ -28,6 +29,11 @@ struct Region {
 struct AspectStats {
   CastStats cast;
   size_t lit_faces = 0, curves = 0, regions = 0, arrangement_vertices = 0, arrangement_edges = 0;
+  /// Arrangement vertices with one edge: a curve that ends on nothing. In a complete graph
+  /// every curve ends on another or on the face's border, so each is a gap (a junction
+  /// missed by more than the snap pixel, or the curve it ends on was not cast) that joins
+  /// the regions on its two sides around its end.
+  size_t dangling_ends = 0;
   double seconds_cast = 0, seconds_arrange = 0, seconds_structures = 0;
   /// Set when the structures came from the Gigus–Canny–Seidel traversal
   /// (radiosity/backprojection_traversal.hpp; seconds_structures is then its time).
@@ -42,6 +48,9 @@ struct AspectGraphOptions {
   /// structures stay empty until set_structure (the Gigus–Canny–Seidel traversal,
   /// radiosity/backprojection_traversal.hpp, retrieves them from one region per face).
   bool brute_force_structures = true;
+  /// EEE casting: samples and the polylines' chord tolerance (tools/bench_chords measures
+  /// what the tolerance costs in time and in irradiance error).
+  EeeParams eee;
 };
 
 /// Two regions of one face (a < b) sharing at least one arrangement edge, with the curves

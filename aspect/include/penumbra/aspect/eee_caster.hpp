@@ -4,10 +4,15 @@
 //   d(t) = n_b(x(t)) × n_c(x(t)),  n(x) = (a − x) × (b − a)   (MATH.md),
 // valid where it meets the segments themselves, is tangent at both edges, reaches past the
 // generator unobstructed, and first lands on a face seen from the front. Where it lands
-// traces a conic arc on that face; it is represented as a polyline whose chord error
-// against the exact curve (evaluated at every chord's parameter midpoint) is below
-// `chord_tolerance` × the scene's diagonal, and whose end points are located by bisection
-// in t to 1e-12.
+// traces a conic arc on that face. `samples` values of t find the runs landing on one face;
+// between two samples that land differently, each side's end is bisected in t to 1e-12 and
+// what lands in the gap between them (a run on a third face) is resolved in turn; an end
+// that leaves its face goes onto the face's edge. Each run is a polyline: refined until
+// every chord's parameter midpoint is within half of `chord_tolerance` × the scene's
+// diagonal of the conic, then simplified (Douglas–Peucker) to the other half, so the
+// tolerance, not the sampling, sets the vertex count (tools/bench_chords: at 1e-6, 99.8%
+// of skew_bars' points exact and faster structures than at 1e-5, whose chord bands cost
+// 1% of the points).
 //
 // Also ⟨e_a, e_b, e_c⟩ of three scene edges (parametrised along e_a; the line must then
 // meet σ's plane inside σ), over the pairs that pass a conservative cull (some line from σ
@@ -24,7 +29,7 @@ namespace penumbra {
 
 struct EeeParams {
   int samples = 48;                ///< initial samples of t along each light edge
-  double chord_tolerance = 1e-5;   ///< × scene diagonal
+  double chord_tolerance = 1e-6;   ///< × scene diagonal (tools/bench_chords: the measured best)
   bool scene_triples = true;       ///< also ⟨e_a, e_b, e_c⟩ of three scene edges
 };
 

@@ -20,6 +20,8 @@ struct AspectIrradianceOptions {
   bool materialize = true;
   /// Check every retrieved structure against the brute force (TraversalStats::mismatches).
   bool check = false;
+  /// EEE casting parameters of every graph (AspectGraphOptions::eee).
+  EeeParams eee;
 };
 
 class AspectIrradiance {

@@ -1,0 +1,146 @@
+// What the EEE polylines' chord tolerance costs: per scene and tolerance, the σ-aspect
+// graph's curves, regions and build time, and the direct light through it against the
+// brute-force oracle at the same random points (fraction within 1e-9 of the unoccluded
+// form factor, mean and max error). EEE curves are conics (the quadric of three lines cut
+// by the receiver's plane); the graph stores them as polylines whose chords stay within the
+// tolerance of the curve, so points in the band between chord and conic get the
+// neighbouring region's structure. Printed, not asserted (aspect/README.md has the table).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/random_boxes.hpp"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Query {
+  Vec3 p;
+  int face;
+  double exact, full;
+};
+
+// Random points on faces light 0 can reach, with the oracle's form factor there.
+std::vector<Query> queries(const Scene& scene, const AspectGraph& g, int count) {
+  const Polyhedra& mesh = scene.mesh;
+  const OccluderSet occ(mesh, scene.lights[0].polygon);
+  Pcg32 rng(5);
+  std::vector<Query> out;
+  for (int tries = 0; int(out.size()) < count && tries < 100 * count; ++tries) {
+    const int f = int(rng.next() % mesh.faces.size());
+    if (!g.lit(f)) continue;
+    const auto& t = mesh.faces[f].triangles[rng.next() % mesh.faces[f].triangles.size()];
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+    const Vec3 p = (1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]];
+    const Vec3 n = mesh.faces[f].normal;
+    const double full = g.light().height(p) > 0 ? form_factor(p, n, g.light().loops) : 0.0;
+    out.push_back({p, f, form_factor(p, n, occ.visible_part(p, n, f)), full});
+  }
+  return out;
+}
+
+void bench(const std::string& name, const Scene& scene, const std::vector<double>& tolerances, int count) {
+  std::vector<Query> pts;
+  for (double tol : tolerances) {
+    AspectIrradianceOptions opt;
+    opt.eee.chord_tolerance = tol;
+    const auto t0 = Clock::now();
+    const AspectIrradiance aspect(scene.mesh, {scene.lights[0]}, opt);
+    const double seconds = since(t0);
+    const AspectGraph& g = aspect.graph(0);
+    if (pts.empty()) pts = queries(scene, g, count);
+    int within = 0;
+    double sum_err = 0, sum_f = 0, max_err = 0;
+    for (const Query& q : pts) {
+      const Vec3 n = scene.mesh.faces[q.face].normal;
+      const double f = form_factor(q.p, n, g.visible_part(q.face, q.p, n));
+      const double e = std::fabs(f - q.exact);
+      within += e <= 1e-9 * q.full;
+      sum_err += e;
+      sum_f += q.exact;
+      if (q.full > 0) max_err = std::max(max_err, e / q.full);
+    }
+    const AspectStats& st = g.stats();
+    const long long eee_pieces = st.cast.curves[int(SurfaceKind::eee_light_edge)] + st.cast.curves[int(SurfaceKind::eee_scene)];
+    std::printf("%-22s %9.0e %9.2e %8lld %8zu %8zu %7.2f %7.3f %7.3f | %6.1f%% %9.2g %9.2g\n", name.c_str(), tol,
+                tol * scene.mesh.diagonal(), eee_pieces, st.curves, st.regions, seconds, st.seconds_arrange,
+                st.seconds_structures, 100.0 * within / std::max<size_t>(pts.size(), 1), sum_err / std::max(sum_f, 1e-300),
+                max_err);
+    std::fflush(stdout);
+  }
+}
+
+std::vector<double> parse_list(const char* s) {
+  std::vector<double> out;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');) out.push_back(std::stod(t));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string root = ".";
+  std::vector<std::string> scenes = {"skew_bars.gltf", "cornell.gltf"};
+  std::vector<double> tolerances = {1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6};
+  int boxes = 40, count = 2000;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
+      std::puts("usage: bench_chords [--tolerances 1e-3,1e-4,...] [--scenes a.gltf,b.glb] [--boxes N] [--points N]\n"
+                "                    [REPO_ROOT]\n\n"
+                "For each scene (default skew_bars.gltf, cornell.gltf from REPO_ROOT/scenes, and N random\n"
+                "boxes, default 40; --boxes 0 leaves them out) and each EEE chord tolerance (x scene diagonal):\n"
+                "the graph's EEE polyline pieces, curves, regions and build seconds (2 cores; arrangements and\n"
+                "structures broken out), and the direct light through it at --points random points (default\n"
+                "2000) against the brute force: % within 1e-9 of the unoccluded form factor, mean error\n"
+                "(sum |dF| / sum F) and max error (|dF| / unoccluded F).");
+      return 0;
+    }
+    if (!std::strcmp(argv[i], "--tolerances") && i + 1 < argc) {
+      tolerances = parse_list(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) {
+      scenes.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string t; std::getline(ss, t, ',');) scenes.push_back(t);
+    } else if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
+      boxes = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--points") && i + 1 < argc) {
+      count = std::atoi(argv[++i]);
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "bench_chords: unknown option %s (see --help)\n", argv[i]);
+      return 2;
+    } else {
+      root = argv[i];
+    }
+  }
+  if (tolerances.empty() || count <= 0) {
+    std::fprintf(stderr, "bench_chords: need at least one tolerance and one point\n");
+    return 2;
+  }
+  std::printf("EEE chord tolerance vs cost and error, light 0, 2 cores; %d random points on lit faces\n", count);
+  std::printf("%-22s %9s %9s %8s %8s %8s %7s %7s %7s | %7s %9s %9s\n", "scene", "tol/diag", "tol", "EEE pcs", "curves",
+              "regions", "graph s", "arr s", "str s", "within", "mean err", "max err");
+  try {
+    for (const std::string& s : scenes) bench(s, load_gltf((fs::path(root) / "scenes" / s).string()), tolerances, count);
+    if (boxes > 0) bench("random boxes " + std::to_string(boxes), random_boxes(boxes, 42 + boxes), tolerances, count);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_chords: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
