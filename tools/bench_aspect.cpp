@@ -1,9 +1,12 @@
 // bench_aspect: cost of the σ-aspect graph (reference construction, EV surfaces) per
 // committed scene and for a scaling series of random boxes under one light; and the cost
 // of a direct-irradiance query through the graph against the brute-force oracle and
-// Monte Carlo. Prints a table; never asserted in tests.
+// Monte Carlo. Prints a table; never asserted in tests. With --traversal, instead: the
+// Gigus–Canny–Seidel retrieval of the region structures (radiosity/backprojection_traversal.hpp),
+// its time, fallbacks and storage split, per light 0.
 //
-// usage: bench_aspect [REPO_ROOT] [--boxes 10,20,40,80,160] [--queries N]
+// usage: bench_aspect [REPO_ROOT] [--boxes 10,20,40,80,160] [--queries N] [--scenes a.gltf,...|none]
+//                     [--traversal]
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -90,17 +94,43 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   std::fflush(stdout);
 }
 
+// The traversal on light 0 of a graph built without brute-force structures: its own time
+// (the walk and the tree), the storage split per region, and the stabbing query's cost.
+void bench_traversal(const std::string& name, const Scene& scene) {
+  AspectGraphOptions go;
+  go.brute_force_structures = false;
+  const AspectGraph g(scene.mesh, scene.lights[0].polygon, go);
+  const BackprojectionTraversal tr(g);
+  const TraversalStats& st = tr.stats();
+  const double r = double(std::max<size_t>(st.regions, 1));
+  const auto t0 = Clock::now();
+  size_t bad = 0;
+  for (size_t i = 0; i < st.regions; ++i) bad += tr.structure(int(i)) != tr.materialized(int(i));
+  const double stab_us = 1e6 * since(t0) / r;
+  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu\n",
+              name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.seconds, st.seconds_oracle,
+              st.bytes_intervals / r, st.bytes_tree_nodes / r, st.bytes_features / r, st.bytes_index / r,
+              st.bytes_exceptions / r, st.bytes_traversal / r, st.bytes_materialized / r, st.bytes_materialized_heap / r,
+              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized, 1)),
+              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized_heap, 1)), stab_us, bad);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string root = ".";
   std::vector<int> boxes = {10, 20, 40, 80, 160};
   int queries = 2000;
+  bool traversal = false;
+  std::vector<std::string> only;  // committed scenes to run (relative to scenes/); empty: all
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
-      std::puts("usage: bench_aspect [--boxes 10,20,...] [--queries N] [REPO_ROOT]\n\n"
+      std::puts("usage: bench_aspect [--boxes 10,20,...] [--queries N] [--scenes a.gltf,...|none] [--traversal] [REPO_ROOT]\n\n"
                 "Prints the σ-aspect graph's counts, stage times, memory and query costs for every scene in\n"
-                "REPO_ROOT/scenes and scenes/hard (default: the current directory) and for random-box scenes.");
+                "REPO_ROOT/scenes and scenes/hard (default: the current directory; --scenes: only those, e.g.\n"
+                "skew_bars.gltf,hard/x.gltf, or none) and for random-box scenes. --traversal: the region\n"
+                "structures' retrieval by traversal instead (time, fallbacks, bytes per region).");
       return 0;
     }
     if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
@@ -109,6 +139,11 @@ int main(int argc, char** argv) {
       for (std::string t; std::getline(ss, t, ',');) boxes.push_back(std::stoi(t));
     } else if (!std::strcmp(argv[i], "--queries") && i + 1 < argc) {
       queries = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      for (std::string t; std::getline(ss, t, ',');) only.push_back(t);
+    } else if (!std::strcmp(argv[i], "--traversal")) {
+      traversal = true;
     } else {
       root = argv[i];
     }
@@ -116,6 +151,26 @@ int main(int argc, char** argv) {
   if (!fs::is_directory(fs::path(root) / "scenes")) {
     std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
     return 2;
+  }
+  std::vector<std::string> scenes;
+  for (const char* dir : {"scenes", "scenes/hard"})
+    for (const auto& e : fs::directory_iterator(fs::path(root) / dir))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") {
+        const std::string rel = fs::relative(e.path(), fs::path(root) / "scenes").string();
+        if (only.empty() || std::find(only.begin(), only.end(), rel) != only.end()) scenes.push_back(e.path().string());
+      }
+  std::sort(scenes.begin(), scenes.end());
+  if (traversal) {
+    std::printf("Region structures by traversal, light 0, 2 cores. s = the walk and the tree (of which the oracle,\n"
+                "summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
+                "structures kept whole, their total; the materialized structures (and with malloc's overhead);\n"
+                "stab = µs per stabbing query; bad = queries that differ from the materialized structure.\n\n");
+    std::printf("%-28s %7s %5s %5s %5s %5s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s\n", "scene",
+                "regions", "roots", "fallb", "arbit", "2step", "s", "oracle s", "intv", "nodes", "feat", "index", "whole",
+                "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad");
+    for (const auto& path : scenes) bench_traversal(fs::relative(path, root).string(), load_gltf(path));
+    for (int n : boxes) bench_traversal("random boxes " + std::to_string(n), random_boxes(n, 42 + n));
+    return 0;
   }
   std::printf("σ-aspect graph, reference construction (see aspect/README.md for what is cast), light 0, 2 cores\n"
               "for the graph, one core for queries. Surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩, SC = ⟨edge, vertex⟩ and\n"
@@ -125,11 +180,6 @@ int main(int argc, char** argv) {
   std::printf("%-28s %6s %6s %6s %6s %6s %6s %7s %7s %8s %8s %8s %8s %6s | %7s %7s %6s %9s | %7s %8s\n", "scene", "faces",
               "LV", "LE", "SC", "EEE", "curves", "regions", "k", "cast s", "arr s", "struct s", "total s", "MiB", "bf us",
               "graph us", "agree", "graph err", "mc us", "mc err");
-  std::vector<std::string> scenes;
-  for (const char* dir : {"scenes", "scenes/hard"})
-    for (const auto& e : fs::directory_iterator(fs::path(root) / dir))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") scenes.push_back(e.path().string());
-  std::sort(scenes.begin(), scenes.end());
   for (const auto& path : scenes) bench(fs::relative(path, root).string(), load_gltf(path), queries);
   for (int n : boxes) bench("random boxes " + std::to_string(n), random_boxes(n, 42 + n), queries);
   return 0;

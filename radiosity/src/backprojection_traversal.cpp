@@ -1387,9 +1387,13 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.bytes_materialized += structure_bytes(materialized_[i]);
     stats_.bytes_materialized_heap += structure_heap_bytes(materialized_[i]);
   }
-  stats_.bytes_traversal = tree_.bytes() + features_.capacity() * sizeof(Feature) +
-                           preorder_.capacity() * sizeof(uint32_t);
-  for (const auto& [id, s] : exceptions_) stats_.bytes_traversal += sizeof(int) + structure_bytes(s) + 16;
+  stats_.bytes_intervals = tree_.bytes_intervals();
+  stats_.bytes_tree_nodes = tree_.bytes_nodes();
+  stats_.bytes_features = features_.capacity() * sizeof(Feature);
+  stats_.bytes_index = preorder_.capacity() * sizeof(uint32_t);
+  for (const auto& [id, s] : exceptions_) stats_.bytes_exceptions += sizeof(int) + structure_bytes(s) + 16;
+  stats_.bytes_traversal = stats_.bytes_intervals + stats_.bytes_tree_nodes + stats_.bytes_features +
+                           stats_.bytes_index + stats_.bytes_exceptions;
   (void)t_tree;
   stats_.seconds = since(t_start);
 

@@ -53,7 +53,12 @@ struct TraversalStats {
   size_t checked = 0, mismatches = 0;   ///< with TraversalOptions::check
   std::vector<int> mismatched;          ///< region ids whose retrieved structure ≠ the oracle's
   size_t intervals = 0, features = 0, exceptions = 0;
-  size_t bytes_traversal = 0;     ///< interval tree + feature table + per-region index + exceptions
+  size_t bytes_traversal = 0;     ///< the sum of the five below: all a stabbing query reads
+  size_t bytes_intervals = 0;     ///< the interval tree's intervals
+  size_t bytes_tree_nodes = 0;    ///< its nodes and their orders by hi
+  size_t bytes_features = 0;      ///< the feature table
+  size_t bytes_index = 0;         ///< region id → preorder index
+  size_t bytes_exceptions = 0;    ///< structures kept whole
   size_t bytes_materialized = 0;  ///< every region's Structure (vector headers + elements)
   size_t bytes_materialized_heap = 0;  ///< the same with glibc's per-allocation overhead
                                        ///< (chunks of max(32, 16⌈(n + 8)/16⌉) bytes)

@@ -55,10 +55,10 @@ class IntervalTree {
     }
   }
   size_t size() const { return size_; }
-  size_t bytes() const {
-    return sizeof(*this) + nodes_.capacity() * sizeof(Node) + entries_.capacity() * sizeof(Interval) +
-           packed_.capacity() * sizeof(uint64_t) + by_hi_.capacity() * sizeof(uint32_t);
-  }
+  /// The intervals' storage; the rest (nodes, their by-hi orders, the object itself).
+  size_t bytes_intervals() const { return entries_.capacity() * sizeof(Interval) + packed_.capacity() * sizeof(uint64_t); }
+  size_t bytes_nodes() const { return sizeof(*this) + nodes_.capacity() * sizeof(Node) + by_hi_.capacity() * sizeof(uint32_t); }
+  size_t bytes() const { return bytes_intervals() + bytes_nodes(); }
 
  private:
   static constexpr uint32_t kLeaf = 32;
