@@ -13,6 +13,8 @@
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
+#include "penumbra/radiosity/interval_tree.hpp"
+#include "penumbra/radiosity/packed_bits.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -28,7 +30,7 @@ namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Totals {
-  size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0;
+  size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0, exceptions = 0;
   size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
   double seconds = 0, seconds_brute_force = 0;
   double fallback_fraction() const { return regions > roots ? double(fallbacks) / double(regions - roots) : 0; }
@@ -55,11 +57,15 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     std::printf("%-32s light %zu: stabbing query %.2f µs per region (%zu cycles)\n", name.c_str(), k, stab_us, sink);
     std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
                 "%zu mismatches, tree≠materialized %zu; %.3f s (oracle %.3f s) vs brute force %.3f s; "
-                "bytes/region %.1f (tree) vs %.1f (materialized; %.1f with malloc overhead), %zu intervals, %zu features, "
-                "%zu exceptions, %.0f candidates/region\n",
+                "bytes/region %.1f (tree: %.1f intervals, %.1f nodes, %.1f features, %.1f index) vs %.1f (materialized; %.1f "
+                "with malloc overhead), %zu intervals, %zu features, %zu exceptions, %.0f candidates/region\n",
                 name.c_str(), k, st.regions, st.roots, st.two_step, st.arbitrated, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
                 st.mismatches, tree_bad, st.seconds, st.seconds_oracle, st.seconds_check,
                 double(st.bytes_traversal) / std::max<size_t>(st.regions, 1),
+                double(st.bytes_intervals) / std::max<size_t>(st.regions, 1),
+                double(st.bytes_tree_nodes) / std::max<size_t>(st.regions, 1),
+                double(st.bytes_features) / std::max<size_t>(st.regions, 1),
+                double(st.bytes_index) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_materialized) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_materialized_heap) / std::max<size_t>(st.regions, 1), st.intervals, st.features,
                 st.exceptions, double(st.candidates) / std::max<size_t>(st.regions, 1));
@@ -112,6 +118,7 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     t.fallbacks += st.fallbacks;
     t.mismatches += st.mismatches;
     t.tree_mismatches += tree_bad;
+    t.exceptions += st.exceptions;
     t.bytes_traversal += st.bytes_traversal;
     t.bytes_materialized += st.bytes_materialized;
     t.bytes_materialized_heap += st.bytes_materialized_heap;
@@ -124,6 +131,76 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
 Scene committed(const std::string& name) { return load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
 
 }  // namespace
+
+// The bit-packed storage reads back what was written, at every width and across word
+// boundaries.
+TEST(TraversalStorage, PackedBitsRoundTrip) {
+  Pcg32 rng(5);
+  BitVector bits;
+  std::vector<std::pair<uint64_t, unsigned>> written;
+  for (int i = 0; i < 5000; ++i) {
+    const unsigned w = 1 + rng.next() % 64;
+    uint64_t v = (uint64_t(rng.next()) << 32) | rng.next();
+    if (w < 64) v &= (uint64_t(1) << w) - 1;
+    bits.append(v, w);
+    written.push_back({v, w});
+  }
+  size_t at = 0;
+  for (const auto& [v, w] : written) {
+    ASSERT_EQ(bits.get(at, w), v) << "at bit " << at << ", width " << w;
+    at += w;
+  }
+  EXPECT_EQ(bits.bits(), at);
+  EXPECT_EQ(bits_for(0), 1u);
+  EXPECT_EQ(bits_for(1), 1u);
+  EXPECT_EQ(bits_for(2), 2u);
+  EXPECT_EQ(bits_for(8191), 13u);
+  EXPECT_EQ(bits_for(8192), 14u);
+  EXPECT_EQ(bits_for(~uint64_t(0)), 64u);
+  const std::vector<uint32_t> values{0, 7, 8191, 3, 8190};
+  const PackedInts p = PackedInts::of(values);
+  EXPECT_EQ(p.width(), 13u);
+  for (size_t i = 0; i < values.size(); ++i) EXPECT_EQ(p[i], values[i]);
+}
+
+// The packed interval tree's stabbing queries against a scan of every interval: short and
+// long intervals (nodes with more than a leaf's worth around their centre, read through
+// their order by hi), empty ones, and positions and values up to 2^32 − 1 (records wider
+// than a word).
+TEST(TraversalStorage, IntervalTreeStabbing) {
+  Pcg32 rng(9);
+  for (const uint32_t span : {50u, 3000u, 0xFFFFFFF0u}) {
+    std::vector<IntervalTree::Interval> iv;
+    for (int i = 0; i < 4000; ++i) {
+      const uint32_t lo = rng.next() % span;
+      const uint32_t len = i % 3 == 0 ? rng.next() % (span / 2 + 1) : rng.next() % 8;
+      const uint32_t value = span > 1u << 20 ? rng.next() : uint32_t(i);
+      iv.push_back({lo, uint32_t(std::min<uint64_t>(uint64_t(lo) + len, span)), value});
+    }
+    const IntervalTree tree(iv);
+    size_t empty = 0;
+    for (const auto& i : iv) empty += i.lo >= i.hi;
+    EXPECT_EQ(tree.size(), iv.size() - empty);
+    std::vector<uint32_t> xs;
+    for (int k = 0; k < 400; ++k) xs.push_back(rng.next() % span);
+    for (const auto& i : iv) { xs.push_back(i.lo); xs.push_back(i.hi); if (i.lo > 0) xs.push_back(i.lo - 1); }
+    for (size_t k = 0; k < xs.size(); k += span > 100 ? 7 : 1) {
+      const uint32_t x = xs[k];
+      std::vector<uint32_t> want, got;
+      for (const auto& i : iv)
+        if (i.lo <= x && x < i.hi) want.push_back(i.value);
+      tree.stab(x, [&](uint32_t v) { got.push_back(v); });
+      std::sort(want.begin(), want.end());
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, want) << "span " << span << ", x = " << x;
+    }
+  }
+  const IntervalTree none(std::vector<IntervalTree::Interval>{{3, 3, 1}, {5, 2, 2}});
+  size_t calls = 0;
+  none.stab(3, [&](uint32_t) { ++calls; });
+  EXPECT_EQ(calls, 0u);
+  EXPECT_EQ(none.size(), 0u);
+}
 
 // Every committed scene but skew_bars (its own test: slow): the traversal equals the brute
 // force on every region of every light, and the oracle is needed beyond the first region
@@ -143,6 +220,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
     const Totals t = run(committed(name), name);
     EXPECT_EQ(t.mismatches, 0u) << name;
     EXPECT_EQ(t.tree_mismatches, 0u) << name;
+    EXPECT_EQ(t.exceptions, 0u) << name;  // the features rebuild every structure
     EXPECT_LE(t.fallback_fraction(), 0.06) << name;
     if (name == "cornell.gltf") {
       EXPECT_LE(t.fallbacks, 1u);
@@ -156,15 +234,17 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
 TEST(Traversal, SkewBars) {
   const Totals t = run(committed("skew_bars.gltf"), "skew_bars", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_EQ(t.exceptions, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.25);
   EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
-  // Large structures: the tree stores ~1/6 of them (measured 58 vs 362 bytes per region).
-  EXPECT_LE(double(t.bytes_traversal), 0.2 * double(t.bytes_materialized));
+  // Large structures: the tree stores 1/14 of them (measured 26.5 vs 362 bytes per region).
+  EXPECT_LE(double(t.bytes_traversal), 0.1 * double(t.bytes_materialized));
 }
 
 TEST(Traversal, RandomBoxes10) {
   const Totals t = run(random_boxes(10, 42 + 10), "random boxes 10");
   EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_EQ(t.exceptions, 0u);
   EXPECT_EQ(t.mismatches, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.1);
 }
@@ -173,12 +253,14 @@ TEST(Traversal, RandomBoxes10) {
 TEST(Traversal, RandomBoxes40) {
   const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
+  EXPECT_EQ(t.exceptions, 0u);
   EXPECT_LE(double(t.mismatches), 0.01 * double(t.regions));
   EXPECT_LE(t.fallback_fraction(), 0.1);
-  // Measured 42 vs 152 bytes per region (0.28; 0.24 counting malloc's overhead): about
-  // three features change per crossing, so ~3 packed intervals (8 bytes) per region plus
-  // the feature table and the preorder index — short of the 1/5 target on this scene.
-  EXPECT_LE(double(t.bytes_traversal), 0.3 * double(t.bytes_materialized));
+  // The target is 1/5. Measured 17.1 vs 152 bytes per region (0.11; 0.095 counting malloc's
+  // overhead): about three features change per crossing, so ~2.8 intervals of 38 bits per
+  // region (13.1 bytes), plus the feature table (1.5), the preorder index (1.6, 13 bits) and
+  // the tree's nodes (0.8).
+  EXPECT_LE(double(t.bytes_traversal), 0.15 * double(t.bytes_materialized));
   std::printf("random boxes 40: traversal %.1f bytes/region, materialized %.1f (%.1f with malloc): ratio %.2f (%.2f)\n",
               double(t.bytes_traversal) / t.regions, double(t.bytes_materialized) / t.regions,
               double(t.bytes_materialized_heap) / t.regions, double(t.bytes_traversal) / t.bytes_materialized,

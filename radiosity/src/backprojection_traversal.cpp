@@ -1260,26 +1260,15 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // Features of every region, interned.
   const auto t_tree = Clock::now();
   std::unordered_map<FeatureKey, uint32_t, FeatureHash> intern;
+  std::vector<Feature> table;
   std::vector<std::vector<uint32_t>> feats(r);
   for (size_t i = 0; i < r; ++i) {
     for (const FeatureKey& f : features_of(materialized_[i])) {
-      auto [it, fresh] = intern.emplace(f, uint32_t(features_.size()));
-      if (fresh) features_.push_back({f.a, f.b, f.c, f.k});
+      auto [it, fresh] = intern.emplace(f, uint32_t(table.size()));
+      if (fresh) table.push_back({f.a, f.b, f.c, f.k});
       feats[i].push_back(it->second);
     }
     std::sort(feats[i].begin(), feats[i].end());
-  }
-  // Regions the features cannot rebuild unambiguously keep their structure whole.
-  {
-    std::vector<char> exception(r, 0);
-    tbb::parallel_for(size_t(0), r, [&](size_t i) {
-      std::vector<Feature> fs;
-      for (uint32_t f : feats[i]) fs.push_back(features_[f]);
-      Structure s;
-      exception[i] = !rebuild(fs, s) || s != materialized_[i];
-    });
-    for (size_t i = 0; i < r; ++i)
-      if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
   }
   // Spanning forest of least total change (Kruskal): between adjacent regions, and between
   // regions next to each other in the order of their feature sets (alike structures on
@@ -1331,9 +1320,9 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     }
   }
   // Preorder, and the intervals over which each feature is present.
-  preorder_.assign(r, 0);
+  std::vector<uint32_t> preorder(r, 0);
   std::vector<IntervalTree::Interval> intervals;
-  std::vector<uint32_t> open(features_.size(), kNone);
+  std::vector<uint32_t> open(table.size(), kNone);
   static const std::vector<uint32_t> kEmpty;
   uint32_t counter = 0;
   struct Frame { int id; size_t child; };
@@ -1345,7 +1334,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   for (int root : top) {
     std::vector<Frame> stack{{root, 0}};
     auto enter = [&](int id) {
-      preorder_[id] = counter;
+      preorder[id] = counter;
       const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
       diff(up, feats[id], gone);
       for (uint32_t f : gone) {
@@ -1381,16 +1370,53 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   }
   stats_.intervals = intervals.size();
   tree_ = IntervalTree(std::move(intervals));
-  stats_.features = features_.size();
+  preorder_ = PackedInts::of(preorder);
+  // The feature table over the distinct generators.
+  for (const Feature& f : table)
+    for (uint32_t g : {f.a, f.b, f.c})
+      if (g != kNone) generators_.push_back(g);
+  std::sort(generators_.begin(), generators_.end());
+  generators_.erase(std::unique(generators_.begin(), generators_.end()), generators_.end());
+  generators_.shrink_to_fit();
+  generator_bits_ = bits_for(generators_.size());
+  uint32_t max_k = 0;
+  for (const Feature& f : table) max_k = std::max(max_k, f.k);
+  occurrence_bits_ = bits_for(max_k);
+  features_.reserve(table.size() * (3 * generator_bits_ + occurrence_bits_));
+  auto index_of = [&](uint32_t g) {
+    if (g == kNone) return uint64_t(generators_.size());
+    return uint64_t(std::lower_bound(generators_.begin(), generators_.end(), g) - generators_.begin());
+  };
+  for (const Feature& f : table) {
+    features_.append(index_of(f.a), generator_bits_);
+    features_.append(index_of(f.b), generator_bits_);
+    features_.append(index_of(f.c), generator_bits_);
+    features_.append(f.k, occurrence_bits_);
+  }
+  // Regions the stored features do not rebuild (ambiguous, or not their structure) keep it
+  // whole: checked through the very query that answers them.
+  {
+    std::vector<char> exception(r, 0);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) {
+      Structure s;
+      exception[i] = !from_tree(int(i), s) || s != materialized_[i];
+    });
+    for (size_t i = 0; i < r; ++i)
+      if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
+  }
+  stats_.features = table.size();
   stats_.exceptions = exceptions_.size();
   for (size_t i = 0; i < r; ++i) {
     stats_.bytes_materialized += structure_bytes(materialized_[i]);
     stats_.bytes_materialized_heap += structure_heap_bytes(materialized_[i]);
   }
+  // Everything structure() reads, the members' own bytes included.
   stats_.bytes_intervals = tree_.bytes_intervals();
   stats_.bytes_tree_nodes = tree_.bytes_nodes();
-  stats_.bytes_features = features_.capacity() * sizeof(Feature);
-  stats_.bytes_index = preorder_.capacity() * sizeof(uint32_t);
+  stats_.bytes_features = sizeof(generators_) + generators_.capacity() * sizeof(uint32_t) + sizeof(features_) +
+                          features_.bytes() + sizeof(generator_bits_) + sizeof(occurrence_bits_);
+  stats_.bytes_index = sizeof(preorder_) + preorder_.bytes();
+  stats_.bytes_exceptions = sizeof(exceptions_);
   for (const auto& [id, s] : exceptions_) stats_.bytes_exceptions += sizeof(int) + structure_bytes(s) + 16;
   stats_.bytes_traversal = stats_.bytes_intervals + stats_.bytes_tree_nodes + stats_.bytes_features +
                            stats_.bytes_index + stats_.bytes_exceptions;
@@ -1418,23 +1444,29 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   }
 }
 
+BackprojectionTraversal::Feature BackprojectionTraversal::feature(uint32_t f) const {
+  const unsigned gb = generator_bits_;
+  const size_t at = size_t(f) * (3 * gb + occurrence_bits_);
+  auto generator = [&](size_t i) {
+    const uint64_t x = features_.get(i, gb);
+    return x < generators_.size() ? generators_[x] : kNone;
+  };
+  return {generator(at), generator(at + gb), generator(at + 2 * gb), uint32_t(features_.get(at + 3 * gb, occurrence_bits_))};
+}
+
+bool BackprojectionTraversal::from_tree(int id, Structure& out) const {
+  // rebuild() sorts the features by their full key, distinct within a region: the order
+  // the tree reports them in does not matter.
+  std::vector<Feature> fs;
+  fs.reserve(64);
+  tree_.stab(uint32_t(preorder_[id]), [&](uint32_t f) { fs.push_back(feature(f)); });
+  return rebuild(fs, out);
+}
+
 Structure BackprojectionTraversal::structure(int id) const {
   if (auto it = exceptions_.find(id); it != exceptions_.end()) return it->second;
-  // In feature-id order, as when the build checked that the features rebuild it.
-  uint32_t ids[256];
-  size_t n = 0;
-  std::vector<uint32_t> more;
-  tree_.stab(preorder_[id], [&](uint32_t f) {
-    if (n < 256) ids[n++] = f;
-    else more.push_back(f);
-  });
-  more.insert(more.end(), ids, ids + n);
-  std::sort(more.begin(), more.end());
-  std::vector<Feature> fs;
-  fs.reserve(more.size());
-  for (uint32_t f : more) fs.push_back(features_[f]);
   Structure s;
-  rebuild(fs, s);
+  from_tree(id, s);
   return s;
 }
 

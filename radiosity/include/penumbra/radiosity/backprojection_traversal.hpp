@@ -16,8 +16,10 @@
 // the number of features that differ) over the region adjacency and over regions alike in
 // structure; every feature of a structure (a dart g → next, and for a generator occurring
 // twice its predecessor too) lives over a few preorder intervals, and a region's structure
-// is the stabbing query at its index, O(log r + size). The materialized structures can be
-// kept as a cache.
+// is the stabbing query at its index, O(log r + size). Intervals, nodes, the feature table
+// and the index are bit-packed (packed_bits.hpp): ~17 bytes per region on 40 random boxes
+// against ~150 for the structures themselves. The materialized structures can be kept as a
+// cache.
 #pragma once
 #include <cstdint>
 #include <unordered_map>
@@ -25,6 +27,7 @@
 
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/interval_tree.hpp"
+#include "penumbra/radiosity/packed_bits.hpp"
 
 namespace penumbra {
 
@@ -86,7 +89,7 @@ class BackprojectionTraversal {
   std::vector<Structure> take_materialized() { return std::move(materialized_); }
 
   /// The region's index in the walk (the preorder of the spanning tree).
-  uint32_t walk_index(int id) const { return preorder_[id]; }
+  uint32_t walk_index(int id) const { return uint32_t(preorder_[id]); }
   /// The neighbour whose structure the walk changed into `id`'s, -1 for roots and fallbacks.
   int derived_from(int id) const { return derived_from_[id]; }
   const TraversalStats& stats() const { return stats_; }
@@ -95,14 +98,23 @@ class BackprojectionTraversal {
   struct Feature {
     uint32_t a, b, c, k;  ///< packed generators (c = none for a dart a → b), occurrence k
   };
-  std::vector<Feature> features_;
-  std::vector<uint32_t> preorder_;
-  std::vector<int> derived_from_;
+  // The feature table, bit-packed: per feature the indices of a, b and c among the distinct
+  // generators (c = their count for none) and k, at the widths the largest need (a few
+  // hundred generators: 4 bytes a feature instead of 16).
+  std::vector<uint32_t> generators_;  ///< packed generators, sorted
+  BitVector features_;
+  unsigned generator_bits_ = 1, occurrence_bits_ = 1;
+  PackedInts preorder_;               ///< region id → index in the walk, log2(r) bits each
+  std::vector<int> derived_from_;     ///< diagnostics only (not part of the storage)
   IntervalTree tree_;
   std::unordered_map<int, Structure> exceptions_;  ///< regions the features cannot rebuild
   std::vector<Structure> materialized_;
   TraversalStats stats_;
 
+  Feature feature(uint32_t f) const;
+  /// The structure the tree's features rebuild for region `id` (exceptions not consulted);
+  /// false if they do not rebuild it unambiguously.
+  bool from_tree(int id, Structure& out) const;
   static bool rebuild(const std::vector<Feature>& fs, Structure& out);
 };
 
