@@ -1319,17 +1319,38 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       }
     }
   }
-  // Preorder, and the intervals over which each feature is present.
-  std::vector<uint32_t> preorder(r, 0);
-  std::vector<IntervalTree::Interval> intervals;
-  std::vector<uint32_t> open(table.size(), kNone);
-  static const std::vector<uint32_t> kEmpty;
-  uint32_t counter = 0;
-  struct Frame { int id; size_t child; };
+  // Preorder, and the intervals over which each feature is present. An interval closed at
+  // index i and reopened at i goes on (siblings that both gain a feature share one); to
+  // make that common, siblings are visited in the order of what they gain.
   auto diff = [](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y, std::vector<uint32_t>& only_x) {
     only_x.clear();
     std::set_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(only_x));
   };
+  static const std::vector<uint32_t> kEmpty;
+  {
+    std::vector<std::vector<uint32_t>> gains(r);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) { diff(feats[i], parent[i] >= 0 ? feats[parent[i]] : kEmpty, gains[i]); });
+    auto by_gain = [&](int x, int y) { return gains[x] < gains[y] || (gains[x] == gains[y] && x < y); };
+    for (auto& c : children) std::sort(c.begin(), c.end(), by_gain);
+    std::sort(top.begin(), top.end(), by_gain);
+  }
+  std::vector<uint32_t> preorder(r, 0);
+  std::vector<IntervalTree::Interval> intervals;
+  std::vector<uint32_t> open(table.size(), kNone), closed(table.size(), kNone);
+  uint32_t counter = 0;
+  auto flush = [&](uint32_t f) {
+    if (open[f] < closed[f]) intervals.push_back({open[f], closed[f], f});
+    open[f] = closed[f] = kNone;
+  };
+  auto close = [&](uint32_t f) {
+    if (open[f] != kNone) closed[f] = counter;
+  };
+  auto start = [&](uint32_t f) {
+    if (closed[f] == counter) { closed[f] = kNone; return; }  // the interval goes on
+    if (closed[f] != kNone) flush(f);
+    open[f] = counter;
+  };
+  struct Frame { int id; size_t child; };
   std::vector<uint32_t> gone, born;
   for (int root : top) {
     std::vector<Frame> stack{{root, 0}};
@@ -1337,23 +1358,17 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       preorder[id] = counter;
       const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
       diff(up, feats[id], gone);
-      for (uint32_t f : gone) {
-        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
-        open[f] = kNone;
-      }
+      for (uint32_t f : gone) close(f);
       diff(feats[id], up, born);
-      for (uint32_t f : born) open[f] = counter;
+      for (uint32_t f : born) start(f);
       ++counter;
     };
     auto leave = [&](int id) {
       const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
       diff(feats[id], up, born);
-      for (uint32_t f : born) {
-        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
-        open[f] = kNone;
-      }
+      for (uint32_t f : born) close(f);
       diff(up, feats[id], gone);
-      for (uint32_t f : gone) open[f] = counter;
+      for (uint32_t f : gone) start(f);
     };
     enter(root);
     while (!stack.empty()) {
@@ -1368,6 +1383,8 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       }
     }
   }
+  for (uint32_t f = 0; f < uint32_t(table.size()); ++f)
+    if (closed[f] != kNone) flush(f);
   stats_.intervals = intervals.size();
   tree_ = IntervalTree(std::move(intervals));
   preorder_ = PackedInts::of(preorder);
