@@ -107,12 +107,25 @@ void bench_traversal(const std::string& name, const Scene& scene) {
   size_t bad = 0;
   for (size_t i = 0; i < st.regions; ++i) bad += tr.structure(int(i)) != tr.materialized(int(i));
   const double stab_us = 1e6 * since(t0) / r;
-  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu\n",
-              name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.seconds, st.seconds_oracle,
+  // A digest of every region's structure and of where the walk derived it from: equal
+  // digests mean the same results (to compare builds that should not change them).
+  uint64_t digest = 0xcbf29ce484222325ull;
+  auto mix = [&](uint64_t v) { digest = (digest ^ v) * 0x100000001b3ull; };
+  for (size_t i = 0; i < st.regions; ++i) {
+    mix(uint64_t(int64_t(tr.derived_from(int(i)))));
+    for (const auto& c : tr.materialized(int(i))) {
+      mix(c.size());
+      for (const Generator& g : c) mix((uint64_t(g.kind) << 32) | uint32_t(g.id));
+    }
+  }
+  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %6zu %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu %016llx\n",
+              name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.candidates, st.seconds,
+              st.seconds_oracle,
               st.bytes_intervals / r, st.bytes_tree_nodes / r, st.bytes_features / r, st.bytes_index / r,
               st.bytes_exceptions / r, st.bytes_traversal / r, st.bytes_materialized / r, st.bytes_materialized_heap / r,
               double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized, 1)),
-              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized_heap, 1)), stab_us, bad);
+              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized_heap, 1)), stab_us, bad,
+              (unsigned long long)digest);
   std::fflush(stdout);
 }
 
@@ -164,10 +177,11 @@ int main(int argc, char** argv) {
     std::printf("Region structures by traversal, light 0, 2 cores. s = the walk and the tree (of which the oracle,\n"
                 "summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
                 "structures kept whole, their total; the materialized structures (and with malloc's overhead);\n"
-                "stab = µs per stabbing query; bad = queries that differ from the materialized structure.\n\n");
-    std::printf("%-28s %7s %5s %5s %5s %5s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s\n", "scene",
-                "regions", "roots", "fallb", "arbit", "2step", "s", "oracle s", "intv", "nodes", "feat", "index", "whole",
-                "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad");
+                "stab = µs per stabbing query; bad = queries that differ from the materialized structure; cands =\n"
+                "candidate structures validated; digest: of every region's structure and derived_from.\n\n");
+    std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %16s\n",
+                "scene", "regions", "roots", "fallb", "arbit", "2step", "cands", "s", "oracle s", "intv", "nodes", "feat",
+                "index", "whole", "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad", "digest");
     for (const auto& path : scenes) bench_traversal(fs::relative(path, root).string(), load_gltf(path));
     for (int n : boxes) bench_traversal("random boxes " + std::to_string(n), random_boxes(n, 42 + n));
     return 0;
