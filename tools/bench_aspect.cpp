@@ -100,7 +100,15 @@ void bench_traversal(const std::string& name, const Scene& scene) {
   AspectGraphOptions go;
   go.brute_force_structures = false;
   const AspectGraph g(scene.mesh, scene.lights[0].polygon, go);
+  // CPU seconds too: on a shared machine they vary much less than the wall time.
+  auto cpu = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  const double cpu0 = cpu();
   const BackprojectionTraversal tr(g);
+  const double cpu_s = cpu() - cpu0;
   const TraversalStats& st = tr.stats();
   const double r = double(std::max<size_t>(st.regions, 1));
   const auto t0 = Clock::now();
@@ -118,8 +126,8 @@ void bench_traversal(const std::string& name, const Scene& scene) {
       for (const Generator& g : c) mix((uint64_t(g.kind) << 32) | uint32_t(g.id));
     }
   }
-  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %6zu %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu %016llx\n",
-              name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.candidates, st.seconds,
+  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %6zu %8.3f %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu %016llx\n",
+              name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.candidates, st.seconds, cpu_s,
               st.seconds_oracle,
               st.bytes_intervals / r, st.bytes_tree_nodes / r, st.bytes_features / r, st.bytes_index / r,
               st.bytes_exceptions / r, st.bytes_traversal / r, st.bytes_materialized / r, st.bytes_materialized_heap / r,
@@ -174,13 +182,13 @@ int main(int argc, char** argv) {
       }
   std::sort(scenes.begin(), scenes.end());
   if (traversal) {
-    std::printf("Region structures by traversal, light 0, 2 cores. s = the walk and the tree (of which the oracle,\n"
-                "summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
+    std::printf("Region structures by traversal, light 0, 2 cores. s = the walk and the tree, cpu s = its CPU time\n"
+                "over all threads, oracle s = the oracle's part (summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
                 "structures kept whole, their total; the materialized structures (and with malloc's overhead);\n"
                 "stab = µs per stabbing query; bad = queries that differ from the materialized structure; cands =\n"
                 "candidate structures validated; digest: of every region's structure and derived_from.\n\n");
-    std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %16s\n",
-                "scene", "regions", "roots", "fallb", "arbit", "2step", "cands", "s", "oracle s", "intv", "nodes", "feat",
+    std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %16s\n",
+                "scene", "regions", "roots", "fallb", "arbit", "2step", "cands", "s", "cpu s", "oracle s", "intv", "nodes", "feat",
                 "index", "whole", "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad", "digest");
     for (const auto& path : scenes) bench_traversal(fs::relative(path, root).string(), load_gltf(path));
     for (int n : boxes) bench_traversal("random boxes " + std::to_string(n), random_boxes(n, 42 + n));
