@@ -1260,26 +1260,15 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // Features of every region, interned.
   const auto t_tree = Clock::now();
   std::unordered_map<FeatureKey, uint32_t, FeatureHash> intern;
+  std::vector<Feature> table;
   std::vector<std::vector<uint32_t>> feats(r);
   for (size_t i = 0; i < r; ++i) {
     for (const FeatureKey& f : features_of(materialized_[i])) {
-      auto [it, fresh] = intern.emplace(f, uint32_t(features_.size()));
-      if (fresh) features_.push_back({f.a, f.b, f.c, f.k});
+      auto [it, fresh] = intern.emplace(f, uint32_t(table.size()));
+      if (fresh) table.push_back({f.a, f.b, f.c, f.k});
       feats[i].push_back(it->second);
     }
     std::sort(feats[i].begin(), feats[i].end());
-  }
-  // Regions the features cannot rebuild unambiguously keep their structure whole.
-  {
-    std::vector<char> exception(r, 0);
-    tbb::parallel_for(size_t(0), r, [&](size_t i) {
-      std::vector<Feature> fs;
-      for (uint32_t f : feats[i]) fs.push_back(features_[f]);
-      Structure s;
-      exception[i] = !rebuild(fs, s) || s != materialized_[i];
-    });
-    for (size_t i = 0; i < r; ++i)
-      if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
   }
   // Spanning forest of least total change (Kruskal): between adjacent regions, and between
   // regions next to each other in the order of their feature sets (alike structures on
@@ -1330,41 +1319,56 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       }
     }
   }
-  // Preorder, and the intervals over which each feature is present.
-  preorder_.assign(r, 0);
-  std::vector<IntervalTree::Interval> intervals;
-  std::vector<uint32_t> open(features_.size(), kNone);
-  static const std::vector<uint32_t> kEmpty;
-  uint32_t counter = 0;
-  struct Frame { int id; size_t child; };
+  // Preorder, and the intervals over which each feature is present. An interval closed at
+  // index i and reopened at i goes on (siblings that both gain a feature share one); to
+  // make that common, siblings are visited in the order of what they gain.
   auto diff = [](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y, std::vector<uint32_t>& only_x) {
     only_x.clear();
     std::set_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(only_x));
   };
+  static const std::vector<uint32_t> kEmpty;
+  {
+    std::vector<std::vector<uint32_t>> gains(r);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) { diff(feats[i], parent[i] >= 0 ? feats[parent[i]] : kEmpty, gains[i]); });
+    auto by_gain = [&](int x, int y) { return gains[x] < gains[y] || (gains[x] == gains[y] && x < y); };
+    for (auto& c : children) std::sort(c.begin(), c.end(), by_gain);
+    std::sort(top.begin(), top.end(), by_gain);
+  }
+  std::vector<uint32_t> preorder(r, 0);
+  std::vector<IntervalTree::Interval> intervals;
+  std::vector<uint32_t> open(table.size(), kNone), closed(table.size(), kNone);
+  uint32_t counter = 0;
+  auto flush = [&](uint32_t f) {
+    if (open[f] < closed[f]) intervals.push_back({open[f], closed[f], f});
+    open[f] = closed[f] = kNone;
+  };
+  auto close = [&](uint32_t f) {
+    if (open[f] != kNone) closed[f] = counter;
+  };
+  auto start = [&](uint32_t f) {
+    if (closed[f] == counter) { closed[f] = kNone; return; }  // the interval goes on
+    if (closed[f] != kNone) flush(f);
+    open[f] = counter;
+  };
+  struct Frame { int id; size_t child; };
   std::vector<uint32_t> gone, born;
   for (int root : top) {
     std::vector<Frame> stack{{root, 0}};
     auto enter = [&](int id) {
-      preorder_[id] = counter;
+      preorder[id] = counter;
       const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
       diff(up, feats[id], gone);
-      for (uint32_t f : gone) {
-        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
-        open[f] = kNone;
-      }
+      for (uint32_t f : gone) close(f);
       diff(feats[id], up, born);
-      for (uint32_t f : born) open[f] = counter;
+      for (uint32_t f : born) start(f);
       ++counter;
     };
     auto leave = [&](int id) {
       const auto& up = parent[id] >= 0 ? feats[parent[id]] : kEmpty;
       diff(feats[id], up, born);
-      for (uint32_t f : born) {
-        if (open[f] != kNone && open[f] < counter) intervals.push_back({open[f], counter, f});
-        open[f] = kNone;
-      }
+      for (uint32_t f : born) close(f);
       diff(up, feats[id], gone);
-      for (uint32_t f : gone) open[f] = counter;
+      for (uint32_t f : gone) start(f);
     };
     enter(root);
     while (!stack.empty()) {
@@ -1379,17 +1383,60 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       }
     }
   }
+  for (uint32_t f = 0; f < uint32_t(table.size()); ++f)
+    if (closed[f] != kNone) flush(f);
   stats_.intervals = intervals.size();
   tree_ = IntervalTree(std::move(intervals));
-  stats_.features = features_.size();
+  preorder_ = PackedInts::of(preorder);
+  // The feature table over the distinct generators.
+  for (const Feature& f : table)
+    for (uint32_t g : {f.a, f.b, f.c})
+      if (g != kNone) generators_.push_back(g);
+  std::sort(generators_.begin(), generators_.end());
+  generators_.erase(std::unique(generators_.begin(), generators_.end()), generators_.end());
+  generators_.shrink_to_fit();
+  generator_bits_ = bits_for(generators_.size());
+  uint32_t max_k = 0;
+  for (const Feature& f : table) max_k = std::max(max_k, f.k);
+  occurrence_bits_ = bits_for(max_k);
+  features_.reserve(table.size() * (3 * generator_bits_ + occurrence_bits_));
+  auto index_of = [&](uint32_t g) {
+    if (g == kNone) return uint64_t(generators_.size());
+    return uint64_t(std::lower_bound(generators_.begin(), generators_.end(), g) - generators_.begin());
+  };
+  for (const Feature& f : table) {
+    features_.append(index_of(f.a), generator_bits_);
+    features_.append(index_of(f.b), generator_bits_);
+    features_.append(index_of(f.c), generator_bits_);
+    features_.append(f.k, occurrence_bits_);
+  }
+  // Regions the stored features do not rebuild (ambiguous, or not their structure) keep it
+  // whole: checked through the very query that answers them.
+  {
+    std::vector<char> exception(r, 0);
+    tbb::parallel_for(size_t(0), r, [&](size_t i) {
+      Structure s;
+      exception[i] = !from_tree(int(i), s) || s != materialized_[i];
+    });
+    for (size_t i = 0; i < r; ++i)
+      if (exception[i]) exceptions_.emplace(int(i), materialized_[i]);
+  }
+  stats_.features = table.size();
   stats_.exceptions = exceptions_.size();
   for (size_t i = 0; i < r; ++i) {
     stats_.bytes_materialized += structure_bytes(materialized_[i]);
     stats_.bytes_materialized_heap += structure_heap_bytes(materialized_[i]);
   }
-  stats_.bytes_traversal = tree_.bytes() + features_.capacity() * sizeof(Feature) +
-                           preorder_.capacity() * sizeof(uint32_t);
-  for (const auto& [id, s] : exceptions_) stats_.bytes_traversal += sizeof(int) + structure_bytes(s) + 16;
+  // Everything structure() reads, the members' own bytes included.
+  stats_.bytes_intervals = tree_.bytes_intervals();
+  stats_.bytes_tree_nodes = tree_.bytes_nodes();
+  stats_.bytes_features = sizeof(generators_) + generators_.capacity() * sizeof(uint32_t) + sizeof(features_) +
+                          features_.bytes() + sizeof(generator_bits_) + sizeof(occurrence_bits_);
+  stats_.bytes_index = sizeof(preorder_) + preorder_.bytes();
+  stats_.bytes_exceptions = sizeof(exceptions_);
+  for (const auto& [id, s] : exceptions_) stats_.bytes_exceptions += sizeof(int) + structure_bytes(s) + 16;
+  stats_.bytes_traversal = stats_.bytes_intervals + stats_.bytes_tree_nodes + stats_.bytes_features +
+                           stats_.bytes_index + stats_.bytes_exceptions;
   (void)t_tree;
   stats_.seconds = since(t_start);
 
@@ -1414,23 +1461,29 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   }
 }
 
+BackprojectionTraversal::Feature BackprojectionTraversal::feature(uint32_t f) const {
+  const unsigned gb = generator_bits_;
+  const size_t at = size_t(f) * (3 * gb + occurrence_bits_);
+  auto generator = [&](size_t i) {
+    const uint64_t x = features_.get(i, gb);
+    return x < generators_.size() ? generators_[x] : kNone;
+  };
+  return {generator(at), generator(at + gb), generator(at + 2 * gb), uint32_t(features_.get(at + 3 * gb, occurrence_bits_))};
+}
+
+bool BackprojectionTraversal::from_tree(int id, Structure& out) const {
+  // rebuild() sorts the features by their full key, distinct within a region: the order
+  // the tree reports them in does not matter.
+  std::vector<Feature> fs;
+  fs.reserve(64);
+  tree_.stab(uint32_t(preorder_[id]), [&](uint32_t f) { fs.push_back(feature(f)); });
+  return rebuild(fs, out);
+}
+
 Structure BackprojectionTraversal::structure(int id) const {
   if (auto it = exceptions_.find(id); it != exceptions_.end()) return it->second;
-  // In feature-id order, as when the build checked that the features rebuild it.
-  uint32_t ids[256];
-  size_t n = 0;
-  std::vector<uint32_t> more;
-  tree_.stab(preorder_[id], [&](uint32_t f) {
-    if (n < 256) ids[n++] = f;
-    else more.push_back(f);
-  });
-  more.insert(more.end(), ids, ids + n);
-  std::sort(more.begin(), more.end());
-  std::vector<Feature> fs;
-  fs.reserve(more.size());
-  for (uint32_t f : more) fs.push_back(features_[f]);
   Structure s;
-  rebuild(fs, s);
+  from_tree(id, s);
   return s;
 }
 
