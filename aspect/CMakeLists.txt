@@ -7,6 +7,7 @@ add_library(penumbra_aspect
   src/structure.cpp
   src/ev_caster.cpp
   src/eee_caster.cpp
+  src/face_crossings.cpp
   src/snap_rounding.cpp
   src/aspect_graph.cpp
 )

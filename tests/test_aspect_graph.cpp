@@ -199,6 +199,46 @@ TEST(AspectGraph, SkewBarsIrradianceAgreesAlmostEverywhere) {
   EXPECT_LE(a.sum_error, 1e-6 * a.sum_f);
 }
 
+TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {
+  // A box pushed 0.2 into the floor (its solids interpenetrate) under a square light. Where
+  // its four sides pass through the floor, the floor's points inside the footprint are in
+  // the box and dark; the sides' points below the floor are dark too — D0 curves that no
+  // EV or EEE surface gives (the box's bottom edges are under the floor and touch nothing).
+  // Derived: the floor receives 4 crossing faces (the sides) and each side receives the
+  // floor: 8 (receiver, crossing face) pairs, each on the line y = 0; every point agrees
+  // with the brute force.
+  TriangleSoup s;
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, 0);  // floor, up
+  const double X = 0.3, y0 = -0.2, y1 = 0.3;
+  auto V = [](double x, double y, double z) { return Vec3{x, y, z}; };
+  add_quad(s, V(-X, y1, -X), V(-X, y1, X), V(X, y1, X), V(X, y1, -X), 0);  // top
+  add_quad(s, V(-X, y0, -X), V(X, y0, -X), V(X, y0, X), V(-X, y0, X), 0);  // bottom
+  add_quad(s, V(-X, y0, X), V(X, y0, X), V(X, y1, X), V(-X, y1, X), 0);    // +z
+  add_quad(s, V(X, y0, -X), V(-X, y0, -X), V(-X, y1, -X), V(X, y1, -X), 0);  // -z
+  add_quad(s, V(X, y0, X), V(X, y0, -X), V(X, y1, -X), V(X, y1, X), 0);    // +x
+  add_quad(s, V(-X, y0, -X), V(-X, y0, X), V(-X, y1, X), V(-X, y1, -X), 0);  // -x
+  add_quad(s, {-0.25, 2, -0.25}, {0.25, 2, -0.25}, {0.25, 2, 0.25}, {-0.25, 2, 0.25}, 1);  // light, down
+  const Polyhedra mesh = build_polyhedra(s);
+  int light = -1;
+  for (int f = 0; f < int(mesh.faces.size()); ++f)
+    if (mesh.faces[f].normal.y < -0.5 && mesh.faces[f].offset < -1) light = f;
+  ASSERT_GE(light, 0);
+  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+  std::set<std::pair<int, int>> pairs;
+  for (const Curve& c : g.curves()) {
+    if (c.kind != SurfaceKind::face_crossing) continue;
+    EXPECT_EQ(c.order, Order::d0);
+    EXPECT_NEAR(c.a.y, 0, 1e-12);
+    EXPECT_NEAR(c.b.y, 0, 1e-12);
+    pairs.insert({c.face, c.generators[0].id});
+  }
+  EXPECT_EQ(pairs.size(), 8u);
+  EXPECT_EQ(g.stats().cast.surfaces[int(SurfaceKind::face_crossing)], 8);
+  const Agreement a = agreement(mesh, g, 1000, 9);
+  EXPECT_EQ(a.same, a.points);
+  EXPECT_LT(a.max_error, 1e-9);
+}
+
 TEST(AspectGraph, NoSpuriousCurvesBetweenRegions) {
   // Regions on either side of an arrangement edge have different structures: a curve that
   // changes nothing would be a spurious surface (or two regions that should be one).

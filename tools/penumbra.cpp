@@ -495,7 +495,7 @@ int cmd_mesh(int argc, char** argv) {
       std::fprintf(stderr, "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges, "
                    "%zu dangling curve ends\n", lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices,
                    st.arrangement_edges, st.dangling_ends);
-      for (int kind = 0; kind < 5; ++kind)
+      for (int kind = 0; kind < kSurfaceKinds; ++kind)
         std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
                      to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);
 

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "penumbra/aspect/eee_caster.hpp"
+#include "penumbra/aspect/face_crossings.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 #include "penumbra/aspect/snap_rounding.hpp"
 
@@ -78,6 +79,8 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
   const auto eee = cast_eee_surfaces(mesh, light, options.eee, &stats_.cast);
   curves_.insert(curves_.end(), eee.begin(), eee.end());
+  const auto crossings = cast_face_crossings(mesh, light, &stats_.cast);
+  curves_.insert(curves_.end(), crossings.begin(), crossings.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
   report("cast", 1, 1);

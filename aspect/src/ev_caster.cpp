@@ -20,6 +20,7 @@ const char* to_string(SurfaceKind k) {
     case SurfaceKind::ev_scene: return "EV scene";
     case SurfaceKind::eee_light_edge: return "EEE light-edge";
     case SurfaceKind::eee_scene: return "EEE scene";
+    case SurfaceKind::face_crossing: return "face crossing";
   }
   return "?";
 }

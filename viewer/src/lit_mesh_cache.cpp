@@ -92,7 +92,7 @@ bool consistent(const LitMesh& m, uint32_t lights) {
       if (v >= nv) return false;
   for (const LitCurve& c : m.curves)
     if (c.face < 0 || size_t(c.face) >= nf || c.light < 0 || uint32_t(c.light) >= lights ||
-        c.kind > SurfaceKind::eee_scene || c.order > Order::d2)
+        c.kind > SurfaceKind::face_crossing || c.order > Order::d2)
       return false;
   return true;
 }

@@ -25,7 +25,11 @@ enum class SurfaceKind : unsigned char {
                      ///< edge-on and the silhouette passes from one of its edges to another
   eee_light_edge,    ///< ⟨σ edge, scene edge, scene edge⟩
   eee_scene,         ///< three scene edges
+  face_crossing,     ///< a face passing through the receiver (interpenetrating solids): D0
 };
+
+/// The number of SurfaceKind values (stats arrays).
+constexpr int kSurfaceKinds = 6;
 
 /// Across the curve the irradiance is discontinuous in value (D0: contact with the receiver),
 /// in first derivative (D1: two defining edges parallel) or in second derivative (D2).

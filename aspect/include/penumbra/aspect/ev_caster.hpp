@@ -18,11 +18,11 @@
 namespace penumbra {
 
 struct CastStats {
-  long long candidates[5] = {};   ///< examined, per SurfaceKind
-  long long surfaces[5] = {};     ///< that exist (produce at least one curve), per kind
-  long long curves[5] = {};       ///< curve pieces, per kind
+  long long candidates[kSurfaceKinds] = {};   ///< examined, per SurfaceKind
+  long long surfaces[kSurfaceKinds] = {};     ///< that exist (produce at least one curve), per kind
+  long long curves[kSurfaceKinds] = {};       ///< curve pieces, per kind
   void add(const CastStats& o) {
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < kSurfaceKinds; ++k) {
       candidates[k] += o.candidates[k]; surfaces[k] += o.surfaces[k]; curves[k] += o.curves[k];
     }
   }

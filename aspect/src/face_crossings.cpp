@@ -1,0 +1,92 @@
+#include "penumbra/aspect/face_crossings.hpp"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace penumbra {
+namespace {
+
+using K = CGAL::Epeck;
+
+K::Point_3 exact(Vec3 p) { return {p.x, p.y, p.z}; }
+Vec3 approx(const K::Point_3& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())}; }
+
+bool share_vertex(const Face& f, const Face& g) {
+  for (const auto& lf : f.loops)
+    for (int v : lf)
+      for (const auto& lg : g.loops)
+        if (std::find(lg.begin(), lg.end(), v) != lg.end()) return true;
+  return false;
+}
+
+// Whether the segment lies along one of the face's edges: a face resting on another (a box's
+// side meeting the floor along its bottom edge) touches it there — contact, given by the EV
+// surfaces of that edge — and two faces meeting at a corner cross along a border; neither
+// is a face passing through the other.
+bool on_border(const Polyhedra& mesh, const Face& face, const K::Segment_3& s) {
+  for (const auto& loop : face.loops)
+    for (size_t k = 0; k < loop.size(); ++k) {
+      const K::Point_3 p = exact(mesh.vertices[loop[k]]), q = exact(mesh.vertices[loop[(k + 1) % loop.size()]]);
+      if (CGAL::collinear(p, q, s.source()) && CGAL::collinear(p, q, s.target())) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats) {
+  const int n = int(mesh.faces.size());
+  tbb::combinable<std::vector<Curve>> found;
+  tbb::combinable<CastStats> local;
+  tbb::parallel_for(0, n, [&](int f) {
+    if (f == light.face) return;
+    const Face& F = mesh.faces[f];
+    std::vector<K::Triangle_3> tf;
+    for (const auto& t : F.triangles)
+      tf.emplace_back(exact(mesh.vertices[t[0]]), exact(mesh.vertices[t[1]]), exact(mesh.vertices[t[2]]));
+    for (int g = 0; g < n; ++g) {
+      if (g == f || g == light.face) continue;
+      const Face& G = mesh.faces[g];
+      if (!F.bounds.overlaps(G.bounds) || share_vertex(F, G)) continue;
+      CastStats& st = local.local();
+      ++st.candidates[int(SurfaceKind::face_crossing)];
+      bool any = false;
+      for (const auto& t : G.triangles) {
+        const K::Triangle_3 tg(exact(mesh.vertices[t[0]]), exact(mesh.vertices[t[1]]), exact(mesh.vertices[t[2]]));
+        for (const K::Triangle_3& a : tf) {
+          if (!CGAL::do_intersect(a, tg)) continue;
+          const auto hit = CGAL::intersection(a, tg);
+          if (!hit) continue;
+          const K::Segment_3* s = boost::get<K::Segment_3>(&*hit);
+          if (!s) continue;  // a point (touching) or a coplanar overlap (contact)
+          if (on_border(mesh, F, *s) || on_border(mesh, G, *s)) continue;
+          Curve c;
+          c.face = f;
+          c.a = approx(s->source());
+          c.b = approx(s->target());
+          c.kind = SurfaceKind::face_crossing;
+          c.order = Order::d0;
+          c.generators = {Feature{Feature::Type::scene_face, g}, Feature{}, Feature{}};
+          c.generator_count = 1;
+          found.local().push_back(c);
+          ++st.curves[int(SurfaceKind::face_crossing)];
+          any = true;
+        }
+      }
+      if (any) ++st.surfaces[int(SurfaceKind::face_crossing)];
+    }
+  });
+  std::vector<Curve> out;
+  found.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
+  std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
+    return std::tie(x.face, x.generators, x.a.x, x.a.y, x.a.z) < std::tie(y.face, y.generators, y.a.x, y.a.y, y.a.z);
+  });
+  if (stats) local.combine_each([&](const CastStats& s) { stats->add(s); });
+  return out;
+}
+
+}  // namespace penumbra
