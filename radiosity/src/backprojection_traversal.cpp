@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <set>
+#include <span>
 #include <tuple>
 #include <type_traits>
 #include <unordered_map>
@@ -23,17 +25,80 @@ namespace {
 
 using Kind = Generator::Kind;
 using Cycle = std::vector<Generator>;
+// A structure as its cycles, which live elsewhere (a materialized structure, a candidate
+// set's pool): the walk's candidates share all but one or two cycles with their parent.
+using View = std::span<const Cycle* const>;
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// In place: the candidates' cycles are built in reused buffers.
 void merge_repeats(Cycle& c) {
-  Cycle out;
-  out.reserve(c.size());
-  for (const Generator& g : c)
-    if (out.empty() || out.back() != g) out.push_back(g);
-  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
-  c = std::move(out);
+  size_t n = 0;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (n == 0 || c[n - 1] != c[i]) c[n++] = c[i];
+  while (n > 1 && c[0] == c[n - 1]) --n;
+  c.resize(n);
+}
+
+// The order of Generator's defaulted <=> (kind, then id) and the lexicographic orders of
+// cycles and structures it induces, written out: std::vector's operators go through a
+// synthesized three-way comparison per element that the compiler does not inline, and these
+// comparisons were the walk's hottest code.
+inline int compare(Generator x, Generator y) {
+  if (x.kind != y.kind) return x.kind < y.kind ? -1 : 1;
+  return x.id < y.id ? -1 : x.id > y.id ? 1 : 0;
+}
+inline int compare(const Cycle& a, const Cycle& b) {
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i)
+    if (const int c = compare(a[i], b[i])) return c;
+  return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
+}
+inline int compare(const Structure& a, const Structure& b) {
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i)
+    if (const int c = compare(a[i], b[i])) return c;
+  return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
+}
+inline int compare(View a, View b) {
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i)
+    if (const int c = compare(*a[i], *b[i])) return c;
+  return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
+}
+// s's cycles as a view (in `buf`).
+View view_of(const Structure& s, std::vector<const Cycle*>& buf) {
+  buf.clear();
+  for (const Cycle& c : s) buf.push_back(&c);
+  return buf;
+}
+Structure materialize(View v) {
+  Structure s;
+  s.reserve(v.size());
+  for (const Cycle* c : v) s.push_back(*c);
+  return s;
+}
+struct CycleLess {
+  bool operator()(const Cycle& a, const Cycle& b) const { return compare(a, b) < 0; }
+};
+struct StructureLess {
+  bool operator()(const Structure& a, const Structure& b) const { return compare(a, b) < 0; }
+};
+
+inline uint64_t mix64(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  return h ^ (h >> 33);
+}
+inline uint64_t key_of(Generator g) { return (uint64_t(uint8_t(g.kind)) << 32) | uint32_t(g.id); }
+// Memo and candidate keys: the validator's caches are looked up once per candidate cycle.
+uint64_t hash_of(const Cycle& c) {
+  uint64_t h = 0x9E3779B97F4A7C15ull ^ c.size();
+  for (const Generator& g : c) h = mix64(h ^ key_of(g));
+  return h;
 }
 
 void min_rotation(Cycle& c) {
@@ -181,9 +246,11 @@ struct Context {
 
   /// Whether the open segment q → x (x on σ's plane) passes through face f's interior,
   /// more than a margin from its boundary.
-  bool blocks(int f, Vec3 q, Vec3 x) const { return block_state(f, q, x) > 0; }
-  /// 1: through the interior; 0: within the margin of its boundary; -1: misses it.
-  int block_state(int f, Vec3 q, Vec3 x) const {
+  bool blocks(int f, Vec3 q, Vec3 x) const { return block_state(f, q, x, true) > 0; }
+  /// 1: through the interior; 0: within the margin of its boundary; -1: misses it. With
+  /// `only_interior`, -1 also for a point outside within the margin: then a point outside
+  /// (winding 0) is told without measuring its distance to every edge (a hypot each).
+  int block_state(int f, Vec3 q, Vec3 x, bool only_interior = false) const {
     const Face& F = mesh.faces[f];
     const double hq = dot(F.normal, q) - F.offset, hx = dot(F.normal, x) - F.offset;
     const double tiny = 1e-12 * diag;
@@ -197,6 +264,17 @@ struct Context {
     const int axis = an.x >= an.y && an.x >= an.z ? 0 : an.y >= an.z ? 1 : 2;
     auto to2 = [axis](Vec3 v) { return axis == 0 ? Vec2{v.y, v.z} : axis == 1 ? Vec2{v.z, v.x} : Vec2{v.x, v.y}; };
     const Vec2 P = to2(p);
+    if (only_interior) {
+      int w = 0;
+      for (const auto& loop : F.loops)
+        for (size_t i = 0; i < loop.size(); ++i) {
+          const Vec2 a = to2(mesh.vertices[loop[i]]), b = to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
+          const double side = (b.x - a.x) * (P.y - a.y) - (P.x - a.x) * (b.y - a.y);
+          if (a.y <= P.y) { if (b.y > P.y && side > 0) ++w; }
+          else if (b.y <= P.y && side < 0) --w;
+        }
+      if (w == 0) return -1;
+    }
     const double margin = 1e-9 * diag;
     int winding = 0;
     for (const auto& loop : F.loops)
@@ -276,12 +354,155 @@ bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
+// A candidate cycle instantiated at q: its vertices on σ's plane and its signed area.
+struct Ring2 {
+  std::vector<Vec2> pts;
+  double area = 0;
+  size_t segments = size_t(-1);  // its entries in ValidatorMemo::segments, once computed
+};
+
+// What one ring contributes to the check of one projected occluder edge: the parameters
+// where it crosses the edge, and its winding number (and nearness, once asked) at the
+// edge's midpoint, which is where the check looks when no ring crosses the edge.
+struct SegmentHits {
+  uint32_t begin = 0, count = 0;  // in ValidatorMemo::hits
+  int winding = 0;
+  int8_t near = -1;               // distance to the midpoint ≤ the margin; -1: not computed
+};
+
+// Open-addressing hash tables for the validator's memos, kept per thread from region to
+// region: cleared in O(1) (a stamp per slot), never freed. A region's candidates look up
+// tens of thousands of cycles, and an allocation per entry (hash node, key copy, ring) was
+// a third of the walk's time.
+class CycleTable {  // cycle → int, the cycles kept in one pool
+ public:
+  void clear() {
+    pool_.clear();
+    count_ = 0;
+    if (++stamp_ == 0) {
+      for (Slot& x : slots_) x.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+  /// The value stored for c (whose hash_of is h), or null.
+  const int* find(const Cycle& c, uint64_t h) const {
+    if (slots_.empty()) return nullptr;
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = size_t(h) & mask;; i = (i + 1) & mask) {
+      const Slot& x = slots_[i];
+      if (x.stamp != stamp_) return nullptr;
+      if (x.hash == h && x.size == c.size() && std::equal(c.begin(), c.end(), pool_.begin() + x.offset)) return &x.value;
+    }
+  }
+  /// Stores c's value (c not in the table).
+  void insert(const Cycle& c, uint64_t h, int value) {
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    place({h, uint32_t(pool_.size()), uint32_t(c.size()), stamp_, value});
+    pool_.insert(pool_.end(), c.begin(), c.end());
+    ++count_;
+  }
+
+ private:
+  struct Slot {
+    uint64_t hash = 0;
+    uint32_t offset = 0, size = 0, stamp = 0;  // stamp ≠ stamp_: empty
+    int value = 0;
+  };
+  void place(const Slot& x) {
+    const size_t mask = slots_.size() - 1;
+    size_t i = size_t(x.hash) & mask;
+    while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
+    slots_[i] = x;
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
+    for (const Slot& x : old)
+      if (x.stamp == stamp_) place(x);
+  }
+  std::vector<Slot> slots_;
+  std::vector<Generator> pool_;
+  size_t count_ = 0;
+  uint32_t stamp_ = 1;
+};
+
+class KeyTable {  // 64-bit key → 32-bit value
+ public:
+  void clear() {
+    count_ = 0;
+    if (++stamp_ == 0) {
+      for (Slot& x : slots_) x.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+  const uint32_t* find(uint64_t key) const {
+    if (slots_.empty()) return nullptr;
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = size_t(mix64(key)) & mask;; i = (i + 1) & mask) {
+      const Slot& x = slots_[i];
+      if (x.stamp != stamp_) return nullptr;
+      if (x.key == key) return &x.value;
+    }
+  }
+  void insert(uint64_t key, uint32_t value) {  // key not in the table
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    place({key, stamp_, value});
+    ++count_;
+  }
+
+ private:
+  struct Slot {
+    uint64_t key = 0;
+    uint32_t stamp = 0, value = 0;
+  };
+  void place(const Slot& x) {
+    const size_t mask = slots_.size() - 1;
+    size_t i = size_t(mix64(x.key)) & mask;
+    while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
+    slots_[i] = x;
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<size_t>(256, 2 * old.size()), Slot{});
+    for (const Slot& x : old)
+      if (x.stamp == stamp_) place(x);
+  }
+  std::vector<Slot> slots_;
+  size_t count_ = 0;
+  uint32_t stamp_ = 1;
+};
+
+// What a Validator memoizes, owned by the thread that walks a face and handed from one
+// region's validator to the next.
+struct ValidatorMemo {
+  KeyTable lines;             // key_of(generator) → index in line_store
+  std::deque<Line> line_store;  // a deque: references stay valid as it grows
+  KeyTable vertices;          // the pair's packed generators → verdict
+  CycleTable cycles;          // → index in rings, -1: invalid
+  CycleTable defects;
+  std::deque<Ring2> rings;    // the first used_rings are this region's; the rest keep their buffers
+  size_t used_rings = 0;
+  std::vector<SegmentHits> segments;  // per ring (once asked), one per projected occluder edge
+  std::vector<double> hits;
+  void clear() {
+    segments.clear();
+    hits.clear();
+    lines.clear();
+    line_store.clear();
+    vertices.clear();
+    cycles.clear();
+    defects.clear();
+    used_rings = 0;
+  }
+};
+
 // Validation of candidate structures at one point q, with per-generator lines, per-vertex
-// verdicts and per-cycle verdicts memoized across the candidates.
+// verdicts and per-cycle verdicts memoized across the candidates (in `memo`, cleared).
 class Validator {
  public:
-  Validator(const Context& C, Vec3 q, Vec3 n, int receiver, std::vector<int> local_faces)
-      : C_(C), q_(q), n_(n), receiver_(receiver), faces_(std::move(local_faces)) {
+  Validator(const Context& C, ValidatorMemo& memo, Vec3 q, Vec3 n, int receiver, std::vector<int> local_faces)
+      : C_(C), M_(memo), q_(q), n_(n), receiver_(receiver), faces_(std::move(local_faces)) {
+    M_.clear();
     // Every occluder whose box meets the box of the shaft from q to σ: the local faces
     // (those of the crossing's features) first, as they are the likeliest to fail a check.
     Box3 shaft;
@@ -338,6 +559,8 @@ class Validator {
   }
 
   bool cycle_ok(const Cycle& c) { return cycle(c) != nullptr; }
+  /// Whether g has a line at q: a cycle through a generator without one is never valid.
+  bool line_ok(Generator g) { return line(g).ok; }
 
   /// Among valid candidates, the only one consistent with the true visibility (a ray cast
   /// against every face) at points inside the cycles where they differ; -1 if none is.
@@ -374,42 +597,72 @@ class Validator {
 
   /// How far a structure is from valid: failed checks of its vertices and edges (+1 if
   /// its cycles pass and the structure as a whole does not). 0 exactly when valid.
-  int defects(const Structure& s) {
+  int defects(View s) {
     int d = 0;
-    for (const Cycle& c : s) d += cycle_defects(c);
+    for (const Cycle* c : s) d += cycle_defects(*c);
     if (d == 0 && !valid(s)) d = 1;
     return d;
   }
 
-  bool valid(const Structure& s) {
+  bool valid(View s) {
     if (s.empty()) return empty_valid();
     double area = 0;
-    std::vector<const Ring2*> rings;
-    for (const Cycle& c : s) {
-      const Ring2* r = cycle(c);
+    std::vector<const Ring2*>& rings = valid_rings_;
+    rings.clear();
+    for (const Cycle* c : s) {
+      const Ring2* r = cycle(*c);
       if (!r) return false;
       area += r->area;
       rings.push_back(r);
     }
     const double tol = 1e-9 * C_.L.area;
     if (!(area > 0) || area > C_.L.area + tol) return false;
-    // No nearby occluder's projected edge runs through the inside.
+    // Holes inside some outer ring; the probes inside exactly where σ is visible (whether
+    // inside first: the distances only matter where it disagrees). These before the
+    // occluders' edges, which cost the most: the verdict does not depend on the order.
+    for (const Ring2* h : rings)
+      if (h->area < 0 && winding(rings, h->pts[0], h) <= 0) return false;
+    probe_visibility();
+    for (size_t i = 0; i < C_.probes.size(); ++i) {
+      if (probe_state_[i] == 0) continue;
+      const Vec2 p = C_.probes[i];
+      const bool inside = winding(rings, p, nullptr) > 0;
+      if (inside == (probe_state_[i] > 0)) continue;
+      bool near = false;  // too near the boundary to tell
+      for (const Ring2* r : rings) near |= distance_to(*r, p) < 1e-9 * C_.scale;
+      if (!near) return false;
+    }
+    // No nearby occluder's projected edge runs through the inside: between the points where
+    // the rings cross it, none inside unless within the margin of a ring. What each ring
+    // contributes is computed once per ring (candidates share most of their rings); an edge
+    // that no ring crosses is decided by the rings' winding at its midpoint.
     const double margin = 1e-9 * C_.scale;
-    for (const auto& [p0, p1] : segments_) {
-      std::vector<double> ts{0.0, 1.0};
-      for (const Ring2* r : rings)
-        for (size_t i = 0; i < r->pts.size(); ++i) {
-          const Vec2 a = r->pts[i], b = r->pts[(i + 1) % r->pts.size()];
-          const double dx = p1.x - p0.x, dy = p1.y - p0.y, ex = b.x - a.x, ey = b.y - a.y;
-          const double den = dx * ey - dy * ex;
-          if (den == 0) continue;
-          const double t = ((a.x - p0.x) * ey - (a.y - p0.y) * ex) / den;
-          const double u = ((a.x - p0.x) * dy - (a.y - p0.y) * dx) / den;
-          if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t);
-        }
+    for (const Ring2* r : rings) segment_hits(*r);
+    std::vector<double>& ts = ts_;
+    for (size_t k = 0; k < segments_.size(); ++k) {
+      size_t crossings = 0;
+      int w = 0;
+      for (const Ring2* r : rings) {
+        const SegmentHits& h = M_.segments[r->segments + k];
+        crossings += h.count;
+        w += h.winding;
+      }
+      if (crossings == 0) {
+        if (w <= 0) continue;
+        bool near = false;
+        for (const Ring2* r : rings) near |= near_midpoint(*r, k, margin);
+        if (!near) return false;
+        continue;
+      }
+      const auto& [p0, p1] = segments_[k];
+      ts.assign({0.0, 1.0});
+      for (const Ring2* r : rings) {
+        const SegmentHits& h = M_.segments[r->segments + k];
+        ts.insert(ts.end(), M_.hits.begin() + h.begin, M_.hits.begin() + h.begin + h.count);
+      }
       std::sort(ts.begin(), ts.end());
-      for (size_t k = 0; k + 1 < ts.size(); ++k) {
-        const double t = 0.5 * (ts[k] + ts[k + 1]);
+      for (size_t j = 0; j + 1 < ts.size(); ++j) {
+        const double t = 0.5 * (ts[j] + ts[j + 1]);
         const Vec2 m{p0.x + t * (p1.x - p0.x), p0.y + t * (p1.y - p0.y)};
         if (winding(rings, m, nullptr) <= 0) continue;
         bool near = false;
@@ -417,42 +670,26 @@ class Validator {
         if (!near) return false;
       }
     }
-    // Holes inside some outer ring; the probes inside exactly where σ is visible.
-    for (const Ring2* h : rings)
-      if (h->area < 0 && winding(rings, h->pts[0], h) <= 0) return false;
-    probe_visibility();
-    for (size_t i = 0; i < C_.probes.size(); ++i) {
-      if (probe_state_[i] == 0) continue;
-      const Vec2 p = C_.probes[i];
-      bool near = false;
-      for (const Ring2* r : rings) near |= distance_to(*r, p) < 1e-9 * C_.scale;
-      if (near) continue;
-      const bool inside = winding(rings, p, nullptr) > 0;
-      if (inside != (probe_state_[i] > 0)) return false;
-    }
     return true;
   }
 
  private:
-  struct Ring2 {
-    std::vector<Vec2> pts;
-    double area = 0;
-  };
   const Context& C_;
+  ValidatorMemo& M_;
   Vec3 q_, n_;
   int receiver_;
   std::vector<int> faces_;
-  std::map<Generator, Line> lines_;
-  std::map<std::pair<Generator, Generator>, bool> vertices_;
-  std::map<Cycle, std::unique_ptr<Ring2>> cycles_;  // null: invalid
-  std::map<Cycle, int> defects_;
   std::vector<int> probe_state_;                    // +1 visible, -1 hidden, 0 unknown
   std::vector<std::pair<Vec2, Vec2>> segments_;
+  std::vector<const Ring2*> valid_rings_;           // valid()'s buffers
+  std::vector<double> ts_;
+  std::vector<const Line*> build_lines_, defect_lines_;
 
   const Line& line(Generator g) {
-    auto it = lines_.find(g);
-    if (it == lines_.end()) it = lines_.emplace(g, line_of(C_, g, q_, n_)).first;
-    return it->second;
+    const uint64_t k = key_of(g);
+    if (const uint32_t* i = M_.lines.find(k)) return M_.line_store[*i];
+    M_.lines.insert(k, uint32_t(M_.line_store.size()));
+    return M_.line_store.emplace_back(line_of(C_, g, q_, n_));
   }
 
   // Points strictly inside a ring (either orientation): its vertex average if inside, and
@@ -498,6 +735,40 @@ class Validator {
       best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
     }
     return best;
+  }
+
+  // Ring r against every projected occluder edge (once per ring): where it crosses each
+  // and its winding number at each midpoint.
+  void segment_hits(const Ring2& r) {
+    if (r.segments != size_t(-1)) return;
+    const_cast<Ring2&>(r).segments = M_.segments.size();
+    const std::vector<const Ring2*> one{&r};
+    for (const auto& [p0, p1] : segments_) {
+      SegmentHits h;
+      h.begin = uint32_t(M_.hits.size());
+      for (size_t i = 0; i < r.pts.size(); ++i) {
+        const Vec2 a = r.pts[i], b = r.pts[(i + 1) % r.pts.size()];
+        const double dx = p1.x - p0.x, dy = p1.y - p0.y, ex = b.x - a.x, ey = b.y - a.y;
+        const double den = dx * ey - dy * ex;
+        if (den == 0) continue;
+        const double t = ((a.x - p0.x) * ey - (a.y - p0.y) * ex) / den;
+        const double u = ((a.x - p0.x) * dy - (a.y - p0.y) * dx) / den;
+        if (t > 0 && t < 1 && u >= 0 && u <= 1) M_.hits.push_back(t);
+      }
+      h.count = uint32_t(M_.hits.size() - h.begin);
+      h.winding = winding(one, midpoint(p0, p1), nullptr);
+      M_.segments.push_back(h);
+    }
+  }
+  // The midpoint as valid() computes it between the parameters 0 and 1.
+  static Vec2 midpoint(Vec2 p0, Vec2 p1) {
+    const double t = 0.5 * (0.0 + 1.0);
+    return {p0.x + t * (p1.x - p0.x), p0.y + t * (p1.y - p0.y)};
+  }
+  bool near_midpoint(const Ring2& r, size_t k, double margin) {
+    SegmentHits& h = M_.segments[r.segments + k];
+    if (h.near < 0) h.near = distance_to(r, midpoint(segments_[k].first, segments_[k].second)) <= margin;
+    return h.near != 0;
   }
 
   static int winding(const std::vector<const Ring2*>& rings, Vec2 q, const Ring2* skip) {
@@ -548,10 +819,10 @@ class Validator {
 
   // The checks of one vertex: the meet of g0 (incoming edge) and g1 (outgoing) at x.
   bool vertex(Generator g0, Generator g1, Vec2 x) {
-    auto key = std::pair(g0, g1);
-    if (auto it = vertices_.find(key); it != vertices_.end()) return it->second;
+    const uint64_t key = (uint64_t(pack(g0)) << 32) | pack(g1);
+    if (const uint32_t* v = M_.vertices.find(key)) return *v != 0;
     const bool v = vertex_checks(g0, g1, x);
-    vertices_.emplace(key, v);
+    M_.vertices.insert(key, v);
     return v;
   }
 
@@ -598,25 +869,26 @@ class Validator {
     return true;
   }
 
-  const Ring2* cycle(const Cycle& c) {
-    auto it = cycles_.find(c);
-    if (it != cycles_.end()) return it->second.get();
-    auto r = build(c);
-    const Ring2* out = r.get();
-    cycles_.emplace(c, std::move(r));
-    return out;
+  const Ring2* cycle(const Cycle& c) { return cycle(c, hash_of(c)); }
+  const Ring2* cycle(const Cycle& c, uint64_t h) {
+    int r;
+    if (const int* v = M_.cycles.find(c, h)) r = *v;
+    else M_.cycles.insert(c, h, r = build(c));
+    return r < 0 ? nullptr : &M_.rings[size_t(r)];
   }
 
   int cycle_defects(const Cycle& c) {
-    if (auto it = defects_.find(c); it != defects_.end()) return it->second;
+    const uint64_t h = hash_of(c);
+    if (const int* v = M_.defects.find(c, h)) return *v;
     int d = 0;
     const size_t m = c.size();
-    if (cycle(c)) {
+    if (cycle(c, h)) {
       d = 0;
     } else if (m < 3) {
       d = 3;
     } else {
-      std::vector<const Line*> ls;
+      std::vector<const Line*>& ls = defect_lines_;
+      ls.clear();
       for (const Generator& g : c) {
         const Line& l = line(g);
         if (!l.ok) ++d;
@@ -651,48 +923,53 @@ class Validator {
         d = std::max(d, 1);
       }
     }
-    defects_.emplace(c, d);
+    M_.defects.insert(c, h, d);
     return d;
   }
 
-  std::unique_ptr<Ring2> build(const Cycle& c) {
+  // The ring of c in the memo's next free slot and its index, or -1 if c is not valid.
+  int build(const Cycle& c) {
+    const int fail = -1;
     const size_t m = c.size();
-    if (m < 3) return nullptr;
-    std::vector<const Line*> ls;
+    if (m < 3) return fail;
+    std::vector<const Line*>& ls = build_lines_;
+    ls.clear();
     for (const Generator& g : c) {
       const Line& l = line(g);
-      if (!l.ok) return nullptr;
+      if (!l.ok) return fail;
       ls.push_back(&l);
     }
-    auto r = std::make_unique<Ring2>();
+    if (M_.used_rings == M_.rings.size()) M_.rings.emplace_back();
+    Ring2* r = &M_.rings[M_.used_rings];
+    r->segments = size_t(-1);
     r->pts.resize(m);
     for (size_t i = 0; i < m; ++i) {  // vertex i starts edge i: the meet of edges i−1 and i
       const Line &l0 = *ls[(i + m - 1) % m], &l1 = *ls[i];
       const double w = l0.a * l1.b - l0.b * l1.a;
-      if (std::fabs(w) < 1e-12) return nullptr;
+      if (std::fabs(w) < 1e-12) return fail;
       r->pts[i] = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
-      if (!std::isfinite(r->pts[i].x) || !std::isfinite(r->pts[i].y)) return nullptr;
+      if (!std::isfinite(r->pts[i].x) || !std::isfinite(r->pts[i].y)) return fail;
     }
     // Every edge runs along its line with the visible side on its left, with positive length.
     for (size_t i = 0; i < m; ++i) {
       const Vec2 a = r->pts[i], b = r->pts[(i + 1) % m];
       const double along = (b.x - a.x) * ls[i]->b - (b.y - a.y) * ls[i]->a;
-      if (ls[i]->oriented ? !(along > 0) : !(std::fabs(along) > 0)) return nullptr;
+      if (ls[i]->oriented ? !(along > 0) : !(std::fabs(along) > 0)) return fail;
     }
     for (size_t i = 0; i < m; ++i)
       for (size_t j = i + 2; j < m; ++j) {
         if (i == 0 && j == m - 1) continue;
-        if (segments_cross(r->pts[i], r->pts[(i + 1) % m], r->pts[j], r->pts[(j + 1) % m])) return nullptr;
+        if (segments_cross(r->pts[i], r->pts[(i + 1) % m], r->pts[j], r->pts[(j + 1) % m])) return fail;
       }
     for (size_t i = 0; i < m; ++i)
-      if (!vertex(c[(i + m - 1) % m], c[i], r->pts[i])) return nullptr;
+      if (!vertex(c[(i + m - 1) % m], c[i], r->pts[i])) return fail;
     double a2 = 0;
     for (size_t i = 0; i < m; ++i) {
       const Vec2 a = r->pts[i], b = r->pts[(i + 1) % m];
       a2 += a.x * b.y - a.y * b.x;
     }
     r->area = 0.5 * a2;
-    return r;
+    return int(M_.used_rings++);
   }
 };
 
@@ -700,153 +977,294 @@ class Validator {
 // Candidate structures one crossing away from `s`, with G the generators the crossed
 // curves involve.
 
-Cycle slice(const Cycle& c, size_t from, size_t count) {
-  Cycle out;
+// Candidate structures, each once, with the neighbour it first came from, visited in the
+// order std::map<Structure, int> had them in (the first valid ones in that order are
+// kept, so the order is part of the results). A candidate is a view: its parent's cycles
+// but one or two, plus one or two new ones kept in the set's pool, so adding one copies no
+// cycle of the parent. Found by a hash that sums its cycles' hashes, so that a candidate
+// (a parent with cycles dropped and added) is looked up without being built. Kept per
+// thread from region to region: clear() frees nothing.
+class CandidateSet {
+ public:
+  struct Entry {
+    uint32_t begin, size;  // its cycles: views_[begin, begin + size), in structure order
+    int source;
+    uint64_t hash;
+  };
+
+  void clear() {
+    entries_.clear();
+    views_.clear();
+    used_fresh_ = 0;
+    if (++stamp_ == 0) {
+      for (Slot& x : slots_) x.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+
+  /// s (canonical) without cycles drop0 and drop1 (none: size_t(-1)), plus x and y (each
+  /// canonical, or null); hs[k] = hash_of(*s[k]), total their sum. s's cycles must outlive
+  /// the set.
+  void add(View s, const std::vector<uint64_t>& hs, uint64_t total, size_t drop0, size_t drop1, const Cycle* x,
+           const Cycle* y, int source) {
+    const size_t none = size_t(-1);
+    uint64_t h = total;
+    if (drop0 != none) h -= hs[drop0];
+    if (drop1 != none) h -= hs[drop1];
+    const Cycle* fresh[2];
+    size_t nf = 0;
+    for (const Cycle* c : {x, y})
+      if (c) {
+        h += hash_of(*c);
+        fresh[nf++] = c;
+      }
+    if (nf == 2 && compare(*fresh[1], *fresh[0]) < 0) std::swap(fresh[0], fresh[1]);
+    // Its cycles in order, at the end of the pool: s's others (sorted already) merged with
+    // the new ones (for now the caller's buffers).
+    const size_t begin = views_.size();
+    size_t f = 0;
+    for (size_t k = 0; k < s.size(); ++k) {
+      if (k == drop0 || k == drop1) continue;
+      while (f < nf && compare(*fresh[f], *s[k]) < 0) views_.push_back(fresh[f++]);
+      views_.push_back(s[k]);
+    }
+    while (f < nf) views_.push_back(fresh[f++]);
+    const View v(views_.data() + begin, views_.size() - begin);
+    if (find(v, h) >= 0) {
+      views_.resize(begin);
+      return;
+    }
+    // New: its new cycles copied into the pool.
+    for (size_t k = begin; k < views_.size(); ++k)
+      if (views_[k] == x || views_[k] == y) {
+        if (used_fresh_ == fresh_.size()) fresh_.emplace_back();
+        Cycle& kept = fresh_[used_fresh_++];
+        kept.assign(views_[k]->begin(), views_[k]->end());
+        views_[k] = &kept;
+      }
+    if (2 * (entries_.size() + 1) > slots_.size()) grow();
+    place(h, uint32_t(entries_.size()));
+    entries_.push_back({uint32_t(begin), uint32_t(views_.size() - begin), source, h});
+  }
+
+  bool contains(View s) const {
+    uint64_t h = 0;
+    for (const Cycle* c : s) h += hash_of(*c);
+    return find(s, h) >= 0;
+  }
+
+  size_t size() const { return entries_.size(); }
+  const Entry& entry(size_t i) const { return entries_[i]; }
+  View view(const Entry& e) const { return View(views_.data() + e.begin, e.size); }
+  /// The entries' indices in structure order.
+  std::vector<uint32_t> sorted() const {
+    std::vector<uint32_t> out(entries_.size());
+    for (uint32_t i = 0; i < out.size(); ++i) out[i] = i;
+    std::sort(out.begin(), out.end(),
+              [&](uint32_t a, uint32_t b) { return compare(view(entries_[a]), view(entries_[b])) < 0; });
+    return out;
+  }
+
+ private:
+  struct Slot {
+    uint64_t hash = 0;
+    uint32_t entry = 0, stamp = 0;  // stamp ≠ stamp_: empty
+  };
+  int find(View v, uint64_t h) const {
+    if (slots_.empty()) return -1;
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = size_t(h) & mask;; i = (i + 1) & mask) {
+      const Slot& x = slots_[i];
+      if (x.stamp != stamp_) return -1;
+      if (x.hash != h) continue;
+      const View t = view(entries_[x.entry]);
+      if (t.size() != v.size()) continue;
+      bool same = true;
+      for (size_t k = 0; k < t.size() && same; ++k) same = t[k] == v[k] || *t[k] == *v[k];
+      if (same) return int(x.entry);
+    }
+  }
+  void place(uint64_t h, uint32_t entry) {
+    const size_t mask = slots_.size() - 1;
+    size_t i = size_t(h) & mask;
+    while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
+    slots_[i] = {h, entry, stamp_};
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
+    for (const Slot& x : old)
+      if (x.stamp == stamp_) place(x.hash, x.entry);
+  }
+  std::vector<Entry> entries_;
+  std::vector<const Cycle*> views_;
+  std::deque<Cycle> fresh_;  // the new cycles; a deque, so that views into it stay valid
+  size_t used_fresh_ = 0;
+  std::vector<Slot> slots_;
+  uint32_t stamp_ = 1;
+};
+
+// Sets out to c[from], c[from + 1], … (count of them, cyclically); append_slice appends.
+void append_slice(const Cycle& c, size_t from, size_t count, Cycle& out) {
   for (size_t k = 0; k < count; ++k) out.push_back(c[(from + k) % c.size()]);
-  return out;
+}
+void slice(const Cycle& c, size_t from, size_t count, Cycle& out) {
+  out.clear();
+  append_slice(c, from, count, out);
 }
 
 // `ok` says whether a new cycle is valid on its own (memoized by the caller): a candidate
-// is only emitted when every cycle it changes passes.
-template <class CycleOk>
-void candidates(const Structure& s, const std::vector<Generator>& G, int source, std::map<Structure, int>& out,
-                CycleOk&& ok) {
+// is only emitted when every cycle it changes passes. `usable(g)` false says that ok
+// rejects every cycle through g: the changes bringing g in are then not even built (most
+// of G's scene edges are no silhouette from the region's sample). `s` must be canonical
+// (every materialized structure is), so that a candidate is canonical once its new cycles
+// are.
+template <class CycleOk, class Usable>
+void candidates(View s, const std::vector<Generator>& G, int source, CandidateSet& out, CycleOk&& ok, Usable&& usable) {
   auto in = [&](Generator g) { return std::binary_search(G.begin(), G.end(), g); };
   const size_t nc = s.size();
-  // s without cycles `drop` (up to two), plus `add` (each must pass `ok`).
-  auto emit = [&](size_t drop0, size_t drop1, std::initializer_list<Cycle> add) {
-    std::vector<Cycle> fresh;
-    for (const Cycle& c : add) {
-      Cycle d = c;
-      merge_repeats(d);
-      if (d.size() < 3 || !ok(d)) return;
-      fresh.push_back(std::move(d));
+  std::vector<uint64_t> hs(nc);
+  uint64_t total = 0;
+  for (size_t k = 0; k < nc; ++k) total += hs[k] = hash_of(*s[k]);
+  // The new cycles are built in these buffers, reused: no allocation per candidate.
+  Cycle x, y;
+  // s without cycles `drop` (up to two), plus a and b (each must pass `ok`).
+  auto emit = [&](size_t drop0, size_t drop1, Cycle* a = nullptr, Cycle* b = nullptr) {
+    for (Cycle* c : {a, b}) {
+      if (!c) continue;
+      merge_repeats(*c);
+      if (c->size() < 3 || !ok(*c)) return;
     }
-    Structure t;
-    t.reserve(nc + fresh.size());
-    for (size_t k = 0; k < nc; ++k)
-      if (k != drop0 && k != drop1) t.push_back(s[k]);
-    for (Cycle& c : fresh) t.push_back(std::move(c));
-    out.emplace(canonical(std::move(t)), source);
+    for (Cycle* c : {a, b})
+      if (c) min_rotation(*c);
+    out.add(s, hs, total, drop0, drop1, a, b, source);
   };
   const size_t none = size_t(-1);
-  emit(none, none, {});
+  emit(none, none);
   for (size_t ci = 0; ci < nc; ++ci) {
-    const Cycle& c = s[ci];
+    const Cycle& c = *s[ci];
     const size_t m = c.size();
     // A triangle of G shrinks to the event point and vanishes (only one no longer valid).
-    if (m == 3 && in(c[0]) && in(c[1]) && in(c[2]) && !ok(c)) emit(ci, none, {});
+    if (m == 3 && in(c[0]) && in(c[1]) && in(c[2]) && !ok(c)) emit(ci, none);
     for (size_t i = 0; i < m; ++i) {
       const Generator a = c[i], b = c[(i + 1) % m];
       if (in(a)) {
         // A vertex of another cycle e touching c's edge a: … e[j] a c[i+1..i−1] a e[j+1] ….
         for (size_t cj = ci + 1; cj < nc; ++cj) {
-          const Cycle& e = s[cj];
+          const Cycle& e = *s[cj];
           const size_t me = e.size();
           for (size_t j = 0; j < me; ++j) {
             if (!in(e[j]) || !in(e[(j + 1) % me])) continue;
-            Cycle t = slice(e, j + 1, me);  // starts at e[j+1], ends at e[j]
-            t.push_back(a);
-            Cycle x = slice(c, i + 1, m - 1);
-            t.insert(t.end(), x.begin(), x.end());
-            t.push_back(a);
-            emit(ci, cj, {t});
+            slice(e, j + 1, me, x);  // starts at e[j+1], ends at e[j]
+            x.push_back(a);
+            append_slice(c, i + 1, m - 1, x);
+            x.push_back(a);
+            emit(ci, cj, &x);
           }
         }
         // Replace a by another generator of G (the silhouette passing from one edge to the
         // next); cut a notch "a g h a" into edge a (an occluder's corner crossing it).
         for (const Generator& g : G) {
-          if (g == a) continue;
-          Cycle d = c;
-          d[i] = g;
-          emit(ci, none, {d});
+          if (g == a || !usable(g)) continue;
+          x.assign(c.begin(), c.end());
+          x[i] = g;
+          emit(ci, none, &x);
           for (const Generator& h : G) {
-            if (h == a || h == g) continue;
-            Cycle e = c;
-            e.insert(e.begin() + i + 1, {g, h, a});
-            emit(ci, none, {e});
+            if (h == a || h == g || !usable(h)) continue;
+            x.assign(c.begin(), c.end());
+            x.insert(x.begin() + i + 1, {g, h, a});
+            emit(ci, none, &x);
           }
         }
         // Close a notch "a g h a".
         if (m >= 5 && c[(i + 3) % m] == a && in(c[(i + 1) % m]) && in(c[(i + 2) % m])) {
-          Cycle d;
+          x.clear();
           for (size_t k = 0; k < m; ++k)
-            if (k != (i + 1) % m && k != (i + 2) % m) d.push_back(c[k]);
-          emit(ci, none, {d});
+            if (k != (i + 1) % m && k != (i + 2) % m) x.push_back(c[k]);
+          emit(ci, none, &x);
         }
       }
       if (!in(a) || !in(b)) continue;
       // Insert g between a and b.
       for (const Generator& g : G) {
-        if (g == a || g == b) continue;
-        Cycle d = c;
-        d.insert(d.begin() + i + 1, g);
-        emit(ci, none, {d});
+        if (g == a || g == b || !usable(g)) continue;
+        x.assign(c.begin(), c.end());
+        x.insert(x.begin() + i + 1, g);
+        emit(ci, none, &x);
       }
       // Delete b (between a and the next).
       if (m > 3 && in(c[(i + 2) % m])) {
-        Cycle d = c;
-        d.erase(d.begin() + (i + 1) % m);
-        emit(ci, none, {d});
+        x.assign(c.begin(), c.end());
+        x.erase(x.begin() + (i + 1) % m);
+        emit(ci, none, &x);
       }
       // Split at darts i and j: [c_{i+1}..c_j], [c_{j+1}..c_i].
       for (size_t j = i + 1; j < m; ++j) {
         if (!in(c[j]) || !in(c[(j + 1) % m])) continue;
-        emit(ci, none, {slice(c, i + 1, j - i), slice(c, j + 1, m - (j - i))});
+        slice(c, i + 1, j - i, x);
+        slice(c, j + 1, m - (j - i), y);
+        emit(ci, none, &x, &y);
       }
       // Vertex (a, b) touching the same cycle's edge g at k: [g … a], [b … g].
       for (size_t k = 0; k < m; ++k) {
         if (k == i || k == (i + 1) % m || !in(c[k])) continue;
         const size_t to_a = (i + m - k) % m;  // g at k, …, a at k + to_a
-        Cycle first = slice(c, k, to_a + 1), second = slice(c, i + 1, (k + m - (i + 1)) % m);
-        second.push_back(c[k]);
-        emit(ci, none, {first, second});
+        slice(c, k, to_a + 1, x);
+        slice(c, i + 1, (k + m - (i + 1)) % m, y);
+        y.push_back(c[k]);
+        emit(ci, none, &x, &y);
       }
       // Merges with another cycle e.
       for (size_t cj = ci + 1; cj < nc; ++cj) {
-        const Cycle& e = s[cj];
+        const Cycle& e = *s[cj];
         const size_t me = e.size();
         for (size_t j = 0; j < me; ++j) {
           // Darts swap successors: c[..i], e[j+1..j], c[i+1..].
           if (in(e[j]) && in(e[(j + 1) % me])) {
-            Cycle t = slice(e, j + 1, me);
-            Cycle d = slice(c, i + 1, m);  // starts at b, ends at a
-            t.insert(t.end(), d.begin(), d.end());
-            emit(ci, cj, {t});
+            slice(e, j + 1, me, x);
+            append_slice(c, i + 1, m, x);  // b … a
+            emit(ci, cj, &x);
           }
           // Vertex (a, b) of c touching e's edge g = e[j]: a g e[j+1..j-1] g b.
           if (in(e[j])) {
-            Cycle t = slice(c, i + 1, m);  // b … a
-            t.push_back(e[j]);
-            Cycle x = slice(e, j + 1, me - 1);
-            t.insert(t.end(), x.begin(), x.end());
-            t.push_back(e[j]);
-            emit(ci, cj, {t});
+            slice(c, i + 1, m, x);  // b … a
+            x.push_back(e[j]);
+            append_slice(e, j + 1, me - 1, x);
+            x.push_back(e[j]);
+            emit(ci, cj, &x);
           }
         }
       }
     }
   }
   // A triangle of G appears (either orientation).
-  for (size_t i = 0; i < G.size(); ++i)
-    for (size_t j = i + 1; j < G.size(); ++j)
+  for (size_t i = 0; i < G.size(); ++i) {
+    if (!usable(G[i])) continue;
+    for (size_t j = i + 1; j < G.size(); ++j) {
+      if (!usable(G[j])) continue;
       for (size_t k = j + 1; k < G.size(); ++k) {
-        emit(none, none, {Cycle{G[i], G[j], G[k]}});
-        emit(none, none, {Cycle{G[i], G[k], G[j]}});
+        if (!usable(G[k])) continue;
+        x.assign({G[i], G[j], G[k]});
+        emit(none, none, &x);
+        x.assign({G[i], G[k], G[j]});
+        emit(none, none, &x);
       }
+    }
+  }
 }
 
 }  // namespace
 
 Structure canonical(Structure s) {
   Structure out;
-  for (Cycle& c : s) {
-    merge_repeats(c);
-    if (c.empty()) continue;
-    min_rotation(c);
-    out.push_back(std::move(c));
+  for (const Cycle& c : s) {
+    Cycle m(c.begin(), c.end());  // exactly its length: the materialized bytes as they were
+    merge_repeats(m);
+    if (m.empty()) continue;
+    min_rotation(m);
+    out.push_back(std::move(m));
   }
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(), CycleLess{});
   return out;
 }
 
@@ -1054,6 +1472,10 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     const auto [lo, hi] = face_ranges[fr];
     size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0;
     double oracle_seconds = 0;
+    // Reused by every region of the face.
+    ValidatorMemo memo;
+    CandidateSet cands, raw, second;
+    std::vector<const Cycle*> parent_view;
     auto oracle = [&](int id) {
       const auto t = Clock::now();
       const Region& R = regions[id];
@@ -1109,18 +1531,20 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         int winner_source = -1;
         Structure winner;
         if (!unknown) {
-          Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
-          std::map<Structure, int> cands;
+          Validator V(C, memo, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
+          cands.clear();
           for (const auto& [nb, k] : sources)
             for (const auto& G : crossing_generators[k])
-              candidates(materialized_[nb], G, nb, cands, [&](const Cycle& tri) { return V.cycle_ok(tri); });
+              candidates(view_of(materialized_[nb], parent_view), G, nb, cands,
+                         [&](const Cycle& tri) { return V.cycle_ok(tri); }, [&](Generator g) { return V.line_ok(g); });
           std::vector<Structure> valid;
           std::vector<int> valid_source;
-          for (auto& [s, src] : cands) {
+          for (const uint32_t i : cands.sorted()) {
             ++tested;
-            if (V.valid(s)) {
-              valid.push_back(s);
-              valid_source.push_back(src);
+            const CandidateSet::Entry& e = cands.entry(i);
+            if (V.valid(cands.view(e))) {
+              valid.push_back(materialize(cands.view(e)));
+              valid_source.push_back(e.source);
               if (valid.size() >= 8) break;
             }
           }
@@ -1142,33 +1566,39 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           if (accepted == 0) {
             // Several events at once (curves that coincide, as for edges parallel to σ's):
             // a second step from the candidates that repaired most of the parent's defects.
-            std::vector<std::tuple<int, const Structure*, int>> scored;  // (defects, structure, source)
+            std::vector<std::tuple<int, View, int>> scored;  // (defects, structure, source)
             std::map<int, int> parent_defects;
-            for (const auto& [nb, k] : sources) parent_defects[nb] = V.defects(materialized_[nb]);
-            std::map<Structure, int> raw;  // one change, whether or not its cycles pass
+            for (const auto& [nb, k] : sources) parent_defects[nb] = V.defects(view_of(materialized_[nb], parent_view));
+            raw.clear();  // one change, whether or not its cycles pass
             for (const auto& [nb, k] : sources)
               for (const auto& G : crossing_generators[k])
-                candidates(materialized_[nb], G, nb, raw, [](const Cycle&) { return true; });
-            for (const auto& [s, src] : raw) {
-              const int d = V.defects(s);
-              if (d <= parent_defects[src]) scored.push_back({d, &s, src});
+                candidates(view_of(materialized_[nb], parent_view), G, nb, raw, [](const Cycle&) { return true; },
+                           [](Generator) { return true; });
+            // In the order they came (the sort below decides, by defects then structure).
+            for (size_t i = 0; i < raw.size(); ++i) {
+              const CandidateSet::Entry& e = raw.entry(i);
+              const int d = V.defects(raw.view(e));
+              if (d <= parent_defects[e.source]) scored.push_back({d, raw.view(e), e.source});
             }
             std::sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) {
-              return std::get<0>(x) < std::get<0>(y) || (std::get<0>(x) == std::get<0>(y) && *std::get<1>(x) < *std::get<1>(y));
+              return std::get<0>(x) < std::get<0>(y) ||
+                     (std::get<0>(x) == std::get<0>(y) && compare(std::get<1>(x), std::get<1>(y)) < 0);
             });
             if (scored.size() > kBeam) scored.resize(kBeam);
-            std::map<Structure, int> second;
+            second.clear();
             for (const auto& [d, s, src] : scored)
               for (const auto& [nb, k] : sources)
                 if (nb == src)
                   for (const auto& G : crossing_generators[k])
-                    candidates(*s, G, src, second, [&](const Cycle& tri) { return V.cycle_ok(tri); });
-            for (auto& [s, src] : second) {
-              if (cands.count(s)) continue;
+                    candidates(s, G, src, second, [&](const Cycle& tri) { return V.cycle_ok(tri); },
+                               [&](Generator g) { return V.line_ok(g); });
+            for (const uint32_t i : second.sorted()) {
+              const CandidateSet::Entry& e = second.entry(i);
+              if (cands.contains(second.view(e))) continue;
               ++tested;
-              if (V.valid(s)) {
-                valid.push_back(s);
-                valid_source.push_back(src);
+              if (V.valid(second.view(e))) {
+                valid.push_back(materialize(second.view(e)));
+                valid_source.push_back(e.source);
                 if (valid.size() >= 8) break;
               }
             }
@@ -1224,20 +1654,23 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
               std::fprintf(stderr, "\n");
             }
             if (!unknown) {
-              Validator V(C, R.sample, mesh.faces[R.face].normal, R.face, {});
-              std::map<Structure, int> cands;
+              ValidatorMemo memo2;
+              CandidateSet all;
+              std::vector<const Cycle*> truth;
               for (const auto& [nb, k] : sources)
                 for (const auto& G : crossing_generators[k])
-                  candidates(materialized_[nb], G, nb, cands, [&](const Cycle& tri) { return true; });
-              std::fprintf(stderr, "  truth among candidates: %d\n", int(cands.count(materialized_[id])));
+                  candidates(view_of(materialized_[nb], parent_view), G, nb, all, [](const Cycle&) { return true; },
+                             [](Generator) { return true; });
+              std::fprintf(stderr, "  truth among candidates: %d\n", int(all.contains(view_of(materialized_[id], truth))));
               for (const auto& [nb, k] : sources) {
                 for (const Cycle& c : materialized_[nb])
                   for (const Generator& g : c) add_faces(g);
                 for (const Generator& g : crossing_union[k]) add_faces(g);
               }
-              Validator V2(C, R.sample, mesh.faces[R.face].normal, R.face, faces);
-              for (const auto& [s2, src] : cands)
-                if (V2.valid(s2)) std::fprintf(stderr, "  valid: %s\n", to_string(s2).c_str());
+              Validator V2(C, memo2, R.sample, mesh.faces[R.face].normal, R.face, faces);
+              for (const uint32_t i : all.sorted())
+                if (V2.valid(all.view(all.entry(i))))
+                  std::fprintf(stderr, "  valid: %s\n", to_string(materialize(all.view(all.entry(i)))).c_str());
             }
           }
         }
