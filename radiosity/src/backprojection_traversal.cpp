@@ -1129,14 +1129,16 @@ void candidates(View s, const std::vector<Generator>& G, int source, CandidateSe
   // The new cycles are built in these buffers, reused: no allocation per candidate.
   Cycle x, y;
   // s without cycles `drop` (up to two), plus a and b (each must pass `ok`).
+  // Each new cycle is rotated before `ok` sees it: the verdict does not depend on where
+  // the cycle starts, and valid() then finds the ring that ok built.
   auto emit = [&](size_t drop0, size_t drop1, Cycle* a = nullptr, Cycle* b = nullptr) {
     for (Cycle* c : {a, b}) {
       if (!c) continue;
       merge_repeats(*c);
-      if (c->size() < 3 || !ok(*c)) return;
+      if (c->size() < 3) return;
+      min_rotation(*c);
+      if (!ok(*c)) return;
     }
-    for (Cycle* c : {a, b})
-      if (c) min_rotation(*c);
     out.add(s, hs, total, drop0, drop1, a, b, source);
   };
   const size_t none = size_t(-1);
