@@ -41,21 +41,15 @@ void merge_repeats(Cycle& c) {
   c.resize(n);
 }
 
-// The order of Generator's defaulted <=> (kind, then id) and the lexicographic orders of
-// cycles and structures it induces, written out: std::vector's operators go through a
-// synthesized three-way comparison per element that the compiler does not inline, and these
-// comparisons were the walk's hottest code.
+// The order of Generator's defaulted <=> (kind, then id) and the lexicographic orders it
+// induces on cycles and on structures (as views), written out: std::vector's operators go
+// through a synthesized three-way comparison per element that the compiler does not
+// inline, and these comparisons were the walk's hottest code.
 inline int compare(Generator x, Generator y) {
   if (x.kind != y.kind) return x.kind < y.kind ? -1 : 1;
   return x.id < y.id ? -1 : x.id > y.id ? 1 : 0;
 }
 inline int compare(const Cycle& a, const Cycle& b) {
-  const size_t n = std::min(a.size(), b.size());
-  for (size_t i = 0; i < n; ++i)
-    if (const int c = compare(a[i], b[i])) return c;
-  return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
-}
-inline int compare(const Structure& a, const Structure& b) {
   const size_t n = std::min(a.size(), b.size());
   for (size_t i = 0; i < n; ++i)
     if (const int c = compare(a[i], b[i])) return c;
@@ -81,9 +75,6 @@ Structure materialize(View v) {
 }
 struct CycleLess {
   bool operator()(const Cycle& a, const Cycle& b) const { return compare(a, b) < 0; }
-};
-struct StructureLess {
-  bool operator()(const Structure& a, const Structure& b) const { return compare(a, b) < 0; }
 };
 
 inline uint64_t mix64(uint64_t h) {
