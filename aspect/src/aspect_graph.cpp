@@ -51,11 +51,94 @@ bool inside_loops(const std::vector<std::vector<Vec2>>& loops, Vec2 q) {
 
 }  // namespace
 
+// Point location in floating point with an exact fallback. CGAL's landmark location on the
+// lazy exact kernel costs most of a query (reference counting of lazy handles); but a point
+// farther than `tol` from every edge of the region that holds it can be placed by a winding
+// number in doubles. Regions' boundaries (outer and inner CCBs) are kept as polygons of
+// rounded vertices, bucketed in a grid by their boxes; a query tests the candidates of its
+// cell and answers only when one contains it with every edge farther than tol (rounding of
+// the vertices and of the query is ~1e-16 of the coordinates; tol is 1e-10 of the scene's
+// diagonal), else the exact location decides.
+struct FastLocator {
+  struct Poly {
+    int region;
+    double x0, y0, x1, y1;
+    std::vector<Vec2> pts;       // every CCB, each closed by repeating its first point
+  };
+  std::vector<Poly> polys;
+  double gx0 = 0, gy0 = 0, cell = 1, tol = 0;
+  int nx = 0, ny = 0;
+  std::vector<std::vector<int>> cells;
+
+  void build(const Arrangement& arr, double tolerance) {
+    tol = tolerance;
+    double X0 = INFINITY, Y0 = INFINITY, X1 = -INFINITY, Y1 = -INFINITY;
+    for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
+      if (fit->is_unbounded() || fit->data() < 0) continue;
+      Poly p{fit->data(), INFINITY, INFINITY, -INFINITY, -INFINITY, {}};
+      auto add_ccb = [&](Arrangement::Ccb_halfedge_const_circulator start) {
+        auto c = start;
+        const size_t first = p.pts.size();
+        do {
+          const Vec2 q{CGAL::to_double(c->source()->point().x()), CGAL::to_double(c->source()->point().y())};
+          p.pts.push_back(q);
+          p.x0 = std::min(p.x0, q.x); p.y0 = std::min(p.y0, q.y); p.x1 = std::max(p.x1, q.x); p.y1 = std::max(p.y1, q.y);
+        } while (++c != start);
+        p.pts.push_back(p.pts[first]);
+        p.pts.push_back({NAN, NAN});  // separator
+      };
+      add_ccb(fit->outer_ccb());
+      for (auto h = fit->inner_ccbs_begin(); h != fit->inner_ccbs_end(); ++h) add_ccb(*h);
+      X0 = std::min(X0, p.x0); Y0 = std::min(Y0, p.y0); X1 = std::max(X1, p.x1); Y1 = std::max(Y1, p.y1);
+      polys.push_back(std::move(p));
+    }
+    if (polys.empty()) return;
+    const double side = std::max(X1 - X0, Y1 - Y0);
+    nx = ny = std::clamp(int(std::sqrt(double(polys.size()))) * 2, 1, 512);
+    cell = std::max(side / nx, 1e-300);
+    gx0 = X0;
+    gy0 = Y0;
+    cells.assign(size_t(nx) * ny, {});
+    for (int k = 0; k < int(polys.size()); ++k) {
+      const Poly& p = polys[k];
+      const int i0 = index(p.x0 - tol, gx0, nx), i1 = index(p.x1 + tol, gx0, nx);
+      const int j0 = index(p.y0 - tol, gy0, ny), j1 = index(p.y1 + tol, gy0, ny);
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) cells[size_t(i) * ny + j].push_back(k);
+    }
+  }
+  int index(double x, double origin, int n) const { return std::clamp(int(std::floor((x - origin) / cell)), 0, n - 1); }
+
+  // The region holding q, or -2 when the floating-point test cannot decide.
+  int locate(Vec2 q) const {
+    if (cells.empty()) return -2;
+    for (int k : cells[size_t(index(q.x, gx0, nx)) * ny + index(q.y, gy0, ny)]) {
+      const Poly& p = polys[k];
+      if (q.x < p.x0 - tol || q.x > p.x1 + tol || q.y < p.y0 - tol || q.y > p.y1 + tol) continue;
+      int winding = 0;
+      for (size_t i = 0; i + 1 < p.pts.size(); ++i) {
+        const Vec2 a = p.pts[i], b = p.pts[i + 1];
+        if (std::isnan(a.x) || std::isnan(b.x)) continue;
+        const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+        const double t = l2 > 0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+        const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y;
+        if (ex * ex + ey * ey <= tol * tol) return -2;  // too near an edge: exact location
+        const double side = dx * (q.y - a.y) - (q.x - a.x) * dy;
+        if (a.y <= q.y) { if (b.y > q.y && side > 0) ++winding; }
+        else if (b.y <= q.y && side < 0) --winding;
+      }
+      if (winding != 0) return p.region;
+    }
+    return -2;
+  }
+};
+
 struct AspectGraph::FaceArrangement {
   Vec3 origin, u, v;
   std::vector<std::vector<Vec2>> loops;
   Arrangement arr;
   std::unique_ptr<PointLocation> locator;
+  FastLocator fast;
   Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
   Vec3 to3(Vec2 q) const { return origin + q.x * u + q.y * v; }
 };
@@ -200,6 +283,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     if (!faces_[f]) continue;
     for (auto fit = faces_[f]->arr.faces_begin(); fit != faces_[f]->arr.faces_end(); ++fit)
       if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
+    faces_[f]->fast.build(faces_[f]->arr, 1e-10 * std::max(mesh.diagonal(), 1e-300));
     stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
     stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
     for (auto v = faces_[f]->arr.vertices_begin(); v != faces_[f]->arr.vertices_end(); ++v)
@@ -226,6 +310,7 @@ int AspectGraph::locate(int face, Vec3 p) const {
   if (!lit(face)) return -1;
   const FaceArrangement& fa = *faces_[face];
   const Vec2 q = fa.to2(p);
+  if (const int r = fa.fast.locate(q); r != -2) return r;
   auto obj = fa.locator->locate(Point2(q.x, q.y));
   if (auto* fh = boost::get<Arrangement::Face_const_handle>(&obj)) return (*fh)->data();
   // On a curve or at a vertex: any incident region (the irradiance is continuous there,
