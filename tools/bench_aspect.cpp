@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "lit_points.hpp"
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/lambert.hpp"
@@ -49,29 +50,19 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   const double build = since(t0);
   const AspectStats& st = g.stats();
   // Query points on lit faces.
-  Pcg32 rng(1);
-  struct Q { Vec3 p; int f; };
-  std::vector<Q> pts;
-  for (int tries = 0; int(pts.size()) < queries && tries < 100 * queries; ++tries) {
-    const int f = int(rng.next() % mesh.faces.size());
-    if (!g.lit(f)) continue;
-    const auto& t = mesh.faces[f].triangles[rng.next() % mesh.faces[f].triangles.size()];
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    pts.push_back({(1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]], f});
-  }
+  const std::vector<tools::LitPoint> pts = tools::random_lit_points(mesh, g, queries, 1);
   const OccluderSet occ(mesh, scene.lights[0].polygon);
   std::vector<double> exact(pts.size());
   auto t1 = Clock::now();
   for (size_t i = 0; i < pts.size(); ++i)
-    exact[i] = form_factor(pts[i].p, mesh.faces[pts[i].f].normal, occ.visible_part(pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f));
+    exact[i] = form_factor(pts[i].p, mesh.faces[pts[i].face].normal, occ.visible_part(pts[i].p, mesh.faces[pts[i].face].normal, pts[i].face));
   const double bf_us = 1e6 * since(t1) / pts.size();
   double graph_err = 0, sum = 0;
   int agree = 0;
   t1 = Clock::now();
   for (size_t i = 0; i < pts.size(); ++i) {
-    const Vec3 n = mesh.faces[pts[i].f].normal;
-    const double f = form_factor(pts[i].p, n, g.visible_part(pts[i].f, pts[i].p, n));
+    const Vec3 n = mesh.faces[pts[i].face].normal;
+    const double f = form_factor(pts[i].p, n, g.visible_part(pts[i].face, pts[i].p, n));
     graph_err += std::fabs(f - exact[i]);
     agree += std::fabs(f - exact[i]) <= 1e-9 * std::max(exact[i], 1e-6);
     sum += exact[i];
@@ -83,7 +74,7 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   t1 = Clock::now();
   Pcg32 r2(3);
   for (size_t i = 0; i < pts.size(); ++i)
-    mc_err += std::fabs(mc.form_factor(0, pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f, 256, r2).value - exact[i]);
+    mc_err += std::fabs(mc.form_factor(0, pts[i].p, mesh.faces[pts[i].face].normal, pts[i].face, 256, r2).value - exact[i]);
   const double mc_us = 1e6 * since(t1) / pts.size();
   std::printf("%-28s %6zu %6lld %6lld %6lld %6lld %6zu %7zu %7zu %8.3f %8.3f %8.3f %8.3f %6ld | %7.2f %7.2f %5.1f%% %9.2g | %7.2f %8.2g\n",
               name.c_str(), mesh.faces.size(), st.cast.surfaces[0], st.cast.surfaces[1], st.cast.surfaces[2],

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "lit_points.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
@@ -38,18 +39,11 @@ struct Query {
 std::vector<Query> queries(const Scene& scene, const AspectGraph& g, int count) {
   const Polyhedra& mesh = scene.mesh;
   const OccluderSet occ(mesh, scene.lights[0].polygon);
-  Pcg32 rng(5);
   std::vector<Query> out;
-  for (int tries = 0; int(out.size()) < count && tries < 100 * count; ++tries) {
-    const int f = int(rng.next() % mesh.faces.size());
-    if (!g.lit(f)) continue;
-    const auto& t = mesh.faces[f].triangles[rng.next() % mesh.faces[f].triangles.size()];
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    const Vec3 p = (1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]];
-    const Vec3 n = mesh.faces[f].normal;
-    const double full = g.light().height(p) > 0 ? form_factor(p, n, g.light().loops) : 0.0;
-    out.push_back({p, f, form_factor(p, n, occ.visible_part(p, n, f)), full});
+  for (const tools::LitPoint& q : tools::random_lit_points(mesh, g, count, 5)) {
+    const Vec3 n = mesh.faces[q.face].normal;
+    const double full = g.light().height(q.p) > 0 ? form_factor(q.p, n, g.light().loops) : 0.0;
+    out.push_back({q.p, q.face, form_factor(q.p, n, occ.visible_part(q.p, n, q.face)), full});
   }
   return out;
 }

@@ -42,12 +42,15 @@ std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon
   const int n = int(mesh.faces.size());
   tbb::combinable<std::vector<Curve>> found;
   tbb::combinable<CastStats> local;
+  // Every face's triangles, exact, once (each is tested against every face near it).
+  std::vector<std::vector<K::Triangle_3>> triangles(n);
+  tbb::parallel_for(0, n, [&](int f) {
+    for (const auto& t : mesh.faces[f].triangles)
+      triangles[f].emplace_back(exact(mesh.vertices[t[0]]), exact(mesh.vertices[t[1]]), exact(mesh.vertices[t[2]]));
+  });
   tbb::parallel_for(0, n, [&](int f) {
     if (f == light.face) return;
     const Face& F = mesh.faces[f];
-    std::vector<K::Triangle_3> tf;
-    for (const auto& t : F.triangles)
-      tf.emplace_back(exact(mesh.vertices[t[0]]), exact(mesh.vertices[t[1]]), exact(mesh.vertices[t[2]]));
     for (int g = 0; g < n; ++g) {
       if (g == f || g == light.face) continue;
       const Face& G = mesh.faces[g];
@@ -55,9 +58,8 @@ std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon
       CastStats& st = local.local();
       ++st.candidates[int(SurfaceKind::face_crossing)];
       bool any = false;
-      for (const auto& t : G.triangles) {
-        const K::Triangle_3 tg(exact(mesh.vertices[t[0]]), exact(mesh.vertices[t[1]]), exact(mesh.vertices[t[2]]));
-        for (const K::Triangle_3& a : tf) {
+      for (const K::Triangle_3& tg : triangles[g]) {
+        for (const K::Triangle_3& a : triangles[f]) {
           if (!CGAL::do_intersect(a, tg)) continue;
           const auto hit = CGAL::intersection(a, tg);
           if (!hit) continue;
