@@ -236,33 +236,78 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     for (auto fit = fa.arr.faces_begin(); fit != fa.arr.faces_end(); ++fit) {
       fit->set_data(-1);
       if (fit->is_unbounded()) continue;
-      // Try points just left of each outer-boundary edge (the face lies to the left of its
-      // outer CCB), longest edge first, until one locates back into this face.
-      std::vector<std::pair<double, Arrangement::Halfedge_const_handle>> edges;
-      auto circ = fit->outer_ccb(), start = circ;
-      do {
-        const auto& s = circ->source()->point();
-        const auto& t = circ->target()->point();
-        const double len = std::hypot(CGAL::to_double(t.x() - s.x()), CGAL::to_double(t.y() - s.y()));
-        edges.push_back({len, circ});
-      } while (++circ != start);
-      std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+      // The sample: the candidate farthest from the region's boundary among points left
+      // of each boundary edge's midpoint (the region lies to the left of its CCBs, outer
+      // and inner) at 1/2 … 1/1000 of the edge's length. Deep inside, not next to an
+      // edge: an EEE curve is a polyline within the chord tolerance of the conic, and a
+      // sample between the two would see the structure of the region across it.
+      std::vector<std::pair<Vec2, Vec2>> boundary;
+      auto collect = [&](Arrangement::Ccb_halfedge_const_circulator c) {
+        auto h = c;
+        do {
+          boundary.push_back({{CGAL::to_double(h->source()->point().x()), CGAL::to_double(h->source()->point().y())},
+                              {CGAL::to_double(h->target()->point().x()), CGAL::to_double(h->target()->point().y())}});
+        } while (++h != c);
+      };
+      collect(fit->outer_ccb());
+      for (auto in = fit->inner_ccbs_begin(); in != fit->inner_ccbs_end(); ++in) collect(*in);
+      auto clearance = [&](Vec2 q) {  // distance to the boundary, or -1 outside (even-odd)
+        double best = INFINITY;
+        bool inside = false;
+        for (const auto& [a, b] : boundary) {
+          if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) inside = !inside;
+          const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+          const double t = l2 > 0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+          best = std::min(best, std::hypot(q.x - a.x - t * dx, q.y - a.y - t * dy));
+        }
+        return inside ? best : -1.0;
+      };
       bool found = false;
       Vec2 sample{};
-      for (const auto& [len, he] : edges) {
-        const Vec2 s{CGAL::to_double(he->source()->point().x()), CGAL::to_double(he->source()->point().y())};
-        const Vec2 t{CGAL::to_double(he->target()->point().x()), CGAL::to_double(he->target()->point().y())};
+      double best = 0;
+      for (const auto& [s, t] : boundary) {
+        const double len = std::hypot(t.x - s.x, t.y - s.y);
+        if (!(len > 0)) continue;
         const Vec2 mid{0.5 * (s.x + t.x), 0.5 * (s.y + t.y)};
         const Vec2 left{-(t.y - s.y) / len, (t.x - s.x) / len};
-        for (double delta = 1e-3 * len; delta > 1e-9 * len && !found; delta *= 0.1) {
-          const Vec2 q{mid.x + delta * left.x, mid.y + delta * left.y};
-          auto obj = fa.locator->locate(Point2(q.x, q.y));
-          if (auto* fh = boost::get<Arrangement::Face_const_handle>(&obj); fh && *fh == Arrangement::Face_const_handle(fit)) {
-            sample = q;
-            found = true;
+        for (double frac : {0.5, 0.2, 0.05, 0.01, 1e-3}) {
+          const Vec2 q{mid.x + frac * len * left.x, mid.y + frac * len * left.y};
+          const double c = clearance(q);
+          if (c > best) { best = c; sample = q; }
+        }
+      }
+      if (best > 0) {
+        auto obj = fa.locator->locate(Point2(sample.x, sample.y));
+        auto* fh = boost::get<Arrangement::Face_const_handle>(&obj);
+        found = fh && *fh == Arrangement::Face_const_handle(fit);
+      }
+      // Otherwise (a region thinner than the rounding of the test): points just left of
+      // each outer-boundary edge, longest first, until one locates back into this face.
+      if (!found) {
+        std::vector<std::pair<double, Arrangement::Halfedge_const_handle>> edges;
+        auto circ = fit->outer_ccb(), start = circ;
+        do {
+          const auto& s = circ->source()->point();
+          const auto& t = circ->target()->point();
+          const double len = std::hypot(CGAL::to_double(t.x() - s.x()), CGAL::to_double(t.y() - s.y()));
+          edges.push_back({len, circ});
+        } while (++circ != start);
+        std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+        for (const auto& [len, he] : edges) {
+          if (found) break;
+          const Vec2 s{CGAL::to_double(he->source()->point().x()), CGAL::to_double(he->source()->point().y())};
+          const Vec2 t{CGAL::to_double(he->target()->point().x()), CGAL::to_double(he->target()->point().y())};
+          const Vec2 mid{0.5 * (s.x + t.x), 0.5 * (s.y + t.y)};
+          const Vec2 left{-(t.y - s.y) / len, (t.x - s.x) / len};
+          for (double delta = 1e-3 * len; delta > 1e-9 * len && !found; delta *= 0.1) {
+            const Vec2 q{mid.x + delta * left.x, mid.y + delta * left.y};
+            auto obj = fa.locator->locate(Point2(q.x, q.y));
+            if (auto* fh = boost::get<Arrangement::Face_const_handle>(&obj); fh && *fh == Arrangement::Face_const_handle(fit)) {
+              sample = q;
+              found = true;
+            }
           }
         }
-        if (found) break;
       }
       if (!found || !inside_loops(fa.loops, sample)) continue;
       Region r;

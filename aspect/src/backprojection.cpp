@@ -27,6 +27,50 @@ struct LabelledSegment {
   Generator generator;
 };
 
+// A convex polygon resting on the plane height(x) = 0 with an edge (a run of vertices
+// within `touch` of it; the others above): the run is replaced by one edge `depth` below
+// the plane, its ends moved along the lines of the edges next to the run, which keep
+// their generators; the new edge gets `below`. Anything else is left alone.
+template <class Height>
+void extend_below(std::vector<Vec3>& poly, std::vector<Generator>& gens, Height height, double touch, double depth,
+                  Generator below) {
+  const size_t m = poly.size();
+  if (m < 3) return;
+  std::vector<double> h(m);
+  for (size_t i = 0; i < m; ++i) h[i] = height(poly[i]);
+  size_t start = m;  // the first vertex of the run: on the plane, its predecessor above
+  for (size_t i = 0; i < m; ++i)
+    if (std::fabs(h[i]) <= touch && h[(i + m - 1) % m] > touch) { start = i; break; }
+  if (start == m) return;
+  size_t len = 1;
+  while (len < m && std::fabs(h[(start + len) % m]) <= touch) ++len;
+  if (len < 2) return;  // a vertex touching the plane: a point contact, left to structure_of
+  for (size_t k = len; k < m; ++k)
+    if (h[(start + k) % m] <= touch) return;  // not resting: some other vertex on or below
+  const size_t first = start, last = (start + len - 1) % m;
+  const size_t before = (first + m - 1) % m, after = (last + 1) % m;
+  auto down = [&](size_t v, size_t w) {  // along the line w → v, to height −depth
+    const double t = (-depth - h[v]) / (h[w] - h[v]);
+    return poly[v] + t * (poly[w] - poly[v]);
+  };
+  std::vector<Vec3> out;
+  std::vector<Generator> out_gens;
+  for (size_t k = 0; k < m; ++k) {
+    const size_t i = (after + k) % m;  // from the vertex after the run, around to the run
+    if (i == first) {
+      out.push_back(down(first, before));
+      out_gens.push_back(below);
+      out.push_back(down(last, after));
+      out_gens.push_back(gens[last]);
+      break;
+    }
+    out.push_back(poly[i]);
+    out_gens.push_back(gens[i]);
+  }
+  poly = std::move(out);
+  gens = std::move(out_gens);
+}
+
 }  // namespace
 
 struct OccluderSet::Work {
@@ -95,17 +139,25 @@ bool OccluderSet::compute(Vec3 p, Vec3 n, int receiver, bool always_exact, Backp
       if ((dot(piece.normal, s) - piece.offset) * dp <= 0) { separates = true; break; }
     if (!separates) continue;
     ++stats.faces_tested;
-    // What lies below p's horizon can only hide what the horizon already hides: clip it
-    // away. Faces meeting the receiver at a convex edge then vanish instead of casting a
-    // boundary that runs along the horizon line (which would make the structure depend on
+    // What lies below p's horizon can only hide what the horizon already hides. A face on
+    // or below the receiver's plane (one meeting it at a convex edge) vanishes instead of
+    // casting a boundary along the horizon line (which would make the structure depend on
     // which of several collinear lines an edge was matched to).
     clipped = piece.points;
     gens = piece.generators;
-    clip_convex(clipped, gens, [&](Vec3 x) { return dot(n, x - p); }, Generator{Generator::Kind::horizon, 0});
-    if (clipped.size() < 3) continue;
     double above = 0;
     for (const Vec3& x : clipped) above = std::max(above, dot(n, x - p));
     if (above <= plane_eps_) continue;
+    // A face that reaches the receiver's plane (crosses it, or rests on it with an edge
+    // in it) would put an edge of its image on the horizon line, computed along another
+    // path than the horizon's own clip: a rounding apart, the two leave a channel, or a
+    // ring touching the horizon, that makes the structure depend on rounding. So the face
+    // is made to reach *past* the plane, along its own edges' lines (every visible edge
+    // keeps its line): an edge lying in the plane moves down along its neighbours, and the
+    // face is clipped below the plane, where σ is hidden anyway, with an internal edge.
+    extend_below(clipped, gens, [&](Vec3 x) { return dot(n, x - p); }, plane_eps_, 2 * plane_eps_, kInternal);
+    clip_convex(clipped, gens, [&](Vec3 x) { return dot(n, x - p) + plane_eps_; }, kInternal);
+    if (clipped.size() < 3) continue;
     const std::vector<Vec3> front = clipped;
     const std::vector<Generator> front_gens = gens;
     for (const Vec3& m : cone_normals) {

@@ -292,6 +292,108 @@ class EeeCaster {
     poly.push_back(l1.point);
   }
 
+  // Where land(t) can change, in t ∈ [0, 1]: each condition it tests changes sign only
+  // when the critical line
+  //   - meets a further line: a piece's edge (the first face hit, or a blocker, changes)
+  //     or, for three scene edges, one of σ's (the line leaves σ or enters it). The lines
+  //     meeting g, b, c and d: x(t) with det(n_b, n_c, n_d)(x(t)) = 0, n_e(x) =
+  //     (e₀ − x) × (e₁ − e₀); each n_e is affine in t and the cubic term det(dg×db, dg×dc,
+  //     dg×dd) vanishes (three vectors normal to dg), so a quadratic in t;
+  //   - lies in a plane: σ's (d·N), or a face's at a generator edge (the tangency test):
+  //     d(t) = n_b × n_c is quadratic in t, so d·n is;
+  //   - passes through a fixed point: an end of e_b or e_c (the segments' ends), where e_b
+  //     or e_c pierces σ's plane (the order of the source and the generators along the
+  //     line) or a face (a blocker's hit passes the generator point): x(t) is then in the
+  //     plane through the point and the other edge's line.
+  // Between two consecutive roots the landing face and validity are constant, so a sample
+  // there finds the run; the roots are floating point (a run narrower than their rounding,
+  // ~1e-12 in t, can still be missed).
+  std::vector<double> critical_parameters(const Triple& T) const {
+    const Vec3 dg = T.g1 - T.g0, db = T.b1 - T.b0, dc = T.c1 - T.c0;
+    // n_e(t) = P + t·Q with P = (e₀ − g₀) × de and Q = −dg × de.
+    const Vec3 Pb = cross(T.b0 - T.g0, db), Qb = -cross(dg, db);
+    const Vec3 Pc = cross(T.c0 - T.g0, dc), Qc = -cross(dg, dc);
+    auto det = [](Vec3 a, Vec3 b, Vec3 c) { return dot(a, cross(b, c)); };
+    std::vector<double> out{0.0, 1.0};
+    auto roots = [&](double A, double B, double C, auto accept) {
+      const double scale = std::max({std::fabs(A), std::fabs(B), std::fabs(C)});
+      if (!(scale > 0)) return;
+      A /= scale; B /= scale; C /= scale;
+      auto keep = [&](double t) {
+        if (t > -1e-9 && t < 1 + 1e-9 && accept(t)) out.push_back(std::clamp(t, 0.0, 1.0));
+      };
+      if (std::fabs(A) <= 1e-14) {
+        if (std::fabs(B) > 1e-14) keep(-C / B);
+        return;
+      }
+      const double disc = B * B - 4 * A * C;
+      if (disc < 0) {
+        if (disc > -1e-12) keep(-B / (2 * A));  // a double root, rounded below zero
+        return;
+      }
+      const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+      keep(q / A);
+      if (q != 0) keep(C / q);
+    };
+    auto any = [](double) { return true; };
+    // A root counts only where the critical line meets the segment d₀d₁ itself (the lines
+    // of the scene's other edges meet the surface everywhere): where x(t) + s·d(t) is
+    // closest to it, within a margin for the roots' rounding.
+    auto line = [&](Vec3 d0, Vec3 d1) {
+      const Vec3 dd = d1 - d0;
+      const Vec3 Pd = cross(d0 - T.g0, dd), Qd = -cross(dg, dd);
+      roots(det(Qb, Qc, Pd) + det(Qb, Pc, Qd) + det(Pb, Qc, Qd),
+            det(Qb, Pc, Pd) + det(Pb, Qc, Pd) + det(Pb, Pc, Qd), det(Pb, Pc, Pd), [&](double t) {
+              const Vec3 x = T.g0 + t * dg;
+              const Vec3 d = cross(cross(T.b0 - x, db), cross(T.c0 - x, dc));
+              const Vec3 w = x - d0;
+              const double A = dot(d, d), B = dot(d, dd), C = dot(dd, dd), D = dot(d, w), E = dot(dd, w);
+              const double den = A * C - B * B;
+              if (!(std::fabs(den) > 1e-300 * A * C)) return true;
+              const double u = (A * E - B * D) / den;
+              return u > -1e-6 && u < 1 + 1e-6;
+            });
+    };
+    const Vec3 D0 = cross(Pb, Pc), D1 = cross(Qb, Pc) + cross(Pb, Qc), D2 = cross(Qb, Qc);
+    auto plane = [&](Vec3 n) { roots(dot(D2, n), dot(D1, n), dot(D0, n), any); };
+    auto through = [&](Vec3 p, Vec3 e0, Vec3 de) {  // x(t) in the plane through p and line e
+      const Vec3 n = cross(e0 - p, de);
+      const double den = dot(n, dg);
+      if (std::fabs(den) > 1e-300) roots(0, den, dot(n, T.g0 - p), any);
+    };
+    for (const FacePiece& p : pieces_) {
+      if (std::find(T.excluded.begin(), T.excluded.end(), p.face) != T.excluded.end()) continue;
+      const size_t m = p.points.size();
+      for (size_t k = 0; k < m; ++k)
+        if (p.generators[k].kind != Generator::Kind::unknown) line(p.points[k], p.points[(k + 1) % m]);
+      // Where e_b, e_c pierce the piece.
+      for (auto [e0, de, o0, od] : {std::tuple{T.b0, db, T.c0, dc}, std::tuple{T.c0, dc, T.b0, db}}) {
+        const double den = dot(p.normal, de);
+        if (den == 0) continue;
+        const double u = (p.offset - dot(p.normal, e0)) / den;
+        if (u < 0 || u > 1) continue;
+        through(e0 + u * de, o0, od);
+      }
+    }
+    if (T.ea >= 0)
+      for (const auto& [a, b] : light_edges_) line(a, b);
+    plane(L_.normal);
+    for (int e : {T.ea, T.eb, T.ec})
+      if (e >= 0)
+        for (int f : mesh_.edges[e].faces) plane(mesh_.faces[f].normal);
+    for (Vec3 v : {T.b0, T.b1}) through(v, T.c0, dc);
+    for (Vec3 v : {T.c0, T.c1}) through(v, T.b0, db);
+    if (T.ea >= 0) {
+      for (auto [e0, de, o0, od] : {std::tuple{T.b0, db, T.c0, dc}, std::tuple{T.c0, dc, T.b0, db}}) {
+        const double den = dot(L_.normal, de);
+        if (den != 0) through(e0 - (L_.height(e0) / den) * de, o0, od);
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
   void scene_triple(int ea, int eb, int ec, std::vector<Curve>& out, CastStats& st) const {
     const Edge& A = mesh_.edges[ea];
     for (int e : {eb, ec}) {
@@ -330,16 +432,23 @@ class EeeCaster {
     T.excluded = B.faces;
     T.excluded.insert(T.excluded.end(), C.faces.begin(), C.faces.end());
     if (ea >= 0) T.excluded.insert(T.excluded.end(), mesh_.edges[ea].faces.begin(), mesh_.edges[ea].faces.end());
+    // Samples: the uniform ones (they seed the polylines' refinement) and one inside each
+    // interval between consecutive critical parameters, where the landing cannot change
+    // (critical_parameters), so that no run is missed however narrow.
     const int K = params_.samples;
-    std::vector<Sample> samples(K + 1);
+    std::vector<double> ts(K + 1);
+    for (int i = 0; i <= K; ++i) ts[i] = double(i) / K;
+    std::vector<double> crit = critical_parameters(T);
+    st.critical_parameters += crit.size();
+    for (size_t i = 0; i + 1 < crit.size(); ++i) ts.push_back(0.5 * (crit[i] + crit[i + 1]));
+    std::sort(ts.begin(), ts.end());
+    ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
+    std::vector<Sample> samples(ts.size());
     bool any = false;
-    for (int i = 0; i <= K; ++i) {
-      samples[i] = {double(i) / K, land(T, double(i) / K)};
+    for (size_t i = 0; i < ts.size(); ++i) {
+      samples[i] = {ts[i], land(T, ts[i])};
       any |= samples[i].l.valid;
     }
-    // A run entirely inside a stretch where every sample lands nowhere is missed: sampling
-    // is the stated limitation (a surface narrower than 1/K of the edge in t). Runs between
-    // two samples that land on faces are found (resolve).
     if (!any) return;
     samples = resolve(T, std::move(samples));
     Curve proto;

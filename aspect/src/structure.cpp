@@ -1,32 +1,91 @@
 #include "penumbra/aspect/structure.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace penumbra {
+
+namespace {
+
+// One ring's generators in canonical form, its vertices (ring[i] starts edge i) known or not.
+void add_cycle(Structure& s, std::vector<Generator> gens, const Ring* in_ring, double extent) {
+  const double tol = 1e-9 * extent;
+  // Edges of zero length (1e-9 of the ring's extent) carry no generator: where the
+  // Boolean operations leave a ring touching σ's corner with a zero-area antenna along
+  // the horizon (H, then σ's edge for no length, then H back), or a horizon edge between
+  // two scene edges through a vertex on the receiver's plane, the structure is the
+  // ring's without it, as at the points around.
+  Ring ring;
+  if (in_ring && gens.size() > 3) {
+    std::vector<Generator> kept;
+    const size_t m = gens.size();
+    for (size_t i = 0; i < m; ++i)
+      if (length((*in_ring)[(i + 1) % m] - (*in_ring)[i]) > tol) {
+        ring.push_back((*in_ring)[i]);
+        kept.push_back(gens[i]);
+      }
+    gens = std::move(kept);
+  }
+  // A ring touching itself — a vertex within that distance of an edge that does not end
+  // at it — is two rings meeting at a point, and the Booleans return either form, or one
+  // joined through a channel of rounding width, for the same set: where a scene vertex or
+  // edge lies on the receiver's plane (its image is on the horizon), or an occluder
+  // clipped at the receiver's plane has its clip edge on the horizon computed along
+  // another path. The canonical form splits it there. (Only within that distance of an
+  // event curve can a generic touch be mistaken for one.)
+  const size_t m = gens.size();
+  if (ring.size() == m && m > 3)
+    for (size_t i = 0; i < m; ++i) {
+      const Vec3 a = ring[i], b = ring[(i + 1) % m];
+      const Vec3 ab = b - a;
+      const double l2 = dot(ab, ab);
+      for (size_t j = 0; j < m; ++j) {
+        if (j == i || j == (i + 1) % m) continue;
+        const Vec3 v = ring[j];
+        const double t = l2 > 0 ? std::clamp(dot(v - a, ab) / l2, 0.0, 1.0) : 0.0;
+        const Vec3 x = a + t * ab;
+        if (length(v - x) > tol) continue;
+        // Ring A: x → v_{i+1} → … → v_j (→ x); ring B: v_j → … → v_i → x (→ v_j). Each
+        // closing edge has zero length and goes with the cleaning above, so both rings
+        // are smaller than this one.
+        std::vector<Generator> ga, gb;
+        Ring ra, rb;
+        ra.push_back(x);
+        ga.push_back(gens[i]);
+        for (size_t k = (i + 1) % m; k != j; k = (k + 1) % m) { ra.push_back(ring[k]); ga.push_back(gens[k]); }
+        ra.push_back(v);
+        ga.push_back(gens[i]);
+        for (size_t k = j; k != i; k = (k + 1) % m) { rb.push_back(ring[k]); gb.push_back(gens[k]); }
+        rb.push_back(ring[i]);
+        gb.push_back(gens[i]);
+        rb.push_back(x);
+        gb.push_back(gens[i]);
+        add_cycle(s, std::move(ga), &ra, extent);
+        add_cycle(s, std::move(gb), &rb, extent);
+        return;
+      }
+    }
+  std::vector<Generator> cycle;
+  for (const Generator& g : gens)
+    if (cycle.empty() || cycle.back() != g) cycle.push_back(g);
+  while (cycle.size() > 1 && cycle.front() == cycle.back()) cycle.pop_back();
+  if (cycle.size() < 3) return;  // no area left
+  std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+  s.push_back(std::move(cycle));
+}
+
+}  // namespace
 
 Structure structure_of(const Backprojection& bp) {
   Structure s;
   for (size_t r = 0; r < bp.generators.size(); ++r) {
     const auto& gens = bp.generators[r];
     const Ring* ring = r < bp.rings.size() && bp.rings[r].size() == gens.size() ? &bp.rings[r] : nullptr;
-    // Edges of zero length (1e-12 of the ring's extent) carry no generator: where the
-    // Boolean operations leave a ring touching σ's corner with a zero-area antenna along
-    // the horizon (H, then σ's edge for no length, then H back), the structure is the
-    // ring's without it, as at the points around.
     double extent = 0;
     if (ring)
       for (const Vec3& p : *ring) extent = std::max(extent, length(p - (*ring)[0]));
-    std::vector<Generator> cycle;
-    for (size_t i = 0; i < gens.size(); ++i) {
-      const Generator& g = gens[i];
-      if (ring && gens.size() > 3 && length((*ring)[(i + 1) % gens.size()] - (*ring)[i]) <= 1e-12 * extent) continue;
-      if (cycle.empty() || cycle.back() != g) cycle.push_back(g);
-    }
-    while (cycle.size() > 1 && cycle.front() == cycle.back()) cycle.pop_back();
-    if (cycle.empty()) continue;
-    std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
-    s.push_back(std::move(cycle));
+    add_cycle(s, gens, ring, extent);
   }
   std::sort(s.begin(), s.end());
   return s;

@@ -21,7 +21,9 @@ struct CastStats {
   long long candidates[kSurfaceKinds] = {};   ///< examined, per SurfaceKind
   long long surfaces[kSurfaceKinds] = {};     ///< that exist (produce at least one curve), per kind
   long long curves[kSurfaceKinds] = {};       ///< curve pieces, per kind
+  long long critical_parameters = 0;          ///< EEE: where a surface's landing may change
   void add(const CastStats& o) {
+    critical_parameters += o.critical_parameters;
     for (int k = 0; k < kSurfaceKinds; ++k) {
       candidates[k] += o.candidates[k]; surfaces[k] += o.surfaces[k]; curves[k] += o.curves[k];
     }
