@@ -178,25 +178,51 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, EvOnlyScene,
                            return info.param.find("hard/") == 0 ? "hard_" + n : n;
                          });
 
-TEST(AspectGraph, SkewBarsIrradianceAgreesAlmostEverywhere) {
+TEST(AspectGraph, SkewBarsAgreeOutsideTheChordBand) {
   // Skew bars: thousands of EEE surfaces (light edge + two bar edges, three bar edges) whose
-  // curves are polylines, runs that pass over a bar's edge and down its side face between
-  // two samples, and runs that leave a face a graze short of its edge. The graph is not
-  // complete (EEE runs narrower than a sample step, from a stretch where no sample lands,
-  // are missed; points between a chord and its conic get the neighbour's structure), so
-  // agreement is bounded, not exact: measured 1000 of these 1000 points within 1e-9, mean
-  // error 2.9e-16 of the mean F (bench_chords, 2000 other points: 99.8%, 3.5e-9). Before
-  // runs were resolved between samples, put onto the edges they leave, and simplified to a
-  // 1e-6 chord tolerance: 92.7% and 5.2e-4.
+  // curves are polylines within the chord tolerance (1e-6 × diagonal) of their conics, runs
+  // that pass over a bar's edge and down its side face, runs that leave a face a graze
+  // short of its edge, scene vertices on the bars' own planes. Through the graph as the
+  // renders use it (structures by the traversal), at 1000 random points: every point
+  // farther than the chord band from every EEE curve has the brute-force structure and F
+  // within 1e-9 of the unoccluded F. Measured: 1000/1000 outside the band, all agree, max
+  // error 3e-15. Before EEE runs were sampled between critical parameters and rings
+  // touching the horizon canonical: structures 98.3%, F 99.8%; before runs were resolved
+  // between samples and simplified: F 92.7%, mean error 5.2e-4.
   const Scene scene = committed("skew_bars.gltf");
   const AspectIrradiance aspect(scene.mesh, scene.lights);
   const AspectGraph& g = aspect.graph(0);
-  const Agreement a = agreement(scene.mesh, g, 1000, 17);
-  std::printf("  skew_bars: %zu curves, %zu regions, F within 1e-9 at %d/%d points, mean error %.2g of the mean F, "
-              "max %.2g of the unoccluded F\n", g.curves().size(), g.regions().size(), a.same_f, a.points,
-              a.sum_error / a.sum_f, a.max_error);
-  EXPECT_GE(a.same_f, 0.99 * a.points);
-  EXPECT_LE(a.sum_error, 1e-6 * a.sum_f);
+  const OccluderSet occ(scene.mesh, g.light());
+  Pcg32 rng(17);
+  int points = 0, in_band = 0, same = 0, same_f = 0;
+  double max_error = 0;
+  for (int tries = 0; points < 1000 && tries < 100000; ++tries) {
+    const int f = int(rng.next() % scene.mesh.faces.size());
+    if (!g.lit(f)) continue;
+    const Face& face = scene.mesh.faces[f];
+    const auto& t = face.triangles[rng.next() % face.triangles.size()];
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
+    const Vec3 p = (1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] + b2 * scene.mesh.vertices[t[2]];
+    const int r = g.locate(f, p);
+    ASSERT_GE(r, 0);
+    ++points;
+    if (g.distance_to_eee_curves(f, p) <= g.chord_band()) { ++in_band; continue; }
+    const Backprojection bp = occ.backprojection(p, face.normal, f);
+    const bool s = structure_of(bp) == g.region(r).structure;
+    same += s;
+    const double full = form_factor(p, face.normal, g.light().loops);
+    const double err = std::fabs(aspect.form_factor(0, p, face.normal, f) - form_factor(p, face.normal, bp.rings)) / full;
+    same_f += err <= 1e-9;
+    max_error = std::max(max_error, err);
+    EXPECT_TRUE(s) << "face " << f << " region " << r << ": " << to_string(g.region(r).structure) << " vs "
+                   << to_string(structure_of(bp));
+  }
+  std::printf("  skew_bars: %zu curves, %zu regions, chord band %.3g: %d of %d points in it; outside, structure "
+              "equal at %d, F within 1e-9 at %d, max error %.2g of the unoccluded F\n",
+              g.curves().size(), g.regions().size(), g.chord_band(), in_band, points, same, same_f, max_error);
+  EXPECT_EQ(same_f, points - in_band);
+  EXPECT_LE(in_band, points / 100);
 }
 
 TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {

@@ -31,6 +31,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Totals {
   size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0, exceptions = 0;
+  size_t mismatches_outside_band = 0;  // whose sample is farther than the chord band from every EEE curve
   size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
   double seconds = 0, seconds_brute_force = 0;
   double fallback_fraction() const { return regions > roots ? double(fallbacks) / double(regions - roots) : 0; }
@@ -117,6 +118,8 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     t.roots += st.roots;
     t.fallbacks += st.fallbacks;
     t.mismatches += st.mismatches;
+    for (int id : st.mismatched)
+      t.mismatches_outside_band += g.distance_to_eee_curves(g.region(id).face, g.region(id).sample) > g.chord_band();
     t.tree_mismatches += tree_bad;
     t.exceptions += st.exceptions;
     t.bytes_traversal += st.bytes_traversal;
@@ -228,15 +231,19 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
   }
 }
 
-// skew_bars: thousands of EEE polyline regions. Its graph misses narrow EEE surfaces, so a
-// crossing may change more than its curve says; the traversal then falls back or (rarely)
-// derives a structure the brute force at the sample does not have. Measured and bounded.
+// skew_bars: thousands of EEE polyline regions. Every region's retrieved structure equals
+// the brute force at its sample unless the sample lies in the chord band (closer to an EEE
+// polyline than its stated distance to the conic, where the sample may see the structure
+// across the curve) — measured: 1 of 9746 regions, a 1e-8 sliver where four bar edges'
+// EEE curves meet. (Before EEE runs were sampled between critical parameters, rings
+// touching the horizon made canonical and samples put deep inside: 253 mismatches.)
 TEST(Traversal, SkewBars) {
   const Totals t = run(committed("skew_bars.gltf"), "skew_bars", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
-  EXPECT_LE(t.fallback_fraction(), 0.25);
-  EXPECT_LE(double(t.mismatches), 0.05 * double(t.regions));
+  EXPECT_LE(t.fallback_fraction(), 0.01);
+  EXPECT_EQ(t.mismatches_outside_band, 0u);
+  EXPECT_LE(t.mismatches, 5u);
   // Large structures: the tree stores 1/14 of them (measured 26.5 vs 362 bytes per region).
   EXPECT_LE(double(t.bytes_traversal), 0.1 * double(t.bytes_materialized));
 }
@@ -254,7 +261,7 @@ TEST(Traversal, RandomBoxes40) {
   const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
-  EXPECT_LE(double(t.mismatches), 0.01 * double(t.regions));
+  EXPECT_EQ(t.mismatches, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.1);
   // The target is 1/5. Measured 17.1 vs 152 bytes per region (0.11; 0.095 counting malloc's
   // overhead): about three features change per crossing, so ~2.8 intervals of 38 bits per

@@ -153,7 +153,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
 
 AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const AspectGraphOptions& options,
                          const ProgressCallback& progress)
-    : mesh_(mesh), light_(light) {
+    : mesh_(mesh), light_(light), chord_band_(options.eee.chord_tolerance * mesh.diagonal()) {
   auto report = [&](const char* stage, long long done, long long total) {
     if (progress) progress(stage, done, total);
   };
@@ -265,8 +265,17 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       bool found = false;
       Vec2 sample{};
       double best = 0;
-      for (const auto& [s, t] : boundary) {
-        const double len = std::hypot(t.x - s.x, t.y - s.y);
+      // Candidates from the 24 longest edges (a region bounded by long polylines has
+      // hundreds of short ones, whose candidates lie near the boundary anyway).
+      std::vector<std::pair<double, size_t>> by_length;
+      for (size_t k = 0; k < boundary.size(); ++k)
+        by_length.push_back({std::hypot(boundary[k].second.x - boundary[k].first.x, boundary[k].second.y - boundary[k].first.y), k});
+      if (by_length.size() > 24) {
+        std::nth_element(by_length.begin(), by_length.begin() + 24, by_length.end(), std::greater<>());
+        by_length.resize(24);
+      }
+      for (const auto& [len, k] : by_length) {
+        const auto& [s, t] = boundary[k];
         if (!(len > 0)) continue;
         const Vec2 mid{0.5 * (s.x + t.x), 0.5 * (s.y + t.y)};
         const Vec2 left{-(t.y - s.y) / len, (t.x - s.x) / len};
@@ -429,6 +438,18 @@ std::vector<Ring> AspectGraph::visible_part(int face, Vec3 p, Vec3 n) const {
   const int r = locate(face, p);
   if (r < 0) return {};
   return instantiate(regions_[r].structure, light_, mesh_, p, n);
+}
+
+double AspectGraph::distance_to_eee_curves(int face, Vec3 p) const {
+  double best = INFINITY;
+  for (const Curve& c : curves_) {
+    if (c.face != face || (c.kind != SurfaceKind::eee_light_edge && c.kind != SurfaceKind::eee_scene)) continue;
+    const Vec3 ab = c.b - c.a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(p - c.a, ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, length(p - (c.a + t * ab)));
+  }
+  return best;
 }
 
 }  // namespace penumbra

@@ -109,6 +109,14 @@ class AspectGraph {
   /// Whether a face has an arrangement (σ can light it).
   bool lit(int face) const;
 
+  /// The stated band around EEE curves: they are polylines within this distance (chord
+  /// tolerance × diagonal) of their conics, so a point closer than this to one may get the
+  /// structure of the region across it.
+  double chord_band() const { return chord_band_; }
+  /// Distance from p to the nearest EEE curve piece on `face` (a linear scan: for tests
+  /// and diagnostics), or infinity.
+  double distance_to_eee_curves(int face, Vec3 p) const;
+
  private:
   struct FaceArrangement;
   const Polyhedra& mesh_;
@@ -117,6 +125,7 @@ class AspectGraph {
   std::vector<Region> regions_;
   std::vector<Curve> curves_;
   AspectStats stats_;
+  double chord_band_ = 0;
 };
 
 }  // namespace penumbra

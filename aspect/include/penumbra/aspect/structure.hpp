@@ -11,9 +11,9 @@ namespace penumbra {
 
 /// Cycles of generators; each cycle is a ring of the visible part (outer CCW about σ's
 /// normal, holes CW). Canonical form: consecutive repeats merged (a vertex where an edge of
-/// one generator is split), each cycle rotated to start at its smallest generator, cycles
-/// sorted, so two structures are equal exactly when the visible parts are combinatorially
-/// the same.
+/// one generator is split), rings touching themselves split where they touch, each cycle
+/// rotated to its lexicographically smallest rotation, cycles sorted, so two structures
+/// are equal exactly when the visible parts are combinatorially the same.
 using Structure = std::vector<std::vector<Generator>>;
 
 Structure structure_of(const Backprojection& bp);
