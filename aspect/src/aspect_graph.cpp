@@ -258,9 +258,10 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
           if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) inside = !inside;
           const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
           const double t = l2 > 0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
-          best = std::min(best, std::hypot(q.x - a.x - t * dx, q.y - a.y - t * dy));
+          const double ex = q.x - a.x - t * dx, ey = q.y - a.y - t * dy;
+          best = std::min(best, ex * ex + ey * ey);
         }
-        return inside ? best : -1.0;
+        return inside ? std::sqrt(best) : -1.0;
       };
       bool found = false;
       Vec2 sample{};

@@ -70,9 +70,16 @@ class EeeCaster {
     std::vector<int> excluded;    // faces incident to the scene edges
   };
 
-  // The critical line through x(t): its landing point, or invalid.
-  Landing land(const Triple& T, double t) const {
-    Landing out;
+  // The critical line through x(t), x + s·d for s > s_src, when it leaves σ, meets the
+  // segments e_b and e_c beyond σ and is tangent at every scene edge — everything land()
+  // tests but the faces.
+  struct CriticalLine {
+    bool valid = false;
+    Vec3 x, d;
+    double s_src = 0, s_gen = 0;  // where it leaves σ; the farthest generator
+  };
+  CriticalLine critical_line(const Triple& T, double t) const {
+    CriticalLine out;
     const Vec3 x = T.g0 + t * (T.g1 - T.g0);
     const Vec3 db = T.b1 - T.b0, dc = T.c1 - T.c0;
     const Vec3 nb = cross(T.b0 - x, db), nc = cross(T.c0 - x, dc);
@@ -110,7 +117,22 @@ class EeeCaster {
       if (E.faces.size() != 2) continue;
       if (dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return out;
     }
-    const double s_gen = std::max({sb, sc, T.ea >= 0 ? 0.0 : -INFINITY});
+    out.valid = true;
+    out.x = x;
+    out.d = d;
+    out.s_src = s_src;
+    out.s_gen = std::max({sb, sc, T.ea >= 0 ? 0.0 : -INFINITY});
+    return out;
+  }
+
+  // The critical line through x(t): its landing point, or invalid.
+  Landing land(const Triple& T, double t) const {
+    Landing out;
+    const CriticalLine line = critical_line(T, t);
+    if (!line.valid) return out;
+    const Vec3 x = line.x, d = line.d;
+    const double s_src = line.s_src;
+    const double s_gen = line.s_gen;
     double best = INFINITY;
     int best_piece = -1;
     for (int i = 0; i < int(pieces_.size()); ++i) {
@@ -294,20 +316,22 @@ class EeeCaster {
 
   // Where land(t) can change, in t ∈ [0, 1]: each condition it tests changes sign only
   // when the critical line
-  //   - meets a further line: a piece's edge (the first face hit, or a blocker, changes)
-  //     or, for three scene edges, one of σ's (the line leaves σ or enters it). The lines
-  //     meeting g, b, c and d: x(t) with det(n_b, n_c, n_d)(x(t)) = 0, n_e(x) =
-  //     (e₀ − x) × (e₁ − e₀); each n_e is affine in t and the cubic term det(dg×db, dg×dc,
-  //     dg×dd) vanishes (three vectors normal to dg), so a quadratic in t;
   //   - lies in a plane: σ's (d·N), or a face's at a generator edge (the tangency test):
-  //     d(t) = n_b × n_c is quadratic in t, so d·n is;
+  //     d(t) = n_b × n_c, n_e(x) = (e₀ − x) × (e₁ − e₀), is quadratic in t, so d·n is;
   //   - passes through a fixed point: an end of e_b or e_c (the segments' ends), where e_b
   //     or e_c pierces σ's plane (the order of the source and the generators along the
   //     line) or a face (a blocker's hit passes the generator point): x(t) is then in the
-  //     plane through the point and the other edge's line.
-  // Between two consecutive roots the landing face and validity are constant, so a sample
-  // there finds the run; the roots are floating point (a run narrower than their rounding,
-  // ~1e-12 in t, can still be missed).
+  //     plane through the point and the other edge's line; or e_a pierces σ's plane;
+  //   - meets a further line: σ's edge, for three scene edges (the line leaves σ or enters
+  //     it), or a piece's edge (the first face hit, or a blocker, changes). The lines
+  //     meeting g, b, c and d: x(t) with det(n_b, n_c, n_d)(x(t)) = 0; each n_e is affine
+  //     in t and the cubic term det(dg×db, dg×dc, dg×dd) vanishes (three vectors normal
+  //     to dg), so a quadratic in t.
+  // The first three (and σ's edges) bound the stretches where critical_line() is valid;
+  // piece edges count only inside those, where the line meets the segment itself beyond
+  // σ. Between two consecutive roots the landing face and validity are constant, so a
+  // sample there finds the run; the roots are floating point (a run narrower than their
+  // rounding, ~1e-12 in t, can still be missed). Empty when no stretch is valid.
   std::vector<double> critical_parameters(const Triple& T) const {
     const Vec3 dg = T.g1 - T.g0, db = T.b1 - T.b0, dc = T.c1 - T.c0;
     // n_e(t) = P + t·Q with P = (e₀ − g₀) × de and Q = −dg × de.
@@ -336,23 +360,12 @@ class EeeCaster {
       if (q != 0) keep(C / q);
     };
     auto any = [](double) { return true; };
-    // A root counts only where the critical line meets the segment d₀d₁ itself (the lines
-    // of the scene's other edges meet the surface everywhere): where x(t) + s·d(t) is
-    // closest to it, within a margin for the roots' rounding.
-    auto line = [&](Vec3 d0, Vec3 d1) {
+    // Roots where the critical line meets the line d₀d₁, accepted by `where`.
+    auto line = [&](Vec3 d0, Vec3 d1, auto where) {
       const Vec3 dd = d1 - d0;
       const Vec3 Pd = cross(d0 - T.g0, dd), Qd = -cross(dg, dd);
       roots(det(Qb, Qc, Pd) + det(Qb, Pc, Qd) + det(Pb, Qc, Qd),
-            det(Qb, Pc, Pd) + det(Pb, Qc, Pd) + det(Pb, Pc, Qd), det(Pb, Pc, Pd), [&](double t) {
-              const Vec3 x = T.g0 + t * dg;
-              const Vec3 d = cross(cross(T.b0 - x, db), cross(T.c0 - x, dc));
-              const Vec3 w = x - d0;
-              const double A = dot(d, d), B = dot(d, dd), C = dot(dd, dd), D = dot(d, w), E = dot(dd, w);
-              const double den = A * C - B * B;
-              if (!(std::fabs(den) > 1e-300 * A * C)) return true;
-              const double u = (A * E - B * D) / den;
-              return u > -1e-6 && u < 1 + 1e-6;
-            });
+            det(Qb, Pc, Pd) + det(Pb, Qc, Pd) + det(Pb, Pc, Qd), det(Pb, Pc, Pd), where);
     };
     const Vec3 D0 = cross(Pb, Pc), D1 = cross(Qb, Pc) + cross(Pb, Qc), D2 = cross(Qb, Qc);
     auto plane = [&](Vec3 n) { roots(dot(D2, n), dot(D1, n), dot(D0, n), any); };
@@ -361,22 +374,6 @@ class EeeCaster {
       const double den = dot(n, dg);
       if (std::fabs(den) > 1e-300) roots(0, den, dot(n, T.g0 - p), any);
     };
-    for (const FacePiece& p : pieces_) {
-      if (std::find(T.excluded.begin(), T.excluded.end(), p.face) != T.excluded.end()) continue;
-      const size_t m = p.points.size();
-      for (size_t k = 0; k < m; ++k)
-        if (p.generators[k].kind != Generator::Kind::unknown) line(p.points[k], p.points[(k + 1) % m]);
-      // Where e_b, e_c pierce the piece.
-      for (auto [e0, de, o0, od] : {std::tuple{T.b0, db, T.c0, dc}, std::tuple{T.c0, dc, T.b0, db}}) {
-        const double den = dot(p.normal, de);
-        if (den == 0) continue;
-        const double u = (p.offset - dot(p.normal, e0)) / den;
-        if (u < 0 || u > 1) continue;
-        through(e0 + u * de, o0, od);
-      }
-    }
-    if (T.ea >= 0)
-      for (const auto& [a, b] : light_edges_) line(a, b);
     plane(L_.normal);
     for (int e : {T.ea, T.eb, T.ec})
       if (e >= 0)
@@ -387,6 +384,59 @@ class EeeCaster {
       for (auto [e0, de, o0, od] : {std::tuple{T.b0, db, T.c0, dc}, std::tuple{T.c0, dc, T.b0, db}}) {
         const double den = dot(L_.normal, de);
         if (den != 0) through(e0 - (L_.height(e0) / den) * de, o0, od);
+      }
+      const double h0 = L_.height(T.g0), h1 = L_.height(T.g1);
+      if (h0 != h1) roots(0, h1 - h0, h0, any);
+      for (const auto& [a, b] : light_edges_) line(a, b, any);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    // The stretches where the line itself is valid.
+    std::vector<std::pair<double, double>> valid;
+    for (size_t i = 0; i + 1 < out.size(); ++i)
+      if (critical_line(T, 0.5 * (out[i] + out[i + 1])).valid) {
+        if (!valid.empty() && valid.back().second == out[i]) valid.back().second = out[i + 1];
+        else valid.push_back({out[i], out[i + 1]});
+      }
+    if (valid.empty()) return {};
+    auto inside = [&](double t) {
+      for (const auto& [lo, hi] : valid)
+        if (t >= lo - 1e-9 && t <= hi + 1e-9) return true;
+      return false;
+    };
+    // A piece edge's root counts where the critical line meets the segment d₀d₁ itself
+    // (within a margin for the roots' rounding) beyond σ, inside a valid stretch.
+    auto on_segment = [&](Vec3 d0, Vec3 d1) {
+      return [&, d0, d1](double t) {
+        if (!inside(t)) return false;
+        const Vec3 x = T.g0 + t * dg;
+        Vec3 d = cross(cross(T.b0 - x, db), cross(T.c0 - x, dc));
+        if (dot(L_.normal, d) < 0) d = -d;
+        const Vec3 dd = d1 - d0, w = x - d0;
+        const double A = dot(d, d), B = dot(d, dd), C = dot(dd, dd), D = dot(d, w), E = dot(dd, w);
+        const double den = A * C - B * B;
+        if (!(std::fabs(den) > 1e-300 * A * C)) return true;
+        const double u = (A * E - B * D) / den, sd = (B * E - C * D) / den;
+        const double s_src = T.ea >= 0 && dot(L_.normal, d) > 0 ? -L_.height(x) / dot(L_.normal, d) : 0.0;
+        return u > -1e-6 && u < 1 + 1e-6 && sd * std::sqrt(A) > s_src * std::sqrt(A) - 1e-6 * mesh_.diagonal();
+      };
+    };
+    for (const FacePiece& p : pieces_) {
+      if (std::find(T.excluded.begin(), T.excluded.end(), p.face) != T.excluded.end()) continue;
+      const size_t m = p.points.size();
+      for (size_t k = 0; k < m; ++k)
+        if (p.generators[k].kind != Generator::Kind::unknown) line(p.points[k], p.points[(k + 1) % m], on_segment(p.points[k], p.points[(k + 1) % m]));
+      // Where e_b, e_c pierce the piece.
+      for (auto [e0, de, o0, od] : {std::tuple{T.b0, db, T.c0, dc}, std::tuple{T.c0, dc, T.b0, db}}) {
+        const double den = dot(p.normal, de);
+        if (den == 0) continue;
+        const double u = (p.offset - dot(p.normal, e0)) / den;
+        if (u < 0 || u > 1) continue;
+        const Vec3 q = e0 + u * de;
+        bool in = true;
+        for (size_t k = 0; k < m && in; ++k)
+          in = dot(cross(p.points[(k + 1) % m] - p.points[k], q - p.points[k]), p.normal) >= -eps_;
+        if (in) through(q, o0, od);
       }
     }
     std::sort(out.begin(), out.end());
@@ -439,6 +489,7 @@ class EeeCaster {
     std::vector<double> ts(K + 1);
     for (int i = 0; i <= K; ++i) ts[i] = double(i) / K;
     std::vector<double> crit = critical_parameters(T);
+    if (crit.empty()) return;  // the line is valid nowhere
     st.critical_parameters += crit.size();
     for (size_t i = 0; i + 1 < crit.size(); ++i) ts.push_back(0.5 * (crit[i] + crit[i + 1]));
     std::sort(ts.begin(), ts.end());

@@ -274,7 +274,8 @@ struct Context {
         const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
         double t = l2 > 0 ? ((P.x - a.x) * dx + (P.y - a.y) * dy) / l2 : 0;
         t = std::clamp(t, 0.0, 1.0);
-        if (std::hypot(P.x - a.x - t * dx, P.y - a.y - t * dy) <= margin) return 0;
+        const double ex = P.x - a.x - t * dx, ey = P.y - a.y - t * dy;  // (no hypot: hot)
+        if (ex * ex + ey * ey <= margin * margin) return 0;
         const double side = dx * (P.y - a.y) - (P.x - a.x) * dy;
         if (a.y <= P.y) { if (b.y > P.y && side > 0) ++winding; }
         else if (b.y <= P.y && side < 0) --winding;
@@ -723,9 +724,10 @@ class Validator {
       const Vec2 a = r.pts[i], b = r.pts[(i + 1) % r.pts.size()];
       const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
       const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
-      best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
+      const double ex = p.x - a.x - t * dx, ey = p.y - a.y - t * dy;
+      best = std::min(best, ex * ex + ey * ey);
     }
-    return best;
+    return std::sqrt(best);
   }
 
   // Ring r against every projected occluder edge (once per ring): where it crosses each
