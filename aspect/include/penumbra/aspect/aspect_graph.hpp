@@ -4,9 +4,9 @@
 // the visible part of σ at any point follows in closed form (structure.hpp).
 //
 // This is the reference construction: curves come from casting every candidate surface
-// (ev_caster.hpp, eee_caster.hpp). EEE surfaces narrower than one initial sample are
-// missed, so inside a region bounded by such a missing curve the structure can differ from
-// the brute force (tests and bench_aspect measure how often).
+// (ev_caster.hpp, eee_caster.hpp). EEE curves are polylines within the chord band of their
+// conics, so a point between a chord and its conic can get the structure across the curve
+// (tests assert agreement with the brute force everywhere outside the band).
 #pragma once
 #include <functional>
 #include <memory>

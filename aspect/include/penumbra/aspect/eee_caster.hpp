@@ -4,7 +4,11 @@
 //   d(t) = n_b(x(t)) × n_c(x(t)),  n(x) = (a − x) × (b − a)   (MATH.md),
 // valid where it meets the segments themselves, is tangent at both edges, reaches past the
 // generator unobstructed, and first lands on a face seen from the front. Where it lands
-// traces a conic arc on that face. `samples` values of t find the runs landing on one face;
+// traces a conic arc on that face. Those conditions change only at critical parameters
+// (the line meets a piece edge or σ's edge, lies in σ's or a generator face's plane, passes
+// an edge's end or pierce point: roots of quadratics in t), so `samples` uniform values of t
+// plus one between each pair of consecutive critical parameters find every run landing on
+// one face;
 // between two samples that land differently, each side's end is bisected in t to 1e-12 and
 // what lands in the gap between them (a run on a third face) is resolved in turn; an end
 // that leaves its face goes onto the face's edge. Each run is a polyline: refined until
