@@ -232,18 +232,19 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
 }
 
 // skew_bars: thousands of EEE polyline regions. Every region's retrieved structure equals
-// the brute force at its sample unless the sample lies in the chord band (closer to an EEE
-// polyline than its stated distance to the conic, where the sample may see the structure
-// across the curve) — measured: 1 of 9746 regions, a 1e-8 sliver where four bar edges'
-// EEE curves meet. (Before EEE runs were sampled between critical parameters, rings
-// touching the horizon made canonical and samples put deep inside: 253 mismatches.)
+// the brute force at its sample — measured 0 mismatches of 9746 (253 before EEE runs were
+// sampled between critical parameters, rings touching the horizon made canonical and
+// samples put deep inside; 1 while the floor was walked whole, a 1e-8 sliver where four bar
+// edges' EEE curves meet, its sample inside the chord band). A mismatch whose sample lies
+// in the chord band (closer to an EEE polyline than its stated distance to the conic) would
+// be the stated approximation, not a traversal error: counted apart.
 TEST(Traversal, SkewBars) {
   const Totals t = run(committed("skew_bars.gltf"), "skew_bars", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
   EXPECT_LE(t.fallback_fraction(), 0.01);
   EXPECT_EQ(t.mismatches_outside_band, 0u);
-  EXPECT_LE(t.mismatches, 5u);
+  EXPECT_EQ(t.mismatches, 0u);
   // Large structures: the tree stores 1/14 of them (measured 26.5 vs 362 bytes per region).
   EXPECT_LE(double(t.bytes_traversal), 0.1 * double(t.bytes_materialized));
 }

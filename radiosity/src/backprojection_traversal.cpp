@@ -1,6 +1,7 @@
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <atomic>
@@ -110,6 +111,7 @@ uint32_t pack(Generator g) { return (uint32_t(g.kind) << 28) | (uint32_t(g.id + 
 Generator unpack(uint32_t p) { return Generator{Kind(p >> 28), int(p & 0x0FFFFFFFu) - 1}; }
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 constexpr size_t kBeam = 24; // second-step candidates expanded per region
+constexpr int kHalvedFace = 2000;  // regions from which a face is walked as two halves
 
 // ---------------------------------------------------------------------------------------
 // The scene seen from σ: what the candidates' validation needs, precomputed once.
@@ -1460,11 +1462,42 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     face_ranges.push_back({int(i), int(j)});
     i = j;
   }
-  std::vector<int> order(r, -1);  // resolution order, per face then globally offset
+  // A face holding most of the regions (a floor under many occluders) would leave the
+  // other core idle: it is cut in two halves at the median of its samples along its
+  // longer extent, each walked on its own from its own root (the walk itself stays
+  // sequential: which neighbours are resolved when a region is derived matters to the
+  // validation, and walking one face in parallel waves left hundreds of regions wrong).
+  // Regions across the cut are not each other's sources.
+  std::vector<uint8_t> half(r, 0);
+  struct Walk { int lo, hi; uint8_t half; };
+  std::vector<Walk> walks;
+  for (const auto& [lo, hi] : face_ranges) {
+    if (hi - lo < kHalvedFace) { walks.push_back({lo, hi, 0}); continue; }
+    Vec3 blo = regions[lo].sample, bhi = blo;
+    for (int i = lo; i < hi; ++i) { blo = min(blo, regions[i].sample); bhi = max(bhi, regions[i].sample); }
+    const Vec3 ext = bhi - blo;
+    const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+    auto coord = [&](int i) { const Vec3& p = regions[i].sample; return axis == 0 ? p.x : axis == 1 ? p.y : p.z; };
+    std::vector<double> c;
+    for (int i = lo; i < hi; ++i) c.push_back(coord(i));
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    const double median = c[c.size() / 2];
+    for (int i = lo; i < hi; ++i) half[i] = coord(i) >= median;
+    walks.push_back({lo, hi, 0});
+    walks.push_back({lo, hi, 1});
+  }
   std::mutex stats_mutex;
   const bool debug = std::getenv("PENUMBRA_TRAVERSAL_DEBUG") != nullptr;
-  tbb::parallel_for(size_t(0), face_ranges.size(), [&](size_t fr) {
-    const auto [lo, hi] = face_ranges[fr];
+  // One task per walk, largest first (a range partitioner put both halves of the floor
+  // in one chunk, on one thread).
+  std::vector<size_t> walk_order(walks.size());
+  for (size_t w = 0; w < walks.size(); ++w) walk_order[w] = w;
+  std::stable_sort(walk_order.begin(), walk_order.end(),
+                   [&](size_t a, size_t b) { return walks[a].hi - walks[a].lo > walks[b].hi - walks[b].lo; });
+  tbb::task_group walk_tasks;
+  auto walk_one = [&](size_t w) {
+    const auto [lo, hi, part] = walks[w];
+    auto mine = [&](int id) { return half[id] == part; };
     size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0;
     double oracle_seconds = 0;
     // Reused by every region of the face.
@@ -1479,18 +1512,16 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     };
     std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0);
     std::vector<int> tried_with(size_t(hi - lo), -1);  // resolved neighbours at the last failed try
-    int next_order = lo;
     for (int root = lo; root < hi; ++root) {
-      if (resolved[root - lo]) continue;
+      if (resolved[root - lo] || !mine(root)) continue;
       oracle(root);
       ++roots;
       resolved[root - lo] = 1;
-      order[root] = next_order++;
       std::vector<int> queue;
       size_t head = 0;
       auto push_neighbours = [&](int id) {
         for (const auto& [nb, k] : adjacent[id])
-          if (!resolved[nb - lo] && !queued[nb - lo]) {
+          if (mine(nb) && !resolved[nb - lo] && !queued[nb - lo]) {
             queued[nb - lo] = 1;
             queue.push_back(nb);
           }
@@ -1617,7 +1648,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         if (accepted != 1) {
           // Try again once the walk has reached more of its neighbours.
           bool more = false;
-          for (const auto& [nb, k] : adjacent[id]) more |= !resolved[nb - lo];
+          for (const auto& [nb, k] : adjacent[id]) more |= mine(nb) && !resolved[nb - lo];
           if (more && int(sources.size()) > tried_with[id - lo]) {
             tried_with[id - lo] = int(sources.size());
             queue.push_back(id);
@@ -1670,7 +1701,6 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           }
         }
         resolved[id - lo] = 1;
-        order[id] = next_order++;
         push_neighbours(id);
       }
     }
@@ -1683,7 +1713,9 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.two_step += two_step;
     stats_.arbitrated += arbitrated;
     stats_.seconds_oracle += oracle_seconds;
-  });
+  };
+  for (size_t w : walk_order) walk_tasks.run([&, w] { walk_one(w); });
+  walk_tasks.wait();
 
   // Features of every region, interned.
   const auto t_tree = Clock::now();
