@@ -498,6 +498,8 @@ int cmd_mesh(int argc, char** argv) {
       for (int kind = 0; kind < kSurfaceKinds; ++kind)
         std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
                      to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind], st.cast.curves[kind]);
+      std::fprintf(stderr, "    EEE critical parameters (where a surface's landing may change, each stretch sampled): %lld\n",
+                   st.cast.critical_parameters);
 
       std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
                    st.seconds_arrange, st.seconds_structures);
