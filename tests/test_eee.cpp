@@ -7,6 +7,10 @@
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 
+#include <array>
+#include <cmath>
+#include <set>
+
 using namespace penumbra;
 
 namespace {
@@ -113,4 +117,88 @@ TEST(Eee, ChordsStayWithinTheStatedToleranceOfTheCurve) {
   EXPECT_LE(worst, tol);
   std::printf("  chord tolerance %.1e x diagonal: %zu coarse pieces, %zu fine; worst deviation %.2e (bound %.2e)\n",
               coarse.chord_tolerance, a.size(), b.size(), worst, tol);
+}
+
+TEST(Eee, NarrowRunsBetweenUniformSamplesAreFound) {
+  // A tiny sheet (edges ~0.01) beside a large one under a 0.6 × 0.6 light: the critical
+  // lines through σ's edge g meeting an edge of each sheet exist only over a stretch of t
+  // narrower than the 1/48 between uniform samples, some of them holding no uniform sample
+  // at all. Oracle: a dense scan of t (200,000 values) for every σ edge and pair of edges
+  // from the two sheets — a line meeting both segments beyond σ lands on the floor (the
+  // sheets are the triple's own faces, so nothing else can block it). Every triple the scan
+  // finds must be cast, including those whose stretch misses every uniform sample (the
+  // fixture must contain some).
+  TriangleSoup s;
+  add_quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
+  s.triangles.push_back({Vec3{-0.6, 1.2, -0.1}, Vec3{0.6, 1.25, 0.05}, Vec3{0.0, 1.3, 0.5}});
+  s.group.push_back(0);
+  s.triangles.push_back({Vec3{0.031, 0.8, 0.017}, Vec3{0.043, 0.79, 0.022}, Vec3{0.036, 0.805, 0.03}});
+  s.group.push_back(0);
+  add_quad(s, {-0.3, 2, -0.3}, {0.3, 2, -0.3}, {0.3, 2, 0.3}, {-0.3, 2, 0.3}, 1);
+  const Polyhedra mesh = build_polyhedra(s);
+  int light = -1;
+  for (int i = 0; i < int(mesh.faces.size()); ++i)
+    if (mesh.faces[i].group == 1) light = i;
+  ASSERT_GE(light, 0);
+  const LightPolygon L = make_light_polygon(mesh, light);
+  // The sheets' edges, by sheet (the faces with 3 vertices at height > 0.5).
+  std::vector<std::vector<int>> sheet_edges;
+  for (int f = 0; f < int(mesh.faces.size()); ++f) {
+    if (f == light || mesh.vertices[mesh.faces[f].loops[0][0]].y < 0.5) continue;
+    sheet_edges.emplace_back();
+    for (int e = 0; e < int(mesh.edges.size()); ++e)
+      for (int g : mesh.edges[e].faces)
+        if (g == f) sheet_edges.back().push_back(e);
+  }
+  ASSERT_EQ(sheet_edges.size(), 2u);
+  std::vector<std::pair<Vec3, Vec3>> light_edges;
+  for (const auto& loop : L.loops)
+    for (size_t i = 0; i < loop.size(); ++i) light_edges.push_back({loop[i], loop[(i + 1) % loop.size()]});
+
+  std::set<std::array<int, 3>> expected;
+  int narrow_between_samples = 0;
+  const int n = 200000;
+  for (int g = 0; g < int(light_edges.size()); ++g)
+    for (int b : sheet_edges[0])
+      for (int c : sheet_edges[1]) {
+        const auto [g0, g1] = light_edges[g];
+        const Vec3 b0 = mesh.vertices[mesh.edges[b].v0], b1 = mesh.vertices[mesh.edges[b].v1];
+        const Vec3 c0 = mesh.vertices[mesh.edges[c].v0], c1 = mesh.vertices[mesh.edges[c].v1];
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i <= n; ++i) {
+          const double t = double(i) / n;
+          const Vec3 x = g0 + t * (g1 - g0);
+          Vec3 d = cross(cross(b0 - x, b1 - b0), cross(c0 - x, c1 - c0));
+          if (dot(L.normal, d) < 0) d = -d;
+          if (!(dot(L.normal, d) > 1e-12 * length(d))) continue;
+          bool ok = true;
+          for (auto [e0, e1] : {std::pair{b0, b1}, std::pair{c0, c1}}) {  // meets the segment beyond σ
+            const Vec3 e = e1 - e0, w = x - e0;
+            const double A = dot(d, d), B = dot(d, e), C = dot(e, e), D = dot(d, w), E = dot(e, w);
+            const double den = A * C - B * B;
+            const double sd = (B * E - C * D) / den, u = (A * E - B * D) / den;
+            ok &= den != 0 && u > 0 && u < 1 && sd > 0;
+          }
+          if (!ok) continue;
+          lo = std::min(lo, t);
+          hi = std::max(hi, t);
+        }
+        if (lo > hi) continue;
+        expected.insert({g, std::min(b, c), std::max(b, c)});
+        if (std::floor(hi * 48) == std::floor(lo * 48) && std::floor(lo * 48) != lo * 48) ++narrow_between_samples;
+      }
+  ASSERT_GE(expected.size(), 4u);
+  ASSERT_GE(narrow_between_samples, 1) << "the fixture must have runs between two uniform samples";
+
+  CastStats st;
+  const auto curves = cast_eee_surfaces(mesh, L, EeeParams{}, &st);
+  std::set<std::array<int, 3>> cast;
+  for (const Curve& c : curves)
+    if (c.kind == SurfaceKind::eee_light_edge)
+      cast.insert({c.generators[0].id, std::min(c.generators[1].id, c.generators[2].id),
+                   std::max(c.generators[1].id, c.generators[2].id)});
+  for (const auto& t : expected)
+    EXPECT_TRUE(cast.count(t)) << "EEE ⟨σ edge " << t[0] << ", E" << t[1] << ", E" << t[2] << "⟩ exists but was not cast";
+  std::printf("  %zu light-edge EEE surfaces found by the dense scan (%d inside one uniform sample step), %zu cast\n",
+              expected.size(), narrow_between_samples, cast.size());
 }
