@@ -13,6 +13,7 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "../tools/lit_points.hpp"  // the benchmarks' lit-face point sampler
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -193,17 +194,10 @@ TEST(AspectGraph, SkewBarsAgreeOutsideTheChordBand) {
   const AspectIrradiance aspect(scene.mesh, scene.lights);
   const AspectGraph& g = aspect.graph(0);
   const OccluderSet occ(scene.mesh, g.light());
-  Pcg32 rng(17);
   int points = 0, in_band = 0, same = 0, same_f = 0;
   double max_error = 0;
-  for (int tries = 0; points < 1000 && tries < 100000; ++tries) {
-    const int f = int(rng.next() % scene.mesh.faces.size());
-    if (!g.lit(f)) continue;
+  for (const auto& [p, f] : tools::random_lit_points(scene.mesh, g, 1000, 17)) {
     const Face& face = scene.mesh.faces[f];
-    const auto& t = face.triangles[rng.next() % face.triangles.size()];
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    const Vec3 p = (1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] + b2 * scene.mesh.vertices[t[2]];
     const int r = g.locate(f, p);
     ASSERT_GE(r, 0);
     ++points;

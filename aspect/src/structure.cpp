@@ -71,15 +71,10 @@ void add_cycle(Structure& s, std::vector<Generator> gens, const Ring* in_ring, d
     if (cycle.empty() || cycle.back() != g) cycle.push_back(g);
   while (cycle.size() > 1 && cycle.front() == cycle.back()) cycle.pop_back();
   if (cycle.size() < 3) return;  // no area left
-  // The lexicographically smallest rotation (the smallest generator may occur twice: σ's
-  // edge split by an occluder passing over its corner), so that where the ring starts
-  // does not matter.
-  std::vector<Generator> best = cycle, rotated = cycle;
-  for (size_t k = 1; k < cycle.size(); ++k) {
-    std::rotate(rotated.begin(), rotated.begin() + 1, rotated.end());
-    if (rotated < best) best = rotated;
-  }
-  s.push_back(std::move(best));
+  // Where the ring starts must not matter (the smallest generator may occur twice: σ's
+  // edge split by an occluder passing over its corner).
+  min_rotation(cycle);
+  s.push_back(std::move(cycle));
 }
 
 }  // namespace

@@ -93,20 +93,6 @@ uint64_t hash_of(const Cycle& c) {
   return h;
 }
 
-void min_rotation(Cycle& c) {
-  const size_t m = c.size();
-  size_t best = 0;
-  for (size_t r = 1; r < m; ++r)
-    for (size_t i = 0; i < m; ++i) {
-      const Generator &x = c[(r + i) % m], &y = c[(best + i) % m];
-      if (x != y) {
-        if (x < y) best = r;
-        break;
-      }
-    }
-  std::rotate(c.begin(), c.begin() + best, c.end());
-}
-
 uint32_t pack(Generator g) { return (uint32_t(g.kind) << 28) | (uint32_t(g.id + 1) & 0x0FFFFFFFu); }
 Generator unpack(uint32_t p) { return Generator{Kind(p >> 28), int(p & 0x0FFFFFFFu) - 1}; }
 constexpr uint32_t kNone = 0xFFFFFFFFu;
@@ -368,102 +354,104 @@ struct SegmentHits {
 // region: cleared in O(1) (a stamp per slot), never freed. A region's candidates look up
 // tens of thousands of cycles, and an allocation per entry (hash node, key copy, ring) was
 // a third of the walk's time.
-class CycleTable {  // cycle → int, the cycles kept in one pool
+// The slots shared by both: linear probing from hash(slot), an entry per slot whose stamp
+// is the table's (any other stamp: empty), grown at half load to a power of two ≥ kMin.
+template <class Slot, size_t kMin, class Hash>
+class StampedSlots {
  public:
   void clear() {
-    pool_.clear();
     count_ = 0;
     if (++stamp_ == 0) {
       for (Slot& x : slots_) x.stamp = 0;
       stamp_ = 1;
     }
   }
-  /// The value stored for c (whose hash_of is h), or null.
-  const int* find(const Cycle& c, uint64_t h) const {
+  /// The first slot from probe start h that `match` accepts, or null at an empty one.
+  template <class Match>
+  const Slot* find(uint64_t h, Match&& match) const {
     if (slots_.empty()) return nullptr;
     const size_t mask = slots_.size() - 1;
     for (size_t i = size_t(h) & mask;; i = (i + 1) & mask) {
       const Slot& x = slots_[i];
       if (x.stamp != stamp_) return nullptr;
-      if (x.hash == h && x.size == c.size() && std::equal(c.begin(), c.end(), pool_.begin() + x.offset)) return &x.value;
+      if (match(x)) return &x;
     }
   }
-  /// Stores c's value (c not in the table).
-  void insert(const Cycle& c, uint64_t h, int value) {
+  void insert(Slot x) {  // its key not in the table
     if (2 * (count_ + 1) > slots_.size()) grow();
-    place({h, uint32_t(pool_.size()), uint32_t(c.size()), stamp_, value});
-    pool_.insert(pool_.end(), c.begin(), c.end());
+    x.stamp = stamp_;
+    place(x);
     ++count_;
   }
 
  private:
-  struct Slot {
-    uint64_t hash = 0;
-    uint32_t offset = 0, size = 0, stamp = 0;  // stamp ≠ stamp_: empty
-    int value = 0;
-  };
   void place(const Slot& x) {
     const size_t mask = slots_.size() - 1;
-    size_t i = size_t(x.hash) & mask;
+    size_t i = size_t(Hash{}(x)) & mask;
     while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
     slots_[i] = x;
   }
   void grow() {
     std::vector<Slot> old = std::move(slots_);
-    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
+    slots_.assign(std::max<size_t>(kMin, 2 * old.size()), Slot{});
     for (const Slot& x : old)
       if (x.stamp == stamp_) place(x);
   }
   std::vector<Slot> slots_;
-  std::vector<Generator> pool_;
   size_t count_ = 0;
   uint32_t stamp_ = 1;
 };
 
-class KeyTable {  // 64-bit key → 32-bit value
+class CycleTable {  // cycle → int, the cycles kept in one pool
  public:
   void clear() {
-    count_ = 0;
-    if (++stamp_ == 0) {
-      for (Slot& x : slots_) x.stamp = 0;
-      stamp_ = 1;
-    }
+    pool_.clear();
+    slots_.clear();
   }
+  /// The value stored for c (whose hash_of is h), or null.
+  const int* find(const Cycle& c, uint64_t h) const {
+    const Slot* x = slots_.find(h, [&](const Slot& x) {
+      return x.hash == h && x.size == c.size() && std::equal(c.begin(), c.end(), pool_.begin() + x.offset);
+    });
+    return x ? &x->value : nullptr;
+  }
+  /// Stores c's value (c not in the table).
+  void insert(const Cycle& c, uint64_t h, int value) {
+    slots_.insert({h, uint32_t(pool_.size()), uint32_t(c.size()), 0, value});
+    pool_.insert(pool_.end(), c.begin(), c.end());
+  }
+
+ private:
+  struct Slot {
+    uint64_t hash = 0;
+    uint32_t offset = 0, size = 0, stamp = 0;
+    int value = 0;
+  };
+  struct Hash {
+    uint64_t operator()(const Slot& x) const { return x.hash; }
+  };
+  StampedSlots<Slot, 1024, Hash> slots_;
+  std::vector<Generator> pool_;
+};
+
+class KeyTable {  // 64-bit key → 32-bit value
+ public:
+  void clear() { slots_.clear(); }
   const uint32_t* find(uint64_t key) const {
-    if (slots_.empty()) return nullptr;
-    const size_t mask = slots_.size() - 1;
-    for (size_t i = size_t(mix64(key)) & mask;; i = (i + 1) & mask) {
-      const Slot& x = slots_[i];
-      if (x.stamp != stamp_) return nullptr;
-      if (x.key == key) return &x.value;
-    }
+    const Slot* x = slots_.find(mix64(key), [&](const Slot& x) { return x.key == key; });
+    return x ? &x->value : nullptr;
   }
-  void insert(uint64_t key, uint32_t value) {  // key not in the table
-    if (2 * (count_ + 1) > slots_.size()) grow();
-    place({key, stamp_, value});
-    ++count_;
-  }
+  void insert(uint64_t key, uint32_t value) { slots_.insert({key, 0, value}); }  // key not in the table
 
  private:
   struct Slot {
     uint64_t key = 0;
     uint32_t stamp = 0, value = 0;
   };
-  void place(const Slot& x) {
-    const size_t mask = slots_.size() - 1;
-    size_t i = size_t(mix64(x.key)) & mask;
-    while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
-    slots_[i] = x;
-  }
-  void grow() {
-    std::vector<Slot> old = std::move(slots_);
-    slots_.assign(std::max<size_t>(256, 2 * old.size()), Slot{});
-    for (const Slot& x : old)
-      if (x.stamp == stamp_) place(x);
-  }
-  std::vector<Slot> slots_;
-  size_t count_ = 0;
-  uint32_t stamp_ = 1;
+  struct Hash {
+    uint64_t operator()(const Slot& x) const { return mix64(x.key); }
+  };
+  StampedSlots<Slot, 256, Hash> slots_;
 };
 
 // What a Validator memoizes, owned by the thread that walks a face and handed from one

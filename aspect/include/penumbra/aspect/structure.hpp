@@ -4,6 +4,7 @@
 // "Instantiating a backprojection at a point"): every vertex is the meet of two
 // consecutive generators' lines in σ's plane, each an O(1) construction at q.
 #pragma once
+#include <algorithm>
 #include <vector>
 #include "penumbra/aspect/backprojection.hpp"
 
@@ -17,6 +18,22 @@ namespace penumbra {
 using Structure = std::vector<std::vector<Generator>>;
 
 Structure structure_of(const Backprojection& bp);
+
+/// Rotates a cycle in place to its lexicographically smallest rotation (the canonical
+/// form's; a generator may occur twice, so the smallest one alone does not decide).
+inline void min_rotation(std::vector<Generator>& c) {
+  const size_t m = c.size();
+  size_t best = 0;
+  for (size_t r = 1; r < m; ++r)
+    for (size_t i = 0; i < m; ++i) {
+      const Generator &x = c[(r + i) % m], &y = c[(best + i) % m];
+      if (x != y) {
+        if (x < y) best = r;
+        break;
+      }
+    }
+  std::rotate(c.begin(), c.begin() + best, c.end());
+}
 
 /// The visible rings at q (receiver normal n) for a structure taken at another point of
 /// the same region. `mesh` supplies the scene edges' endpoints.
