@@ -10,6 +10,8 @@ add_library(penumbra_aspect
   src/face_crossings.cpp
   src/snap_rounding.cpp
   src/aspect_graph.cpp
+  src/sweep_enumerate.cpp
+  src/sweep_cast.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
 target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL TBB::tbb)

@@ -13,6 +13,7 @@ add_library(penumbra_renderer
   src/global_illumination.cpp
   src/lit_ply.cpp
   src/random_boxes.cpp
+  src/box_stack.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

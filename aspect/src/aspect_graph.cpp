@@ -159,11 +159,16 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   };
   report("cast", 0, 1);
   auto t0 = std::chrono::steady_clock::now();
-  curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
-  const auto eee = cast_eee_surfaces(mesh, light, options.eee, &stats_.cast);
-  curves_.insert(curves_.end(), eee.begin(), eee.end());
-  const auto crossings = cast_face_crossings(mesh, light, &stats_.cast);
-  curves_.insert(curves_.end(), crossings.begin(), crossings.end());
+  stats_.construction = options.construction;
+  if (options.construction == Construction::sweep) {
+    curves_ = cast_swept_surfaces(mesh, light, options.eee, &stats_.cast, &stats_.sweep);
+  } else {
+    curves_ = cast_ev_surfaces(mesh, light, &stats_.cast);
+    const auto eee = cast_eee_surfaces(mesh, light, options.eee, &stats_.cast);
+    curves_.insert(curves_.end(), eee.begin(), eee.end());
+    const auto crossings = cast_face_crossings(mesh, light, &stats_.cast);
+    curves_.insert(curves_.end(), crossings.begin(), crossings.end());
+  }
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
   report("cast", 1, 1);

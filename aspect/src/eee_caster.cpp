@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -56,6 +57,35 @@ class EeeCaster {
             if (ok[ai][ci] && ok[bi][ci]) scene_triple(edges_[ai], edges_[bi], edges_[ci], curves.local(), local.local());
         }
       });
+    finish(curves, local, out, stats);
+  }
+
+  // Only the listed triples: (σ edge, e_b, e_c) and (e_a, e_b, e_c) with ascending edge ids,
+  // as run() orders them, so each is cast exactly as run() casts it.
+  void run_listed(const std::vector<std::array<int, 3>>& light_triples, const std::vector<std::array<int, 3>>& scene_triples,
+                  std::vector<Curve>& out, CastStats& stats) {
+    tbb::combinable<std::vector<Curve>> curves;
+    tbb::combinable<CastStats> local;
+    tbb::parallel_for(0, int(light_triples.size()), [&](int i) {
+      const auto& t = light_triples[i];
+      if (castable(t[1]) && castable(t[2])) triple(t[0], t[1], t[2], curves.local(), local.local());
+    });
+    if (params_.scene_triples)
+      tbb::parallel_for(0, int(scene_triples.size()), [&](int i) {
+        const auto& t = scene_triples[i];
+        if (castable(t[0]) && castable(t[1]) && castable(t[2]) && pair_can_see_sigma(t[0], t[1]) &&
+            pair_can_see_sigma(t[0], t[2]) && pair_can_see_sigma(t[1], t[2]))
+          scene_triple(t[0], t[1], t[2], curves.local(), local.local());
+      });
+    finish(curves, local, out, stats);
+  }
+
+ private:
+  // An edge run() takes into its triples (edges_ holds them in ascending order).
+  bool castable(int e) const { return std::binary_search(edges_.begin(), edges_.end(), e); }
+
+  void finish(tbb::combinable<std::vector<Curve>>& curves, tbb::combinable<CastStats>& local, std::vector<Curve>& out,
+              CastStats& stats) {
     curves.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
     local.combine_each([&](const CastStats& s) { stats.add(s); });
     std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
@@ -63,7 +93,6 @@ class EeeCaster {
     });
   }
 
- private:
   struct Triple {
     Vec3 g0, g1, b0, b1, c0, c1;  // g: σ's edge, or the first scene edge e_a
     int ea = -1, eb, ec;          // ea ≥ 0: three scene edges (the line must then hit σ)
@@ -556,6 +585,16 @@ std::vector<Curve> cast_eee_surfaces(const Polyhedra& mesh, const LightPolygon& 
   std::vector<Curve> curves;
   CastStats st;
   EeeCaster(mesh, light, params).run(curves, st);
+  if (stats) stats->add(st);
+  return curves;
+}
+
+std::vector<Curve> cast_eee_surfaces_listed(const Polyhedra& mesh, const LightPolygon& light, const EeeParams& params,
+                                            const std::vector<std::array<int, 3>>& light_triples,
+                                            const std::vector<std::array<int, 3>>& scene_triples, CastStats* stats) {
+  std::vector<Curve> curves;
+  CastStats st;
+  EeeCaster(mesh, light, params).run_listed(light_triples, scene_triples, curves, st);
   if (stats) stats->add(st);
   return curves;
 }

@@ -194,6 +194,48 @@ class Caster {
     tbb::parallel_for(0, ne, [&](int e) {
       for (int v = 0; v < nv; ++v) scene_edge_vertex(e, v, curves.local(), local_stats.local());
     });
+    finish(curves, local_stats, out, stats);
+  }
+
+  // The same families, but ⟨σ vertex, edge⟩, ⟨σ edge, vertex⟩ and ⟨edge, vertex⟩ only for
+  // the listed pairs (an output-sensitive enumerator found them); a null list casts that
+  // family in full, as run() does.
+  void run_listed(const EvSurfaceList& list, std::vector<Curve>& out, CastStats& stats) {
+    tbb::combinable<std::vector<Curve>> curves;
+    tbb::combinable<CastStats> local_stats;
+    const int nlv = int(light_vertices_.size()), ne = int(mesh_.edges.size()), nv = int(mesh_.vertices.size());
+    auto pairs = [&](const std::vector<std::pair<int, int>>* listed, int n0, int n1, auto&& one) {
+      if (listed)
+        tbb::parallel_for(0, int(listed->size()), [&](int i) { one((*listed)[i].first, (*listed)[i].second); });
+      else
+        tbb::parallel_for(0, n0 * n1, [&](int i) { one(i / n1, i % n1); });
+    };
+    pairs(list.light_vertex_edge, nlv, ne, [&](int s, int e) { light_vertex_edge(s, e, curves.local(), local_stats.local()); });
+    pairs(list.light_edge_vertex, nlv, nv, [&](int g, int v) { light_edge_vertex(g, v, curves.local(), local_stats.local()); });
+    if (list.parallel_pairs)
+      tbb::parallel_for(0, int(list.parallel_pairs->size()), [&](int i) {
+        const auto [e1, e2] = (*list.parallel_pairs)[i];
+        parallel_pair(e1, e2, curves.local(), local_stats.local());
+      });
+    if (list.other_families) {
+      if (!list.parallel_pairs)
+        tbb::parallel_for(0, ne, [&](int e1) {
+          for (int e2 = e1 + 1; e2 < ne; ++e2) parallel_pair(e1, e2, curves.local(), local_stats.local());
+        });
+      tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { light_point_face(f, curves.local(), local_stats.local()); });
+      tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { horizon_events(f, curves.local(), local_stats.local()); });
+      tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) {
+        for (const auto& loop : mesh_.faces[f].loops)
+          for (int v : loop) face_plane_vertex(f, v, curves.local(), local_stats.local());
+      });
+    }
+    pairs(list.scene_edge_vertex, ne, nv, [&](int e, int v) { scene_edge_vertex(e, v, curves.local(), local_stats.local()); });
+    finish(curves, local_stats, out, stats);
+  }
+
+ private:
+  void finish(tbb::combinable<std::vector<Curve>>& curves, tbb::combinable<CastStats>& local_stats,
+              std::vector<Curve>& out, CastStats& stats) {
     curves.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
     local_stats.combine_each([&](const CastStats& s) { stats.add(s); });
     // Deterministic order whatever the threads did.
@@ -203,7 +245,6 @@ class Caster {
     });
   }
 
- private:
   // Scene edge clipped to the front of σ; false if nothing of it is strictly in front.
   bool front_edge(int e, Vec3& a, Vec3& b) const {
     a = mesh_.vertices[mesh_.edges[e].v0];
@@ -869,6 +910,15 @@ std::vector<Curve> cast_ev_surfaces(const Polyhedra& mesh, const LightPolygon& l
   std::vector<Curve> curves;
   CastStats st;
   Caster(mesh, light).run(curves, st);
+  if (stats) stats->add(st);
+  return curves;
+}
+
+std::vector<Curve> cast_ev_surfaces_listed(const Polyhedra& mesh, const LightPolygon& light, const EvSurfaceList& list,
+                                           CastStats* stats) {
+  std::vector<Curve> curves;
+  CastStats st;
+  Caster(mesh, light).run_listed(list, curves, st);
   if (stats) stats->add(st);
   return curves;
 }

@@ -16,6 +16,7 @@
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/ev_caster.hpp"
 #include "penumbra/aspect/structure.hpp"
+#include "penumbra/aspect/sweep.hpp"
 
 namespace penumbra {
 
@@ -26,8 +27,15 @@ struct Region {
   Structure structure;
 };
 
+/// How the curves are found: `reference` casts every candidate surface; `sweep` casts only
+/// the surfaces the backprojections at vertices and along edges name (sweep.hpp). Both give
+/// the same curves where tests/test_sweep.cpp says so.
+enum class Construction : unsigned char { reference, sweep };
+
 struct AspectStats {
   CastStats cast;
+  Construction construction = Construction::reference;
+  SweepStats sweep;   ///< events and backprojection sizes (construction == sweep)
   size_t lit_faces = 0, curves = 0, regions = 0, arrangement_vertices = 0, arrangement_edges = 0;
   /// Arrangement vertices with one edge: a curve that ends on nothing. In a complete graph
   /// every curve ends on another or on the face's border, so each is a gap (a junction
@@ -51,6 +59,7 @@ struct AspectGraphOptions {
   /// EEE casting: samples and the polylines' chord tolerance (tools/bench_chords measures
   /// what the tolerance costs in time and in irradiance error).
   EeeParams eee;
+  Construction construction = Construction::reference;
 };
 
 /// Two regions of one face (a < b) sharing at least one arrangement edge, with the curves

@@ -23,6 +23,7 @@
 // can meet both edges). Triples with a parallel pair are planar D1 fans, cast by
 // ev_caster.hpp.
 #pragma once
+#include <array>
 #include <vector>
 #include "penumbra/aspect/discontinuity.hpp"
 #include "penumbra/aspect/ev_caster.hpp"
@@ -39,5 +40,14 @@ struct EeeParams {
 
 std::vector<Curve> cast_eee_surfaces(const Polyhedra& mesh, const LightPolygon& light,
                                                 const EeeParams& params = {}, CastStats* stats = nullptr);
+
+/// Only the listed surfaces, each cast exactly as cast_eee_surfaces casts it: light
+/// triples (σ edge g, e_b < e_c), scene triples (e_a < e_b < e_c), edge ids ascending,
+/// each listed once (aspect/sweep.hpp finds them). Triples cast_eee_surfaces would not
+/// take (an edge it skips, a scene pair its cull rejects) are skipped the same way.
+std::vector<Curve> cast_eee_surfaces_listed(const Polyhedra& mesh, const LightPolygon& light, const EeeParams& params,
+                                            const std::vector<std::array<int, 3>>& light_triples,
+                                            const std::vector<std::array<int, 3>>& scene_triples,
+                                            CastStats* stats = nullptr);
 
 }  // namespace penumbra

@@ -10,6 +10,7 @@
 // lines. This is the upper envelope on the surface, computed exactly up to the rounding
 // of the breakpoint angles.
 #pragma once
+#include <utility>
 #include <vector>
 #include "penumbra/aspect/discontinuity.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
@@ -32,5 +33,23 @@ struct CastStats {
 
 /// All EV curves of light σ on the faces of `mesh` (in parallel over candidates).
 std::vector<Curve> cast_ev_surfaces(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats = nullptr);
+
+/// Named surfaces to cast (aspect/sweep.hpp finds them): (σ vertex, edge), (σ edge,
+/// vertex), (edge, vertex) pairs, parallel edge pairs. A null list casts that family in
+/// full, as cast_ev_surfaces does; `other_families` casts the remaining families (faces
+/// edge-on, receiver-plane horizon events) by the reference enumeration.
+struct EvSurfaceList {
+  const std::vector<std::pair<int, int>>* light_vertex_edge = nullptr;
+  const std::vector<std::pair<int, int>>* light_edge_vertex = nullptr;
+  const std::vector<std::pair<int, int>>* scene_edge_vertex = nullptr;
+  /// Parallel edge pairs (e1 < e2) whose D1 plane is fanned from where σ's edges and the
+  /// other scene edges pierce it; null: every pair (with other_families).
+  const std::vector<std::pair<int, int>>* parallel_pairs = nullptr;
+  bool other_families = true;
+};
+
+/// The listed surfaces only, cast exactly as cast_ev_surfaces casts them (same curves).
+std::vector<Curve> cast_ev_surfaces_listed(const Polyhedra& mesh, const LightPolygon& light, const EvSurfaceList& list,
+                                           CastStats* stats = nullptr);
 
 }  // namespace penumbra

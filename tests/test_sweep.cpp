@@ -1,0 +1,181 @@
+// The output-sensitive construction (aspect/sweep.hpp) against the reference construction
+// (every candidate surface cast): the same surfaces by generating features and kind, the
+// same curves bit for bit, hence the same regions and structures; irradiance through the
+// swept graph against the brute force.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/aspect/face_crossings.hpp"
+#include "penumbra/aspect/sweep.hpp"
+#include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/random_boxes.hpp"
+#include "../tools/lit_points.hpp"
+
+using namespace penumbra;
+
+namespace {
+
+Scene committed(const std::string& name) { return load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
+
+using SurfaceKey = std::tuple<SurfaceKind, std::array<Feature, 3>, int>;
+
+std::set<SurfaceKey> surfaces_of(const std::vector<Curve>& curves) {
+  std::set<SurfaceKey> out;
+  for (const Curve& c : curves) out.insert({c.kind, c.generators, c.generator_count});
+  return out;
+}
+
+std::string describe(const SurfaceKey& k) {
+  std::string s = to_string(std::get<0>(k));
+  for (int i = 0; i < std::get<2>(k); ++i) s += " " + to_string(std::get<1>(k)[i]);
+  return s;
+}
+
+std::vector<Curve> reference_curves(const Polyhedra& mesh, const LightPolygon& light, CastStats* st = nullptr) {
+  std::vector<Curve> curves = cast_ev_surfaces(mesh, light, st);
+  const auto eee = cast_eee_surfaces(mesh, light, {}, st);
+  curves.insert(curves.end(), eee.begin(), eee.end());
+  const auto crossings = cast_face_crossings(mesh, light, st);
+  curves.insert(curves.end(), crossings.begin(), crossings.end());
+  return curves;
+}
+
+bool same_curve(const Curve& x, const Curve& y) {
+  return x.face == y.face && x.kind == y.kind && x.order == y.order && x.generators == y.generators &&
+         x.generator_count == y.generator_count && x.a.x == y.a.x && x.a.y == y.a.y && x.a.z == y.a.z &&
+         x.b.x == y.b.x && x.b.y == y.b.y && x.b.z == y.b.z;
+}
+
+// Missing and extra surfaces of the sweep against the reference, and whether the curve
+// lists are identical; prints up to 10 differences.
+struct Comparison {
+  size_t reference = 0, swept = 0, missing = 0, extra = 0;
+  bool identical_curves = false;
+  std::string detail;
+};
+
+Comparison compare(const Polyhedra& mesh, const LightPolygon& light) {
+  CastStats rs, ss;
+  SweepStats sw;
+  const auto ref = reference_curves(mesh, light, &rs);
+  const auto swept = cast_swept_surfaces(mesh, light, {}, &ss, &sw);
+  const auto a = surfaces_of(ref), b = surfaces_of(swept);
+  Comparison c;
+  c.reference = a.size();
+  c.swept = b.size();
+  std::ostringstream os;
+  int shown = 0;
+  for (const auto& k : a)
+    if (!b.count(k)) { ++c.missing; if (shown++ < 10) os << "  missing " << describe(k) << "\n"; }
+  for (const auto& k : b)
+    if (!a.count(k)) { ++c.extra; if (shown++ < 10) os << "  extra " << describe(k) << "\n"; }
+  c.identical_curves = ref.size() == swept.size();
+  for (size_t i = 0; c.identical_curves && i < ref.size(); ++i) c.identical_curves = same_curve(ref[i], swept[i]);
+  c.detail = os.str();
+  return c;
+}
+
+void expect_identical(const Scene& scene, const std::string& name) {
+  for (size_t k = 0; k < scene.lights.size(); ++k) {
+    const Comparison c = compare(scene.mesh, scene.lights[k].polygon);
+    EXPECT_EQ(c.missing, 0u) << name << " light " << k << ": " << c.reference << " surfaces, " << c.swept << " swept\n"
+                             << c.detail;
+    EXPECT_EQ(c.extra, 0u) << name << " light " << k << "\n" << c.detail;
+    EXPECT_TRUE(c.identical_curves) << name << " light " << k;
+  }
+}
+
+}  // namespace
+
+class SweepCommitted : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SweepCommitted, SameSurfacesAndCurvesAsReference) {
+  expect_identical(committed(GetParam()), GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
+                         ::testing::Values("cornell.gltf", "single_occluder.gltf", "boxes_on_floor.glb", "two_lights.gltf",
+                                           "skew_bars.gltf", "hard/edge_in_light_plane.gltf", "hard/offset_1e4.gltf",
+                                           "hard/receiver_coplanar_with_light.gltf", "hard/sliver.gltf",
+                                           "hard/t_junctions.gltf", "hard/touching_light_plane.gltf"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for (char& ch : s)
+                             if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+// Where the sweep does not yet reproduce the reference: two hard scenes built around
+// degenerate planes (parallel edges whose D1 planes hold further edges and σ's vertices;
+// a vertex on an EV plane), where surfaces exist only along lines that graze several
+// features at once and no backprojection sampled off those planes names them. The sweep
+// finds no surface the reference lacks, and misses at most the counts measured here
+// (the ratchet fails if it misses more; tighten it when it misses fewer).
+TEST(SweepKnownGaps, DegeneratePlanes) {
+  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 13}, {"hard/vertex_on_ev_plane.gltf", 9}}) {
+    const Scene scene = committed(name);
+    const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
+    EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
+    EXPECT_LE(c.missing, size_t(bound)) << name << "\n" << c.detail;
+    EXPECT_GT(c.swept, c.reference * 9 / 10) << name;
+  }
+}
+
+// (boxes, seed, surfaces the sweep is known to miss): 0 means identical to the reference,
+// curves bit for bit; otherwise a ratchet (no extra surface, at most that many missing —
+// EEE and EV surfaces of a few edges whose segments the walk does not isolate).
+class SweepRandomBoxes : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
+
+TEST_P(SweepRandomBoxes, SameSurfacesAsReference) {
+  const auto [n, seed, known_missing] = GetParam();
+  const Scene scene = random_boxes(n, uint64_t(seed));
+  const std::string name = "random boxes " + std::to_string(n) + " seed " + std::to_string(seed);
+  if (known_missing == 0) {
+    expect_identical(scene, name);
+    return;
+  }
+  const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
+  EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
+  EXPECT_LE(c.missing, size_t(known_missing)) << name << "\n" << c.detail;
+}
+
+INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
+                         ::testing::Values(std::tuple{10, 1, 0}, std::tuple{10, 2, 0}, std::tuple{10, 3, 0},
+                                           std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
+                                           std::tuple{40, 1, 0}, std::tuple{40, 2, 2}, std::tuple{40, 3, 2},
+                                           std::tuple{80, 1, 13}));
+
+// The swept graph: the same regions and structures as the reference's, and irradiance at
+// random points equal to the brute force within 1e-9 of the unoccluded value outside the
+// chord band.
+TEST(SweepGraph, RegionsAndIrradiance) {
+  for (const std::string name : {"cornell.gltf", "boxes_on_floor.glb", "random boxes 20"}) {
+    const Scene scene = name == "random boxes 20" ? random_boxes(20, 1) : committed(name);
+    AspectGraphOptions ro, so;
+    so.construction = Construction::sweep;
+    const AspectGraph ref(scene.mesh, scene.lights[0].polygon, ro);
+    const AspectGraph swept(scene.mesh, scene.lights[0].polygon, so);
+    ASSERT_EQ(ref.regions().size(), swept.regions().size()) << name;
+    for (size_t r = 0; r < ref.regions().size(); ++r)
+      EXPECT_EQ(ref.region(int(r)).structure, swept.region(int(r)).structure) << name << " region " << r;
+    const OccluderSet occ(scene.mesh, swept.light());
+    int within = 0, counted = 0;
+    for (const auto& [p, f] : tools::random_lit_points(scene.mesh, swept, 1000, 29)) {
+      const Face& face = scene.mesh.faces[f];
+      if (swept.distance_to_eee_curves(f, p) <= swept.chord_band()) continue;
+      const double full = form_factor(p, face.normal, swept.light().loops);
+      const double fb = form_factor(p, face.normal, occ.backprojection(p, face.normal, f).rings);
+      const double fg = form_factor(p, face.normal, swept.visible_part(f, p, face.normal));
+      ++counted;
+      within += std::fabs(fg - fb) <= 1e-9 * full;
+    }
+    EXPECT_GT(counted, 900) << name;
+    EXPECT_EQ(within, counted) << name;
+  }
+}

@@ -1,0 +1,151 @@
+// bench_sweep: the σ-aspect graph by the output-sensitive construction (aspect/sweep.hpp)
+// against the reference construction, complete (EV + EEE + face crossings, arrangements,
+// region structures by the Gigus–Canny–Seidel traversal as the renders use them), on box
+// stacks (layers of k × k boxes above a floor) and random boxes, light 0. Prints a table;
+// never asserted in tests.
+//
+// usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S]
+//                    [--reference-faces N]   (the reference too up to N faces; default 1300)
+//                    [--no-reference]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/backprojection_traversal.hpp"
+#include "penumbra/renderer/box_stack.hpp"
+#include "penumbra/renderer/random_boxes.hpp"
+
+using namespace penumbra;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+long peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;
+}
+
+std::vector<int> int_list(const char* s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(std::stoi(item));
+  return out;
+}
+
+struct Run {
+  double total = 0, cpu = 0, cast = 0, arrange = 0, structures = 0;
+  long long surfaces = 0, cast_count = 0;
+  size_t curves = 0, regions = 0;
+  AspectStats stats;
+  std::vector<Curve> curve_list;
+};
+
+Run build(const Scene& scene, Construction c) {
+  Run r;
+  const double cpu0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  AspectGraphOptions go;
+  go.brute_force_structures = false;
+  go.construction = c;
+  AspectGraph graph(scene.mesh, scene.lights[0].polygon, go);
+  BackprojectionTraversal traversal(graph);
+  r.total = since(t0);
+  r.cpu = cpu_seconds() - cpu0;
+  r.stats = graph.stats();
+  r.cast = r.stats.seconds_cast;
+  r.arrange = r.stats.seconds_arrange;
+  r.structures = traversal.stats().seconds;
+  for (int k = 0; k < kSurfaceKinds; ++k) {
+    r.surfaces += r.stats.cast.surfaces[k];
+    r.cast_count += r.stats.cast.candidates[k];
+  }
+  r.curves = graph.curves().size();
+  r.regions = graph.regions().size();
+  r.curve_list = graph.curves();
+  return r;
+}
+
+bool same_curves(const std::vector<Curve>& a, const std::vector<Curve>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Curve &x = a[i], &y = b[i];
+    if (x.face != y.face || x.kind != y.kind || x.generators != y.generators || x.order != y.order || x.a.x != y.a.x ||
+        x.a.y != y.a.y || x.a.z != y.a.z || x.b.x != y.b.x || x.b.y != y.b.y || x.b.z != y.b.z)
+      return false;
+  }
+  return true;
+}
+
+void row(const std::string& name, const Scene& scene, bool reference) {
+  const Run s = build(scene, Construction::sweep);
+  const SweepStats& sw = s.stats.sweep;
+  const double per_feature = 1e6 * s.total / double(std::max<size_t>(1, s.curves + s.regions));
+  std::printf("| %s | %zu | sweep | %lld | %lld | %zu | %zu | %lld / %lld | %.1f / %lld | %.2f | %.2f | %.2f | %.2f | %.2f | %ld | %.1f |",
+              name.c_str(), scene.mesh.faces.size(), s.cast_count, s.surfaces, s.curves, s.regions, sw.vertex_events,
+              sw.edge_events + sw.refinements,
+              sw.vertex_events + sw.edge_events ? double(sw.backprojection_vertices) / double(sw.vertex_events + sw.edge_events + sw.refinements) : 0.0,
+              sw.backprojection_max, sw.seconds_vertices + sw.seconds_edges, s.cast, s.total, s.cpu, s.arrange + s.structures,
+              peak_rss_mib(), per_feature);
+  std::printf(" unresolved %lld |\n", sw.unresolved);
+  std::fflush(stdout);
+  if (!reference) return;
+  const Run r = build(scene, Construction::reference);
+  std::printf("| %s | %zu | reference | %lld | %lld | %zu | %zu | – | – | – | %.2f | %.2f | %.2f | %.2f | %ld | %.1f | identical curves: %s, %.1fx |\n",
+              name.c_str(), scene.mesh.faces.size(), r.cast_count, r.surfaces, r.curves, r.regions, r.cast, r.total, r.cpu,
+              r.arrange + r.structures, peak_rss_mib(), 1e6 * r.total / double(std::max<size_t>(1, r.curves + r.regions)),
+              same_curves(s.curve_list, r.curve_list) ? "yes" : "NO", r.total / s.total);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> stacks = {10, 16, 20, 24}, boxes = {20, 40, 80};
+  int layers = 2, reference_faces = 1300;
+  uint64_t seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const bool more = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--stacks") && more) stacks = int_list(argv[++i]);
+    else if (!std::strcmp(argv[i], "--layers") && more) layers = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--boxes") && more) boxes = int_list(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && more) seed = std::stoull(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reference-faces") && more) reference_faces = std::stoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-reference")) reference_faces = -1;
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S] "
+                   "[--reference-faces N] [--no-reference]\n");
+      return 2;
+    }
+  }
+  std::printf("| scene | faces | construction | surfaces cast | exist | curves | regions | events vertex / edge | "
+              "backprojection mean / max | enumerate s | cast s | total s | CPU s | arrangements + structures s | peak MiB | "
+              "µs per curve+region | |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int k : stacks) {
+    const Scene scene = box_stack(k, layers);
+    row("box stack " + std::to_string(k) + "x" + std::to_string(k) + "x" + std::to_string(layers), scene,
+        int(scene.mesh.faces.size()) <= reference_faces);
+  }
+  for (int n : boxes) {
+    const Scene scene = random_boxes(n, seed);
+    row("random boxes " + std::to_string(n), scene, int(scene.mesh.faces.size()) <= reference_faces);
+  }
+  return 0;
+}
