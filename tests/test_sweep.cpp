@@ -14,6 +14,7 @@
 #include "penumbra/aspect/sweep.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/box_stack.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
 #include "../tools/lit_points.hpp"
 
@@ -150,6 +151,23 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 2}, std::tuple{40, 3, 2},
                                            std::tuple{80, 1, 13}));
+
+// Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
+// share planes across boxes. (k, layers, surfaces the sweep is known to miss).
+class SweepBoxStack : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
+
+TEST_P(SweepBoxStack, SameSurfacesAsReference) {
+  const auto [k, layers, known_missing] = GetParam();
+  const Scene scene = box_stack(k, layers);
+  const std::string name = "box stack " + std::to_string(k) + "x" + std::to_string(k) + "x" + std::to_string(layers);
+  const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
+  EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
+  EXPECT_LE(c.missing, size_t(known_missing)) << name << ": " << c.reference << " surfaces\n" << c.detail;
+  if (known_missing == 0) EXPECT_TRUE(c.identical_curves) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
+                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 2}));
 
 // The swept graph: the same regions and structures as the reference's, and irradiance at
 // random points equal to the brute force within 1e-9 of the unoccluded value outside the

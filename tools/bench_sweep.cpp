@@ -103,7 +103,10 @@ void row(const std::string& name, const Scene& scene, bool reference) {
               sw.vertex_events + sw.edge_events ? double(sw.backprojection_vertices) / double(sw.vertex_events + sw.edge_events + sw.refinements) : 0.0,
               sw.backprojection_max, sw.seconds_vertices + sw.seconds_edges, s.cast, s.total, s.cpu, s.arrange + s.structures,
               peak_rss_mib(), per_feature);
-  std::printf(" unresolved %lld |\n", sw.unresolved);
+  std::printf(" unresolved %lld, rounds %lld, forced %lld; cast/exist:", sw.unresolved, sw.rounds, sw.forced_events);
+  for (int k = 0; k < kSurfaceKinds; ++k)
+    std::printf(" %s %lld/%lld", to_string(SurfaceKind(k)), s.stats.cast.candidates[k], s.stats.cast.surfaces[k]);
+  std::printf(" |\n");
   std::fflush(stdout);
   if (!reference) return;
   const Run r = build(scene, Construction::reference);

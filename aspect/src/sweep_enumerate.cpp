@@ -468,9 +468,17 @@ class SweepEnumerator::Impl {
           if (E.v0 == loop[(i + 1) % loop.size()] || E.v1 == loop[(i + 1) % loop.size()]) edges.push_back(e);
         }
       }
-    for (int e : edges)
-      for (int v : verts)
-        if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1) found.scene_edge_vertex.push_back({e, v});
+    // ⟨e, v⟩ in the face's plane needs the plane to reach σ (as the caster requires).
+    bool pos = false, neg = false;
+    for (const Vec3& h : L_.hull) {
+      const double d = dot(face.normal, h) - face.offset;
+      pos |= d >= -eps_;
+      neg |= d <= eps_;
+    }
+    if (pos && neg)
+      for (int e : edges)
+        for (int v : verts)
+          if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1) found.scene_edge_vertex.push_back({e, v});
     auto in_plane = [&](Vec3 x) { return std::fabs(dot(face.normal, x) - face.offset) <= eps_; };
     for (int s = 0; s < int(light_vertices_.size()); ++s)
       if (in_plane(light_vertices_[s]))
@@ -554,25 +562,37 @@ class SweepEnumerator::Impl {
 
   // Candidate event parameters in (lo, hi] where B(x(t)), x(t) = P + t (Q − P), can change,
   // for a backprojection with cycles `cycles`: sorted.
-  std::vector<double> events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const std::vector<int>& cand,
-                             double lo, double hi, SweepStats& st) const {
+  // What an edge walk's events are tested against: the shaft's edges as lines (σ's edges
+  // too) with their normals at the walk's ends, and their end points (σ's vertices too).
+  struct Shaft {
+    std::vector<Line3> lines;
+    std::vector<Vec3> normals_p, normals_q;  // (l.p − x) × l.d at x = P and x = Q
+    std::vector<Vec3> points;
+  };
+  Shaft shaft_of(Vec3 P, Vec3 Q, const std::vector<int>& cand) const {
+    Shaft sh;
+    sh.lines.reserve(cand.size() + light_edges_.size());
+    for (int e : cand) sh.lines.push_back(line_of({Generator::Kind::scene_edge, e}));
+    for (int g = 0; g < int(light_edges_.size()); ++g) sh.lines.push_back(line_of({Generator::Kind::light_edge, g}));
+    for (const Line3& l : sh.lines) {
+      sh.normals_p.push_back(cross(l.p - P, l.d));
+      sh.normals_q.push_back(cross(l.p - Q, l.d));
+    }
+    std::vector<int> vs;
+    for (int e : cand) { vs.push_back(mesh_.edges[e].v0); vs.push_back(mesh_.edges[e].v1); }
+    std::sort(vs.begin(), vs.end());
+    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+    for (int v : vs) sh.points.push_back(mesh_.vertices[v]);
+    sh.points.insert(sh.points.end(), light_vertices_.begin(), light_vertices_.end());
+    return sh;
+  }
+
+  std::vector<double> events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const Shaft& shaft, double lo, double hi,
+                             SweepStats& st) const {
     std::vector<double> out, roots;
     const Vec3 D = Q - P;
     auto normal_at = [](const Line3& l, Vec3 x) { return cross(l.p - x, l.d); };
-    std::vector<Line3> cand_lines;
-    cand_lines.reserve(cand.size() + light_edges_.size());
-    for (int e : cand) cand_lines.push_back(line_of({Generator::Kind::scene_edge, e}));
-    for (int g = 0; g < int(light_edges_.size()); ++g) cand_lines.push_back(line_of({Generator::Kind::light_edge, g}));
-    // Points: the candidates' end points and σ's vertices.
-    std::vector<Vec3> points;
-    for (int e : cand) {
-      points.push_back(mesh_.vertices[mesh_.edges[e].v0]);
-      points.push_back(mesh_.vertices[mesh_.edges[e].v1]);
-    }
-    std::sort(points.begin(), points.end(), [](Vec3 a, Vec3 b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
-    points.erase(std::unique(points.begin(), points.end(), [](Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }),
-                 points.end());
-    points.insert(points.end(), light_vertices_.begin(), light_vertices_.end());
+    const std::vector<Vec3>& points = shaft.points;
     auto x_at = [&](double t) { return P + t * D; };
     auto linear = [&](Vec3 m, Vec3 w) -> double {  // x(t) in the plane through w with normal m
       const double den = dot(m, D);
@@ -602,9 +622,10 @@ class SweepEnumerator::Impl {
         // The vertex A ∩ B meets a third line: det(n_A, n_B, n_C)(x(t)) = 0, quadratic.
         const Vec3 a0 = normal_at(A, P), a1 = normal_at(A, Q), b0 = normal_at(B, P), b1 = normal_at(B, Q);
         const Vec3 ah = 0.5 * (a0 + a1), bh = 0.5 * (b0 + b1);
-        for (const Line3& C : cand_lines) {
+        for (size_t k = 0; k < shaft.lines.size(); ++k) {
           ++st.roots;
-          const Vec3 c0 = normal_at(C, P), c1 = normal_at(C, Q), ch = 0.5 * (c0 + c1);
+          const Line3& C = shaft.lines[k];
+          const Vec3 c0 = shaft.normals_p[k], c1 = shaft.normals_q[k], ch = 0.5 * (c0 + c1);
           const double f0 = det3(a0, b0, c0), fh = det3(ah, bh, ch), f1 = det3(a1, b1, c1);
           const double k2 = 2 * (f1 - 2 * fh + f0), k1 = f1 - f0 - k2;
           roots.clear();
@@ -660,6 +681,7 @@ class SweepEnumerator::Impl {
     box.extend(Q);
     const std::vector<int> cand = shaft_edges(box, hq);
     st.shaft_edges += long(cand.size());
+    const Shaft shaft = shaft_of(P, Q, cand);
     const double gap = 1e-12;  // events closer than this (in t ∈ [0, 1]) are one
     double opening = t_lo;     // the event the current segment starts at
     // The next event known before sampling. The first segment has no backprojection before
@@ -674,7 +696,7 @@ class SweepEnumerator::Impl {
       bool isolated = false;
       for (int k = 0; k < 60; ++k) {
         cycles = backprojection_at(P + ts * (Q - P), cand, st);
-        ev = events(P, Q, cycles, cand, opening + gap, t_hi, st);
+        ev = events(P, Q, cycles, shaft, opening + gap, t_hi, st);
         for (double t : forced)
           if (t > opening + gap && t <= t_hi) ev.push_back(t);
         std::sort(ev.begin(), ev.end());

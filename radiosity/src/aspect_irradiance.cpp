@@ -17,6 +17,7 @@ AspectIrradiance::AspectIrradiance(const Polyhedra& mesh, const std::vector<Area
     AspectGraphOptions go;
     go.brute_force_structures = !options.traversal;
     go.eee = options.eee;
+    go.construction = options.construction;
     graphs_.emplace_back(mesh, light.polygon, go);
     if (!options.traversal) continue;
     TraversalOptions to;

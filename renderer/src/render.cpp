@@ -93,7 +93,9 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   }
   if (needs_graph) {
     const auto t0 = std::chrono::steady_clock::now();
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    AspectIrradianceOptions ao;
+    ao.construction = params.construction;
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights, ao);
     seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {

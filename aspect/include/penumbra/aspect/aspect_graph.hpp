@@ -27,11 +27,6 @@ struct Region {
   Structure structure;
 };
 
-/// How the curves are found: `reference` casts every candidate surface; `sweep` casts only
-/// the surfaces the backprojections at vertices and along edges name (sweep.hpp). Both give
-/// the same curves where tests/test_sweep.cpp says so.
-enum class Construction : unsigned char { reference, sweep };
-
 struct AspectStats {
   CastStats cast;
   Construction construction = Construction::reference;

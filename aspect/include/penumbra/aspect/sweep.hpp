@@ -45,6 +45,11 @@
 
 namespace penumbra {
 
+/// How a σ-aspect graph finds its curves: `reference` casts every candidate surface;
+/// `sweep` casts only the surfaces the backprojections at vertices and along edges name.
+/// Both give the same curves where tests/test_sweep.cpp says so.
+enum class Construction : unsigned char { reference, sweep };
+
 /// Surfaces named by their generating features, each once, sorted; the orders are those
 /// the casters take (edge ids ascending within a triple).
 struct SurfaceEnumeration {

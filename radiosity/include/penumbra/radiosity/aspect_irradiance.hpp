@@ -22,6 +22,8 @@ struct AspectIrradianceOptions {
   bool check = false;
   /// EEE casting parameters of every graph (AspectGraphOptions::eee).
   EeeParams eee;
+  /// How every graph finds its curves (AspectGraphOptions::construction).
+  Construction construction = Construction::reference;
 };
 
 class AspectIrradiance {

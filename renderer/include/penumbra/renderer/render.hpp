@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/sweep.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -31,6 +32,7 @@ struct RenderParams {
   int height = 0;              ///< 0: from the camera's aspect ratio, else square
   int spp = 4;                 ///< samples per pixel (stratified)
   RenderMethod method = RenderMethod::exact;
+  Construction construction = Construction::reference;  ///< of the σ-aspect graphs (aspect/sweep.hpp)
   int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
   int light_samples = 1;       ///< mc: light samples per light at every path vertex
   /// exact/radiosity: element budget of the shading mesh; 0: 4000 for exact (the mesh only
