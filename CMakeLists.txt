@@ -16,7 +16,10 @@ find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)  # JSON output (also tinygltf's parser)
 find_package(GTest REQUIRED)
+# Command lines (header-only).
+find_package(CLI11 REQUIRED)
 # The viewer: GLFW for the window and context, epoxy as the OpenGL loader.
 find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)

@@ -13,8 +13,9 @@ add_library(penumbra_renderer
   src/global_illumination.cpp
   src/lit_ply.cpp
   src/random_boxes.cpp
+  src/point_csv.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer
   PUBLIC penumbra_radiosity TBB::tbb
-  PRIVATE embree TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)
+  PRIVATE embree TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "gltf_fixture.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
@@ -627,6 +629,45 @@ TEST_F(Cli, HelpExitsZero) {
   EXPECT_TRUE(contains(render.out, "usage: penumbra render")) << render.out;
 }
 
+// Every subcommand's --help is generated (CLI11) and lists its options; every usage error
+// (a missing required option or argument, a value out of range or not among the choices,
+// an unknown command) exits 2 naming what was wrong, and reads no scene.
+TEST_F(Cli, EveryCommandHasHelpAndUsageErrorsExitTwo) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> options = {
+      {"render", {"--output", "--width", "--height", "--spp", "--method", "--bounces", "--elements", "--solve-elements",
+                  "--mesh-tolerance", "--uniform-mesh", "--visibility-samples", "--light-samples", "--seed", "--png",
+                  "--quiet"}},
+      {"irradiance", {"--points", "--output", "--method", "--light-samples", "--seed", "--quiet"}},
+      {"info", {}},
+      {"mesh", {"--output", "--obj", "--light", "--stats", "--quiet"}},
+      {"bake", {"--output", "--bounces", "--elements", "--solve-elements", "--mesh-tolerance", "--uniform-mesh",
+                "--visibility-samples", "--quiet"}},
+      {"view", {"--max-edge", "--tolerance", "--no-curves", "--bounces", "--gi-elements", "--lit", "--cache", "--size",
+                "--shading", "--exposure", "--overlay", "--screenshot", "--frames", "--quiet"}}};
+  for (const auto& [cmd, opts] : options) {
+    const CliResult r = run_cli({cmd, "--help"});
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_TRUE(contains(r.out, "usage: penumbra " + cmd)) << r.out;
+    for (const std::string& o : opts) EXPECT_TRUE(contains(r.out, o)) << cmd << " --help lacks " << o;
+  }
+  const std::string out = (test_dir() / "x.exr").string();
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"render", kCornell},                                   // no -o
+           {"render", kCornell, "-o", out, "--width", "0"},        // out of range
+           {"render", kCornell, "-o", out, "--spp", "many"},       // not a number
+           {"render", kCornell, "-o", out, "--method", "magic"},   // not a method
+           {"render", kCornell, "-o", out, "--visibility-samples", "3"},
+           {"render", "-o", out},                                  // no SCENE
+           {"irradiance", kCornell},                               // no --points
+           {"mesh", kCornell, "--light", "-1"},
+           {"frobnicate", kCornell}}) {
+    const CliResult r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args[0] << " " << (args.size() > 2 ? args.back() : "") << ": " << r.err;
+    EXPECT_FALSE(r.err.empty());
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(Cli, UnknownOptionExitsTwo) {
   const CliResult r = run_cli({"info", kCornell, "--frobnicate"});
   EXPECT_EQ(r.code, 2);
@@ -695,6 +736,21 @@ TEST_F(Cli, MeshWritesJsonObjAndStats) {
   EXPECT_GT(lines, 4u);
   EXPECT_NE(r.err.find("structures by traversal"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("chord tolerance"), std::string::npos) << r.err;
+  // The file is JSON (nlohmann parses it) and holds as many regions and curves per light as
+  // the graph's own statistics say.
+  const nlohmann::json doc = nlohmann::json::parse(j);
+  ASSERT_FALSE(doc["lights"].empty());
+  for (const auto& light : doc["lights"]) {
+    size_t regions = 0, curves = 0;
+    for (const auto& face : light["faces"]) {
+      regions += face["regions"].size();
+      curves += face["curves"].size();
+      for (const auto& region : face["regions"])
+        for (const auto& x : region["sample"]) EXPECT_TRUE(x.is_number()) << region;
+    }
+    EXPECT_EQ(regions, light["stats"]["regions"].get<size_t>());
+    EXPECT_EQ(curves, light["stats"]["curves"].get<size_t>());
+  }
   const CliResult bad = run_cli({"mesh", (kScenes / "single_occluder.gltf").string(), "--light", "7", "--stats"});
   EXPECT_EQ(bad.code, 1) << bad.err;
 }

@@ -4,22 +4,21 @@
 // Monte Carlo. Prints a table; never asserted in tests. With --traversal, instead: the
 // Gigus–Canny–Seidel retrieval of the region structures (radiosity/backprojection_traversal.hpp),
 // its time, fallbacks and storage split, per light 0.
-//
-// usage: bench_aspect [REPO_ROOT] [--boxes 10,20,40,80,160] [--queries N] [--scenes a.gltf,...|none]
-//                     [--traversal]
+// `bench_aspect --help` lists the options.
 #include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "lit_points.hpp"
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
@@ -136,30 +135,20 @@ int main(int argc, char** argv) {
   int queries = 2000;
   bool traversal = false;
   std::vector<std::string> only;  // committed scenes to run (relative to scenes/); empty: all
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
-      std::puts("usage: bench_aspect [--boxes 10,20,...] [--queries N] [--scenes a.gltf,...|none] [--traversal] [REPO_ROOT]\n\n"
-                "Prints the σ-aspect graph's counts, stage times, memory and query costs for every scene in\n"
-                "REPO_ROOT/scenes and scenes/hard (default: the current directory; --scenes: only those, e.g.\n"
-                "skew_bars.gltf,hard/x.gltf, or none) and for random-box scenes. --traversal: the region\n"
-                "structures' retrieval by traversal instead (time, fallbacks, bytes per region).");
-      return 0;
-    }
-    if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
-      boxes.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string t; std::getline(ss, t, ',');) boxes.push_back(std::stoi(t));
-    } else if (!std::strcmp(argv[i], "--queries") && i + 1 < argc) {
-      queries = std::atoi(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) {
-      std::stringstream ss(argv[++i]);
-      for (std::string t; std::getline(ss, t, ',');) only.push_back(t);
-    } else if (!std::strcmp(argv[i], "--traversal")) {
-      traversal = true;
-    } else {
-      root = argv[i];
-    }
-  }
+  CLI::App app("Prints the σ-aspect graph's counts, stage times, memory and query costs for every scene in\n"
+                "REPO_ROOT/scenes and scenes/hard and for random-box scenes. --traversal: the region\n"
+                "structures' retrieval by traversal instead (time, fallbacks, bytes per region).",
+                "bench_aspect");
+  app.add_option("REPO_ROOT", root, "the repository root (default: the current directory)")->type_name("");
+  app.add_option("--boxes", boxes, "random-box scenes of these sizes (default 10,20,40,80,160)")
+      ->delimiter(',')
+      ->type_name("N,N,...");
+  app.add_option("--queries", queries, "query points per scene (default 2000)")->type_name("N")->check(CLI::PositiveNumber);
+  app.add_option("--scenes", only, "only these committed scenes, relative to scenes/ (e.g.\nskew_bars.gltf,hard/x.gltf), or none")
+      ->delimiter(',')
+      ->type_name("A,B,...");
+  app.add_flag("--traversal", traversal, "the region structures' retrieval by traversal instead");
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
   if (!fs::is_directory(fs::path(root) / "scenes")) {
     std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
     return 2;
@@ -173,11 +162,12 @@ int main(int argc, char** argv) {
       }
   std::sort(scenes.begin(), scenes.end());
   if (traversal) {
-    std::printf("Region structures by traversal, light 0, 2 cores. s = the walk and the tree, cpu s = its CPU time\n"
+    std::printf("Region structures by traversal, light 0, %d cores. s = the walk and the tree, cpu s = its CPU time\n"
                 "over all threads, oracle s = the oracle's part (summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
                 "structures kept whole, their total; the materialized structures (and with malloc's overhead);\n"
                 "stab = µs per stabbing query; bad = queries that differ from the materialized structure; cands =\n"
-                "candidate structures validated; digest: of every region's structure and derived_from.\n\n");
+                "candidate structures validated; digest: of every region's structure and derived_from.\n\n",
+                tbb::this_task_arena::max_concurrency());
     std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %16s\n",
                 "scene", "regions", "roots", "fallb", "arbit", "2step", "cands", "s", "cpu s", "oracle s", "intv", "nodes", "feat",
                 "index", "whole", "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad", "digest");
@@ -185,11 +175,11 @@ int main(int argc, char** argv) {
     for (int n : boxes) bench_traversal("random boxes " + std::to_string(n), random_boxes(n, 42 + n));
     return 0;
   }
-  std::printf("σ-aspect graph, reference construction (see aspect/README.md for what is cast), light 0, 2 cores\n"
+  std::printf("σ-aspect graph, reference construction (see aspect/README.md for what is cast), light 0, %d cores\n"
               "for the graph, one core for queries. Surfaces that exist: LV = ⟨σ vertex, edge⟩, LE = ⟨σ edge, vertex⟩, SC = ⟨edge, vertex⟩ and\n"
               "⟨face plane, vertex⟩, EEE = ⟨σ edge, edge, edge⟩ + ⟨edge, edge, edge⟩. k = arrangement vertices. Queries: µs per point;\n"
               "'agree' = graph within 1e-9 of the brute force; errors are mean |F − F_exact| / mean F_exact.\n"
-              "MC: 256 samples per point.\n\n");
+              "MC: 256 samples per point.\n\n", tbb::this_task_arena::max_concurrency());
   std::printf("%-28s %6s %6s %6s %6s %6s %6s %7s %7s %8s %8s %8s %8s %6s | %7s %7s %6s %9s | %7s %8s\n", "scene", "faces",
               "LV", "LE", "SC", "EEE", "curves", "regions", "k", "cast s", "arr s", "struct s", "total s", "MiB", "bf us",
               "graph us", "agree", "graph err", "mc us", "mc err");

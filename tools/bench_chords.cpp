@@ -5,15 +5,17 @@
 // by the receiver's plane); the graph stores them as polylines whose chords stay within the
 // tolerance of the curve, so points in the band between chord and conic get the
 // neighbouring region's structure. Printed, not asserted (aspect/README.md has the table).
+#include <tbb/task_arena.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "lit_points.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/lambert.hpp"
@@ -79,13 +81,6 @@ void bench(const std::string& name, const Scene& scene, const std::vector<double
   }
 }
 
-std::vector<double> parse_list(const char* s) {
-  std::vector<double> out;
-  std::stringstream ss(s);
-  for (std::string t; std::getline(ss, t, ',');) out.push_back(std::stod(t));
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,40 +88,27 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenes = {"skew_bars.gltf", "cornell.gltf"};
   std::vector<double> tolerances = {1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6};
   int boxes = 40, count = 2000;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
-      std::puts("usage: bench_chords [--tolerances 1e-3,1e-4,...] [--scenes a.gltf,b.glb] [--boxes N] [--points N]\n"
-                "                    [REPO_ROOT]\n\n"
-                "For each scene (default skew_bars.gltf, cornell.gltf from REPO_ROOT/scenes, and N random\n"
-                "boxes, default 40; --boxes 0 leaves them out) and each EEE chord tolerance (x scene diagonal):\n"
-                "the graph's EEE polyline pieces, curves, regions and build seconds (2 cores; arrangements and\n"
-                "structures broken out), and the direct light through it at --points random points (default\n"
-                "2000) against the brute force: % within 1e-9 of the unoccluded form factor, mean error\n"
-                "(sum |dF| / sum F) and max error (|dF| / unoccluded F).");
-      return 0;
-    }
-    if (!std::strcmp(argv[i], "--tolerances") && i + 1 < argc) {
-      tolerances = parse_list(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) {
-      scenes.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string t; std::getline(ss, t, ',');) scenes.push_back(t);
-    } else if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
-      boxes = std::atoi(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--points") && i + 1 < argc) {
-      count = std::atoi(argv[++i]);
-    } else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "bench_chords: unknown option %s (see --help)\n", argv[i]);
-      return 2;
-    } else {
-      root = argv[i];
-    }
-  }
+  CLI::App app("For each scene and each EEE chord tolerance (x scene diagonal): the graph's EEE polyline\n"
+                "pieces, curves, regions and build seconds (arrangements and structures broken out), and the\n"
+                "direct light through it at random points against the brute force: % within 1e-9 of the\n"
+                "unoccluded form factor, mean error (sum |dF| / sum F) and max error (|dF| / unoccluded F).",
+                "bench_chords");
+  app.add_option("REPO_ROOT", root, "the repository root (default: the current directory)")->type_name("");
+  app.add_option("--tolerances", tolerances, "chord tolerances x diagonal (default 1e-3,3e-4,...,1e-6)")
+      ->delimiter(',')
+      ->type_name("T,T,...");
+  app.add_option("--scenes", scenes, "scenes in REPO_ROOT/scenes (default skew_bars.gltf,cornell.gltf)")
+      ->delimiter(',')
+      ->type_name("A,B,...");
+  app.add_option("--boxes", boxes, "also N random boxes (default 40; 0 leaves them out)")->type_name("N")->check(CLI::NonNegativeNumber);
+  app.add_option("--points", count, "random points on lit faces (default 2000)")->type_name("N")->check(CLI::PositiveNumber);
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
   if (tolerances.empty() || count <= 0) {
     std::fprintf(stderr, "bench_chords: need at least one tolerance and one point\n");
     return 2;
   }
-  std::printf("EEE chord tolerance vs cost and error, light 0, 2 cores; %d random points on lit faces\n", count);
+  std::printf("EEE chord tolerance vs cost and error, light 0, %d cores; %d random points on lit faces\n",
+              tbb::this_task_arena::max_concurrency(), count);
   std::printf("%-22s %9s %9s %8s %8s %8s %7s %7s %7s | %7s %9s %9s\n", "scene", "tol/diag", "tol", "EEE pcs", "curves",
               "regions", "graph s", "arr s", "str s", "within", "mean err", "max err");
   try {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -58,10 +59,18 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int points = argc > 1 ? std::atoi(argv[1]) : 2000;
+  int points = 2000;
+  std::string repo = ".";
+  CLI::App app("Direct irradiance per committed scene (scenes/ and scenes/hard/) on one core: the\n"
+                "oracle's cost per point, Monte Carlo's ray throughput and its error against the oracle at\n"
+                "several sample counts.",
+                "bench_direct");
+  app.add_option("POINTS", points, "random points per scene (default 2000)")->check(CLI::PositiveNumber);
+  app.add_option("REPO_ROOT", repo, "the repository root (default: the current directory)");
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   std::vector<std::string> scenes;
-  const fs::path root = fs::path(argc > 2 ? argv[2] : ".") / "scenes";
+  const fs::path root = fs::path(repo) / "scenes";
   for (const char* dir : {"", "hard"})
     for (const auto& e : fs::directory_iterator(root / dir))
       if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") scenes.push_back(e.path().string());

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
@@ -28,22 +29,6 @@ using namespace penumbra;
 
 namespace {
 
-const char* kUsage = R"(usage: bench_gi [options] [SCENE...]
-
-Speed against error of exact, radiosity (discontinuity and uniform meshes) and Monte
-Carlo, for direct light and full global illumination. Default scenes: scenes/cornell.gltf,
-scenes/boxes_on_floor.glb, scenes/single_occluder.gltf.
-
-options:
-  --size N        image width and height (default 64)
-  --ref-spp N     paths per pixel of the global-illumination reference (default 4096)
-  --csv FILE      write the rows here (default speed_error.csv)
-  --spp N         camera samples per pixel of exact and radiosity (default 256: enough that
-                  the sampling of shadow edges inside pixels stays below the methods' own
-                  error; the reference and mc use their own counts)
-  --direct-only   only the direct-light comparison (cheap at large sizes)
-  --quick         fewer and cheaper settings (a smoke run)
-)";
 
 double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
 
@@ -95,22 +80,26 @@ int main(int argc, char** argv) {
   bool quick = false, direct_only = false;
   std::string csv = "speed_error.csv";
   std::vector<std::string> scenes;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "bench_gi: %s needs a value\n\n%s", s.c_str(), kUsage); std::exit(2); }
-      return argv[++i];
-    };
-    if (s == "-h" || s == "--help") { std::fputs(kUsage, stdout); return 0; }
-    if (s == "--size") size = std::atoi(value().c_str());
-    else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
-    else if (s == "--csv") csv = value();
-    else if (s == "--spp") spp = std::atoi(value().c_str());
-    else if (s == "--quick") quick = true;
-    else if (s == "--direct-only") direct_only = true;
-    else if (s.rfind("--", 0) == 0) { std::fprintf(stderr, "bench_gi: unknown option %s\n\n%s", s.c_str(), kUsage); return 2; }
-    else scenes.push_back(s);
-  }
+  CLI::App app("Speed against error of exact, radiosity (discontinuity and uniform meshes) and Monte\n"
+                "Carlo, for direct light and full global illumination.",
+                "bench_gi");
+  app.add_option("SCENE", scenes,
+                 "scenes (default scenes/cornell.gltf, scenes/boxes_on_floor.glb,\nscenes/single_occluder.gltf)")
+      ->type_name("");
+  app.add_option("--size", size, "image width and height (default 64)")->type_name("N")->check(CLI::Range(8, 16384));
+  app.add_option("--ref-spp", ref_spp, "paths per pixel of the global-illumination reference (default 4096)")
+      ->type_name("N")
+      ->check(CLI::Range(16, 1 << 24));
+  app.add_option("--csv", csv, "write the rows here (default speed_error.csv)")->type_name("FILE");
+  app.add_option("--spp", spp,
+                 "camera samples per pixel of exact and radiosity (default 256: enough that\n"
+                 "the sampling of shadow edges inside pixels stays below the methods' own\n"
+                 "error; the reference and mc use their own counts)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--direct-only", direct_only, "only the direct-light comparison (cheap at large sizes)");
+  app.add_flag("--quick", quick, "fewer and cheaper settings (a smoke run)");
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
   if (size < 8 || ref_spp < 16) { std::fprintf(stderr, "bench_gi: --size ≥ 8 and --ref-spp ≥ 16\n"); return 2; }
   if (scenes.empty())
     scenes = {"scenes/cornell.gltf", "scenes/boxes_on_floor.glb", "scenes/single_occluder.gltf"};

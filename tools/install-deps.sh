@@ -15,6 +15,7 @@ packages=(
   libglfw3-dev libgl-dev libepoxy-dev         # viewer
   xvfb xauth libgl1-mesa-dri                  # viewer tests without a display
   libgtest-dev googletest
+  libcli11-dev                                # command lines (penumbra, the bench tools)
   python3                                     # tools/make_scenes.py (standard library only)
 )
 

@@ -1,7 +1,7 @@
 // The window: computes the lit mesh on a worker thread while the window shows progress
 // in its title (and stays responsive: closing it cancels the work), then draws every frame
 // into the offscreen framebuffer and blits it to the window. Input: orbit/pan/zoom with
-// the mouse, toggles on keys (view_usage() lists them), picking by an Embree ray.
+// the mouse, toggles on keys (view_controls_help() lists them), picking by an Embree ray.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -149,7 +149,7 @@ class ViewerWindow {
       case GLFW_KEY_R: camera_.reset(); break;
       case GLFW_KEY_P:
       case GLFW_KEY_F12: screenshot_requested_ = true; break;
-      case GLFW_KEY_H: std::fputs(view_usage().c_str(), stdout); std::fflush(stdout); break;
+      case GLFW_KEY_H: std::fputs(view_controls_help().c_str(), stdout); std::fflush(stdout); break;
       case GLFW_KEY_ESCAPE:
       case GLFW_KEY_Q: glfwSetWindowShouldClose(window_, GLFW_TRUE); break;
       default: break;

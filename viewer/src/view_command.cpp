@@ -1,14 +1,12 @@
-// `penumbra view`: the command line of the viewer. Parses the options, loads the scene
-// (bad files throw InputError to the tool's main), decides where the lit mesh comes from
-// (cache or computation) and runs the window or the headless screenshot mode.
+// `penumbra view`: loads the scene (bad files throw InputError to the tool's main), decides
+// where the lit mesh comes from (a bake, the cache or a computation) and runs the window or
+// the headless screenshot mode. The command line itself is tools/penumbra/view.cpp.
 #include "penumbra/viewer/view_command.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -20,10 +18,8 @@
 
 namespace penumbra {
 
-std::string view_usage() {
-  std::string s = R"(usage: penumbra view SCENE [options]
-
-Opens a window (OpenGL 3.3 core) on the lit mesh of SCENE (.gltf or .glb): every face
+std::string view_description() {
+  return R"(Opens a window (OpenGL 3.3 core) on the lit mesh of SCENE (.gltf or .glb): every face
 refined into elements by midpoint subdivision until their edges are shorter than
 --max-edge, the exact direct irradiance E_d computed at each vertex (in parallel, with a
 progress bar) plus the indirect irradiance E_i of the radiosity solution (as 'penumbra
@@ -39,46 +35,21 @@ instead, exactly as baked.
 
 The view starts at the scene's camera (or a default one framing the scene) with the
 offline renderer's projection: at exposure 0 a pixel where the light is smooth shows
-what 'penumbra render ... --png' writes there.
+what 'penumbra render ... --png' writes there.)";
+}
 
-options:
-  --max-edge L            element edges shorter than L, in scene units
-                          (default: the scene's bounding-box diagonal / 64)
-  --tolerance T           merge elements back where the radiance interpolated over the larger
-                          element is within T × the exact value (relative, per channel) at
-                          every vertex of the uniform refinement it covers (default 0.005;
-                          0: keep the uniform mesh)
-  --no-curves             do not build the σ-aspect graphs (the curves overlay stays empty):
-                          for scenes whose graph takes long (skew_bars: ~20 s); with
-                          --bounces 0 only
-  --bounces N             indirect bounces of the radiosity solution: -1 to convergence
-                          (default), 0 = direct light only (no radiosity solve)
-  --gi-elements N         element budget of the radiosity solve (default 4000)
-  --lit LIT.ply           show this baked lit mesh ('penumbra bake SCENE -o LIT.ply')
-                          instead of computing one: no graph, no solve, no curves
-  --cache FILE            reuse the lit mesh (and the curves) in FILE when it matches the scene
-                          file (size and modification time) and the options; otherwise
-                          compute it and write FILE
-  --size WxH              window size (default 1280x720), or screenshot size (default 512x512)
-  --shading MODE          lit (default), direct, reflectance or flat (as keys 1-4)
-  --exposure STOPS        radiance × 2^STOPS before the sRGB encoding (default 0)
-  --overlay LIST          overlays shown at start, comma-separated (default none):
-)";
+std::string overlay_option_help() {
+  std::string s = "overlays shown at start, comma-separated (default none):";
   for (const OverlayInfo& info : overlay_table()) {
     char line[160];
-    std::snprintf(line, sizeof line, "                            %-10s %s\n", info.name, info.help);
+    std::snprintf(line, sizeof line, "\n  %-10s %s", info.name, info.help);
     s += line;
   }
-  s += R"(  --screenshot OUT.png    headless: render offscreen (an invisible window's context and a
-                          framebuffer object), write OUT.png (8-bit sRGB), print the mean frame
-                          time on stderr and exit; no input is read. It still needs a display
-                          server: on a machine without one, run it under 'xvfb-run -a'
-  --frames N              with --screenshot: frames to draw and time (default 1); in a window:
-                          close after N frames (default: run until closed)
-  --quiet                 no progress bar or statistics
-  -h, --help              this text
+  return s;
+}
 
-mouse:
+std::string view_controls_help() {
+  std::string s = R"(mouse:
   left drag               orbit about the target (a turntable about +Y, glTF's up)
   right or middle drag    pan (also shift + left drag)
   wheel                   zoom toward the target
@@ -125,117 +96,6 @@ error.
 }
 
 namespace {
-
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::fprintf(stderr, "penumbra: %s\n\n%s", msg.c_str(), view_usage().c_str());
-  std::exit(2);
-}
-
-double number_option(const std::string& name, const std::string& value) {
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != 0 || !std::isfinite(v)) usage_error(name + " must be a number, not '" + value + "'");
-  return v;
-}
-
-int int_option(const std::string& name, const std::string& value, int lo, int hi) {
-  char* end = nullptr;
-  const long v = std::strtol(value.c_str(), &end, 10);
-  if (value.empty() || *end != 0 || v < lo || v > hi)
-    usage_error(name + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" +
-                value + "'");
-  return int(v);
-}
-
-void parse_size(const std::string& value, int& w, int& h) {
-  const auto x = value.find('x');
-  if (x == std::string::npos) usage_error("--size must be WxH (e.g. 1280x720), not '" + value + "'");
-  w = int_option("--size width", value.substr(0, x), 1, 16384);
-  h = int_option("--size height", value.substr(x + 1), 1, 16384);
-}
-
-ViewOptions parse_options(int argc, char** argv) {
-  // name → takes a value
-  static const std::map<std::string, bool> known = {
-      {"--screenshot", true}, {"--frames", true}, {"--size", true},     {"--overlay", true}, {"--exposure", true},
-      {"--shading", true},    {"--max-edge", true}, {"--cache", true},  {"--quiet", false},
-      {"--tolerance", true},  {"--no-curves", false}, {"--bounces", true}, {"--gi-elements", true},
-      {"--lit", true}};
-  ViewOptions o;
-  std::vector<std::string> positional;
-  for (int i = 2; i < argc; ++i) {
-    std::string s = argv[i];
-    if (s == "-h" || s == "--help") {
-      std::fputs(view_usage().c_str(), stdout);
-      std::exit(0);
-    }
-    if (s.rfind("--", 0) != 0) {
-      positional.push_back(s);
-      continue;
-    }
-    std::string value;
-    const auto eq = s.find('=');
-    if (eq != std::string::npos) {
-      value = s.substr(eq + 1);
-      s = s.substr(0, eq);
-    }
-    const auto it = known.find(s);
-    if (it == known.end()) usage_error("unknown option '" + s + "'");
-    if (it->second && eq == std::string::npos) {
-      if (i + 1 >= argc) usage_error("option '" + s + "' needs a value");
-      value = argv[++i];
-    }
-    if (s == "--screenshot") {
-      if (value.empty()) usage_error("--screenshot needs a file name");
-      o.screenshot = value;
-    } else if (s == "--frames") {
-      o.frames = int_option(s, value, 1, 1000000);
-    } else if (s == "--size") {
-      parse_size(value, o.width, o.height);
-    } else if (s == "--overlay") {
-      std::string bad;
-      if (!parse_overlay_list(value, o.settings.overlays, bad)) {
-        std::string names;
-        for (const OverlayInfo& info : overlay_table()) names += std::string(names.empty() ? "" : ", ") + info.name;
-        usage_error("unknown overlay '" + bad + "' (" + names + ")");
-      }
-    } else if (s == "--exposure") {
-      o.settings.exposure = number_option(s, value);
-    } else if (s == "--shading") {
-      if (!parse_shading(value, o.settings.shading))
-        usage_error("unknown --shading '" + value + "' (lit, direct, reflectance or flat)");
-    } else if (s == "--max-edge") {
-      o.mesh.max_edge = number_option(s, value);
-      if (!(o.mesh.max_edge > 0)) usage_error("--max-edge must be positive");
-    } else if (s == "--tolerance") {
-      o.mesh.tolerance = number_option(s, value);
-      if (!(o.mesh.tolerance >= 0)) usage_error("--tolerance must be zero or positive");
-    } else if (s == "--cache") {
-      if (value.empty()) usage_error("--cache needs a file name");
-      o.cache = value;
-    } else if (s == "--no-curves") {
-      o.mesh.curves = false;
-    } else if (s == "--bounces") {
-      o.mesh.bounces = int_option(s, value, -1, 1000);
-    } else if (s == "--gi-elements") {
-      o.mesh.gi_elements = size_t(int_option(s, value, 10, 10000000));
-    } else if (s == "--lit") {
-      if (value.empty()) usage_error("--lit needs a file name");
-      o.lit = value;
-    } else if (s == "--quiet") {
-      o.quiet = true;
-    }
-  }
-  if (positional.size() != 1) usage_error(positional.empty() ? "missing SCENE" : "expected one SCENE");
-  o.scene_path = positional[0];
-  const bool headless = !o.screenshot.empty();
-  if (o.width == 0) {
-    o.width = headless ? 512 : 1280;
-    o.height = headless ? 512 : 720;
-  }
-  o.mesh.progress = !o.quiet;
-  return o;
-}
 
 // A baked lit mesh (penumbra bake) as the viewer's LitMesh: vertices and elements grouped
 // by face, as UniformMesh keeps them.
@@ -352,8 +212,13 @@ LitMesh obtain_lit_mesh(const Scene& scene, const ViewOptions& o, LitMeshProgres
 
 }  // namespace
 
-int run_view_command(int argc, char** argv) {
-  ViewOptions o = parse_options(argc, argv);
+int run_view(ViewOptions o) {
+  const bool headless = !o.screenshot.empty();
+  if (o.width == 0) {
+    o.width = headless ? 512 : 1280;
+    o.height = headless ? 512 : 720;
+  }
+  o.mesh.progress = !o.quiet;
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = load_gltf(o.scene_path);
   o.scene_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

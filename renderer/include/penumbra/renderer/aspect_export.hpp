@@ -9,7 +9,8 @@
 
 namespace penumbra {
 
-/// `graphs[k]` is the graph of scene.lights[lights[k]].
+/// `graphs[k]` is the graph of scene.lights[lights[k]]. Numbers are written as the shortest
+/// decimal that reads back to the same double; a number that is not finite as null.
 void write_aspect_json(std::ostream& out, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
                        const std::vector<int>& lights);
 

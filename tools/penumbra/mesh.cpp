@@ -1,0 +1,156 @@
+// `penumbra mesh SCENE`: the σ-aspect graph of every light as JSON, its curves as OBJ, and
+// its statistics.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "penumbra/aspect/eee_caster.hpp"
+#include "penumbra/aspect/snap_rounding.hpp"
+#include "penumbra/radiosity/backprojection_traversal.hpp"
+#include "penumbra/renderer/aspect_export.hpp"
+#include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/progress.hpp"
+
+namespace penumbra::cli {
+namespace {
+
+struct MeshOptions {
+  std::string scene, output, obj;
+  int light = -1;  ///< -1: every light
+  bool stats = false, quiet = false;
+};
+
+void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
+                 const std::vector<TraversalStats>& traversal_stats, const std::vector<int>& lights, double secs) {
+  std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on %d cores\n", o.scene.c_str(),
+               lights.size(), secs, cores());
+  std::fprintf(stderr,
+               "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-6 x diagonal);"
+               " snap-rounding pixel %.3g (power of two <= 1e-9 x diagonal)\n",
+               EeeParams{}.chord_tolerance * scene.mesh.diagonal(), snap_pixel(scene.mesh.diagonal()));
+  for (size_t i = 0; i < graphs.size(); ++i) {
+    const AspectStats& st = graphs[i]->stats();
+    std::fprintf(stderr,
+                 "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges, "
+                 "%zu dangling curve ends\n",
+                 lights[i], st.lit_faces, st.curves, st.regions, st.arrangement_vertices, st.arrangement_edges,
+                 st.dangling_ends);
+    for (int kind = 0; kind < kSurfaceKinds; ++kind)
+      std::fprintf(stderr, "    %-16s candidates %8lld  surfaces that exist %6lld  curve pieces %6lld\n",
+                   to_string(SurfaceKind(kind)), st.cast.candidates[kind], st.cast.surfaces[kind],
+                   st.cast.curves[kind]);
+    std::fprintf(stderr,
+                 "    EEE critical parameters (where a surface's landing may change, each stretch sampled): %lld\n",
+                 st.cast.critical_parameters);
+    std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
+                 st.seconds_arrange, st.seconds_structures);
+    const TraversalStats& ts = traversal_stats[i];
+    std::fprintf(stderr,
+                 "    structures by traversal: %zu roots (oracle), %zu derived across curves, %zu fallbacks "
+                 "(%.2f%%); storage %zu bytes in the interval tree vs %zu materialized (%.2fx)\n",
+                 ts.roots, ts.derived, ts.fallbacks, 100 * ts.fallback_fraction(), ts.bytes_traversal,
+                 ts.bytes_materialized,
+                 ts.bytes_materialized ? double(ts.bytes_traversal) / ts.bytes_materialized : 0.0);
+  }
+}
+
+int run(const MeshOptions& o) {
+  const Scene scene = load_scene(o.scene, o.quiet);
+  if (scene.lights.empty())
+    throw InputError(o.scene + ": the scene has no emissive material, so there is no light to mesh for");
+  std::vector<int> lights;
+  if (o.light >= 0) {
+    if (o.light >= int(scene.lights.size()))
+      throw InputError(o.scene + ": --light " + std::to_string(o.light) + " out of range (" +
+                       std::to_string(scene.lights.size()) + " lights)");
+    lights.push_back(o.light);
+  } else {
+    for (size_t k = 0; k < scene.lights.size(); ++k) lights.push_back(int(k));
+  }
+  std::vector<std::unique_ptr<AspectGraph>> owned;
+  std::vector<const AspectGraph*> graphs;
+  std::vector<TraversalStats> traversal_stats;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k : lights) {
+    // One bar per stage that has many steps (arrangements per face, structures per region).
+    std::unique_ptr<Progress> bar;
+    std::string stage;
+    std::mutex mutex;
+    auto progress = [&](const char* s, long long done, long long total) {
+      if (o.quiet || total < 2) return;
+      std::lock_guard lock(mutex);
+      if (stage != s) {
+        if (bar) bar->finish();
+        stage = s;
+        bar = std::make_unique<Progress>("light " + std::to_string(k) + ": " + s, total);
+      }
+      bar->advance();
+    };
+    // Region structures by the Gigus–Canny–Seidel traversal (the oracle at one region per
+    // connected part of a face and at fallbacks), as `render --method aspect` has them.
+    AspectGraphOptions go;
+    go.brute_force_structures = false;
+    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, go, progress));
+    if (bar) bar->finish();
+    AspectGraph& graph = *owned.back();
+    BackprojectionTraversal traversal(graph);
+    const TraversalStats& ts = traversal.stats();
+    graph.set_traversal_stats(ts.seconds, ts.fallbacks, ts.bytes_traversal, ts.bytes_materialized);
+    traversal_stats.push_back(ts);
+    auto structures = traversal.take_materialized();
+    for (size_t i = 0; i < structures.size(); ++i) graph.set_structure(int(i), std::move(structures[i]));
+    graphs.push_back(&graph);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool want_json = !o.output.empty() || (o.obj.empty() && !o.stats);
+  if (want_json) {
+    if (!o.output.empty()) {
+      std::ofstream out(o.output);
+      if (!out) throw InputError(o.output + ": cannot write");
+      write_aspect_json(out, scene, graphs, lights);
+    } else {
+      write_aspect_json(std::cout, scene, graphs, lights);
+    }
+  }
+  if (!o.obj.empty()) {
+    std::ofstream out(o.obj);
+    if (!out) throw InputError(o.obj + ": cannot write");
+    write_curves_obj(out, graphs, lights);
+  }
+  if (o.stats) print_stats(o, scene, graphs, traversal_stats, lights, secs);
+  return 0;
+}
+
+}  // namespace
+
+Command add_mesh(CLI::App& app) {
+  auto o = std::make_shared<MeshOptions>();
+  CLI::App* cmd = app.add_subcommand("mesh", "the σ-aspect graph: curves and regions per face (JSON, OBJ)");
+  cmd->footer(
+      "Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on\n"
+      "every face σ can light, and the regions of each face's arrangement with their\n"
+      "backprojection structure. Reference construction: EV surfaces (with their degenerate\n"
+      "families) and EEE surfaces (polylines within 1e-6 x diagonal of the exact conics); see\n"
+      "aspect/README.md for what is not cast yet. In the JSON a number that is not finite is\n"
+      "written as null.");
+  add_scene_argument(*cmd, o->scene);
+  cmd->add_option("-o,--output", o->output,
+                  "the graph as JSON (default: standard output unless --obj or\n--stats alone is asked for)")
+      ->type_name("OUT.json");
+  cmd->add_option("--obj", o->obj, "the curves as OBJ line elements (groups per light, usemtl D0/D1/D2)")
+      ->type_name("CURVES.obj");
+  cmd->add_option("--light", o->light, "only light K (see 'penumbra info')")
+      ->type_name("K")
+      ->check(CLI::Range(0, 1 << 30));
+  cmd->add_flag("--stats", o->stats, "counts and time per stage on stderr");
+  cmd->add_flag("--quiet", o->quiet, "no warnings");
+  return {cmd, [o] { return run(*o); }};
+}
+
+}  // namespace penumbra::cli

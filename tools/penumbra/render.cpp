@@ -1,0 +1,123 @@
+// `penumbra render SCENE -o OUT.exr`: an image by one of the render methods (render.hpp).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "penumbra/renderer/render.hpp"
+
+namespace penumbra::cli {
+namespace {
+
+struct RenderOptions {
+  std::string scene, output, png, method = "exact";
+  int width = 256, height = 0, spp = 4, light_samples = 1;
+  unsigned long long seed = 1;
+  bool quiet = false;
+  GiOptions gi;
+};
+
+void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& scene, const Image& img,
+                 const RenderStats& st, double load_s) {
+  const double pixels = double(img.width) * img.height;
+  std::fprintf(stderr,
+               "penumbra: %s: %dx%d, %d spp, method %s, camera %s\n"
+               "  load %.3f s, render %.3f s (%.2f us/pixel, %.2f us/shading point, %d cores)\n"
+               "  shading points %lld",
+               o.output.c_str(), img.width, img.height, p.spp, to_string(p.method), scene.camera.source.c_str(),
+               load_s, st.seconds, 1e6 * st.seconds / pixels,
+               st.shading_points ? 1e6 * st.seconds / st.shading_points : 0.0, cores(), st.shading_points);
+  if (p.method == RenderMethod::mc) {
+    std::fprintf(stderr, ", paths %lld, rays %lld + shadow rays %lld (%d per light per vertex), %s bounces\n",
+                 st.paths, st.path_rays, st.shadow_rays, p.light_samples,
+                 p.bounces < 0 ? "unbounded (Russian roulette)" : std::to_string(p.bounces).c_str());
+  } else if (p.method == RenderMethod::bruteforce) {
+    std::fprintf(stderr, ", occluder faces per point-light: %.2f tested, %.2f projected; %.1f%% needed Booleans\n",
+                 double(st.backprojection.faces_tested) / std::max(1LL, st.backprojection.queries),
+                 double(st.backprojection.faces_projected) / std::max(1LL, st.backprojection.queries),
+                 100.0 * st.backprojection.boolean_queries / std::max(1LL, st.backprojection.queries));
+  } else {
+    std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions)\n", st.seconds_graph, st.curves,
+                 st.regions);
+    if (st.elements)
+      std::fprintf(stderr,
+                   "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "
+                   "power emitted %.4g, absorbed %.4g (green)\n",
+                   p.uniform_mesh ? "uniform" : "discontinuity", st.seconds_mesh, st.elements, st.nodes,
+                   st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
+                                     : "",
+                   st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
+    std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
+  }
+}
+
+int run(const RenderOptions& o) {
+  RenderParams p;
+  p.width = o.width;
+  p.height = o.height;
+  p.spp = o.spp;
+  p.light_samples = o.light_samples;
+  p.seed = o.seed;
+  p.bounces = o.gi.bounces;
+  p.elements = o.gi.elements;
+  p.solve_elements = o.gi.solve_elements;
+  p.visibility_samples = o.gi.visibility_samples;
+  p.mesh_tolerance = o.gi.mesh_tolerance;
+  p.uniform_mesh = o.gi.uniform_mesh;
+  parse_render_method(o.method, p.method);  // IsMember checked the name
+  p.progress = !o.quiet;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene scene = load_scene(o.scene, o.quiet);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RenderStats st;
+  const Image img = render(scene, p, &st);
+  write_image(img, o.output);
+  if (!o.png.empty()) write_image(img, o.png);
+  if (!o.quiet) print_stats(o, p, scene, img, st, load_s);
+  return 0;
+}
+
+}  // namespace
+
+Command add_render(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "render the scene (direct + interreflected light) to a float EXR");
+  cmd->footer(
+      "Renders SCENE (.gltf or .glb) through its camera (or a default one framing the scene):\n"
+      "pixel = emitted radiance where a light is seen, plus reflectance × E / π, E the irradiance\n"
+      "(direct from every area light, and indirect from interreflection). Linear float RGB EXR.");
+  add_scene_argument(*cmd, o->scene);
+  cmd->add_option("-o,--output", o->output, "output image (required)")->required()->type_name("OUT.exr");
+  cmd->add_option("--width", o->width, "image width in pixels (default 256)")->type_name("W")->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", o->height, "image height (default: from the camera's aspect ratio, else W)")
+      ->type_name("H")
+      ->check(CLI::Range(1, 16384));
+  cmd->add_option("--spp", o->spp, "stratified camera samples per pixel, box filter (default 4)")
+      ->type_name("S")
+      ->check(CLI::Range(1, 65536));
+  cmd->add_option("--method", o->method,
+                  "exact (default): direct light exact per sample from the σ-aspect\n"
+                  "  graph, indirect from the radiosity solution on the\n"
+                  "  discontinuity mesh\n"
+                  "radiosity: the radiosity solution alone, interpolated over\n"
+                  "  the discontinuity mesh (as 'penumbra view --lit' shows a bake)\n"
+                  "mc: Monte Carlo path tracing with next-event estimation on every\n"
+                  "  light (the reference; --spp paths per pixel)\n"
+                  "aspect: direct light only, through the σ-aspect graph\n"
+                  "bruteforce: direct light only, exact visible light per point")
+      ->type_name("M")
+      ->check(CLI::IsMember({"exact", "radiosity", "mc", "aspect", "bruteforce"}));
+  add_gi_options(*cmd, o->gi,
+                 "4000 for exact,\nwhere it carries only the smooth indirect light; 20000 for radiosity)");
+  cmd->add_option("--light-samples", o->light_samples, "mc: light samples per light at every path vertex (default 1)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--seed", o->seed, "random seed (default 1)")->type_name("N")->check(CLI::Range(0ULL, 1ULL << 62));
+  cmd->add_option("--png", o->png, "also write an sRGB 8-bit preview (clamped, no tone mapping)")
+      ->type_name("PREVIEW.png");
+  cmd->add_flag("--quiet", o->quiet, "no progress bar or statistics");
+  return {cmd, [o] { return run(*o); }};
+}
+
+}  // namespace penumbra::cli
