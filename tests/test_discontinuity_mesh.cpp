@@ -301,7 +301,9 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
     EXPECT_GT(d0_curves, 0) << name << ": no contact curves";
     // Inside one contact line (at least 1e-6 × diagonal from every D0 curve's end points,
     // so corners and junctions of contact lines, where end points meet a few roundings
-    // apart, are left out and counted) a node has exactly two copies, one per side; on
+    // apart, are left out and counted, and likewise from any other node: three curves
+    // crossing at one point in theory cross pairwise a few roundings apart, and of those
+    // vertices only the ones on the D0 line itself are on it) a node has exactly two copies, one per side; on
     // D1/D2 curves at least 1e-6 × diagonal from every D0 curve, exactly one.
     int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0, junctions = 0;
     const double away = 1e-6 * diag;
@@ -315,6 +317,8 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
         near_end |= length(n.position - c->a) < away || length(n.position - c->b) < away;
         inside_line |= d < tol;
       }
+      for (const MeshNode& m : dm.nodes)
+        near_end |= m.face == n.face && !(m.position == n.position) && length(m.position - n.position) < away;
       if (near_end) { ++junctions; continue; }
       if (inside_line) {
         ++pairs;
@@ -521,7 +525,8 @@ TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
     for (const MeshNode& n : dm.nodes) ++count[{n.position.x, n.position.y}];
     int on_line = 0, wrong = 0;
     for (const auto& [xy, k] : count) {
-      const bool inside_line = std::fabs(xy.second - 0.3) < 1e-12 && xy.first > 0.2 + 1e-9 && xy.first < 0.9 - 1e-9;
+      // The mesher rounds its input to 2^-40 of the diagonal: nodes are within 1e-12 of their place.
+      const bool inside_line = std::fabs(xy.second - 0.3) < 1e-11 && xy.first > 0.2 + 1e-9 && xy.first < 0.9 - 1e-9;
       on_line += inside_line;
       const bool w = inside_line ? k != 2 : k != 1;
       if (w) ADD_FAILURE() << "node at (" << xy.first << ", " << xy.second << ") appears " << k << " times";

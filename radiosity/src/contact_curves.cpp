@@ -21,13 +21,20 @@ std::vector<Curve> contact_curves(const Polyhedra& mesh, double gap) {
       grown.lo = grown.lo - Vec3{max_gap, max_gap, max_gap};
       grown.hi = grown.hi + Vec3{max_gap, max_gap, max_gap};
       if (!grown.overlaps(rest.bounds)) continue;
-      bool near = true;
+      bool near = true, in_plane = true;
       for (const auto& loop : rest.loops)
         for (int v : loop) {
           const double h = dot(recv.normal, mesh.vertices[v]) - recv.offset;
           near &= h >= -below && h <= max_gap;
+          in_plane &= std::fabs(h) <= below;
         }
       if (!near) continue;
+      // A face in the receiver's own plane facing the same way is beside it, not on it (the
+      // bottoms of two blocks on one floor): contact needs opposite normals there. Kept, its
+      // outline went into the receiver's mesh wherever the bounding boxes happened to
+      // overlap — which a rotation of the scene changes (Cornell box turned about an oblique
+      // axis: 20 contact curves against 28, another mesh).
+      if (in_plane && dot(recv.normal, rest.normal) > 0) continue;
       for (const auto& loop : rest.loops)
         for (size_t i = 0; i < loop.size(); ++i) {
           auto onto = [&](int v) {

@@ -79,13 +79,43 @@ double inward_fraction(double to_centroid, double diagonal) {
 
 enum ConstraintKind : char { kBoundary = 0, kD0 = 1, kSmooth = 2 };
 
+// The mesher works in each face's frame in units of the scene's diagonal, every input
+// coordinate rounded to a multiple of 2^-40 (9e-13 of the diagonal, far below the 1e-9 snap;
+// interior nodes are off their exact place by at most half of that).
+// A scene scaled, rotated or moved then gives the mesher the same numbers (its vertices differ
+// from the original's by roundings, ~1e-16 of their magnitude, which this grid absorbs unless
+// a coordinate straddles a grid boundary), so every exact predicate — the Delaunay
+// triangulation of the many co-circular points a bisected rectangle has — and every tie
+// among equal priorities goes the same way: the mesh is the same mesh. In scene units the
+// Delaunay flips and the budget's cut through equal-length elements followed the roundings
+// (Cornell box scaled by 1e-3: 4,628 elements against 4,621, pixels off by up to 16%).
+// The grid does not reach the output: nodes at the face's corners take the corners' own
+// positions and nodes on its boundary are put back onto its edges, so the elements still
+// tile the face to roundings (a thin face's area would otherwise be off by its perimeter
+// times the grid).
+double on_grid(double x) { return std::ldexp(std::nearbyint(std::ldexp(x, 40)), -40); }
+
+// Priorities to 20 significant bits, for the same reason: the light at a point of the scaled
+// scene differs from the original's by roundings, and ranking by those roundings would break
+// ties (uniform light, symmetric elements) differently.
+double coarse(double x) {
+  if (!(x > 0) || !std::isfinite(x)) return x;
+  int e;
+  const double m = std::frexp(x, &e);
+  return std::ldexp(std::nearbyint(std::ldexp(m, 20)), e - 20);
+}
+
 // One face: its triangulation and what the refinement needs to know about it.
 struct FaceMesher {
   int face = -1;
   FaceFrame frame;
   CDTP cdt;
   std::unordered_map<const void*, char> kind;   // constraint (vertex list) → ConstraintKind
-  double area = 0, area_tol = 0, diagonal = 1;
+  double area = 0, area_tol = 0, diagonal = 1;  // in the mesher's units (diagonal = 1)
+  double unit = 1;                                // the scene's diagonal: one mesher unit
+  Vec3 normal;
+  std::map<std::pair<double, double>, Vec3> corners3;   // grid position → the exact corner
+  std::vector<std::pair<Vec3, Vec3>> edges3;             // the face's edges, exact
   size_t constraint_segments = 0, curves_dropped = 0, elements = 0;
   size_t evaluations = 0, steps = 0;
   double max_value = 0;
@@ -189,7 +219,29 @@ struct FaceMesher {
 
   P2 pt(FaceH f, int i) const { return approx(f->vertex(i)->point()); }
   double area_of(FaceH f) const { return 0.5 * cross2(pt(f, 0), pt(f, 1), pt(f, 2)); }
-  Vec3 to3(P2 q) const { return frame.to3(q.x, q.y); }
+  double scene_area(FaceH f) const { return area_of(f) * unit * unit; }
+  P2 local(Vec3 x) const {
+    const auto q = frame.to2(x);
+    return {on_grid(q[0] / unit), on_grid(q[1] / unit)};
+  }
+  Vec3 to3(P2 q) const { return frame.to3(q.x * unit, q.y * unit); }
+  // Where a vertex of the triangulation goes in the scene (see on_grid).
+  Vec3 place(VertexH v) const {
+    const P2 q = approx(v->point());
+    if (auto c = corners3.find({q.x, q.y}); c != corners3.end()) return c->second;
+    const Vec3 p = to3(q);
+    if (!v->info().on_boundary) return p;
+    double best = INFINITY;
+    Vec3 out = p;
+    for (const auto& [a, b] : edges3) {
+      const Vec3 ab = b - a;
+      const double l2 = dot(ab, ab);
+      const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+      const Vec3 x = a + t * ab;
+      if (const double d = length(p - x); d < best) { best = d; out = x; }
+    }
+    return out;
+  }
 };
 
 struct Candidate {
@@ -258,8 +310,9 @@ double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
 struct Refiner {
   const Polyhedra& mesh;
   std::vector<FaceMesher> faces;
-  double diagonal = 1;
+  double diagonal = 1;  // in the mesher's units
   double snap = 0;
+  double unit = 1;      // the scene's diagonal
 
   // Rounds of global selection: every face lists its candidates (in parallel), the best
   // `batch` over all faces are inserted (in parallel per face), until no candidate is left
@@ -276,7 +329,7 @@ struct Refiner {
       tbb::parallel_for(size_t(0), faces.size(), [&](size_t k) {
         FaceMesher& fm = faces[k];
         for (FaceH f : fm.domain) {
-          const double pr = priority(fm, f);
+          const double pr = coarse(priority(fm, f));
           if (pr <= 1) continue;
           per_face[k].push_back({pr, int(k), split(fm, f)});
         }
@@ -322,16 +375,20 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
     fm.face = int(f);
     fm.frame = FaceFrame::of(mesh, int(f));
     fm.area = face.area;
-    fm.area_tol = params.area_tolerance * face.area;
+    fm.unit = r.unit;
+    fm.normal = face.normal;
+    fm.area_tol = params.area_tolerance * face.area / (r.unit * r.unit);
     fm.diagonal = r.diagonal;
     std::vector<P2> corners;
     std::vector<std::pair<P2, P2>> boundary;
     for (const auto& loop : face.loops) {
       std::vector<Point2> pts;
-      for (int v : loop) {
-        const auto q = fm.frame.to2(mesh.vertices[v]);
-        pts.emplace_back(q[0], q[1]);
-        corners.push_back({q[0], q[1]});
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const P2 q = fm.local(mesh.vertices[loop[i]]);
+        pts.emplace_back(q.x, q.y);
+        corners.push_back(q);
+        fm.corners3.emplace(std::pair<double, double>(q.x, q.y), mesh.vertices[loop[i]]);
+        fm.edges3.push_back({mesh.vertices[loop[i]], mesh.vertices[loop[(i + 1) % loop.size()]]});
       }
       for (size_t i = 0; i < pts.size(); ++i) {
         const Point2& a = pts[i];
@@ -367,8 +424,7 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
     std::vector<Seg> segs;
     if (params.conform_to_curves)
       for (const Curve* c : face_curves[f]) {
-        const auto a3 = fm.frame.to2(c->a), b3 = fm.frame.to2(c->b);
-        const P2 a = snapped({a3[0], a3[1]}), b = snapped({b3[0], b3[1]});
+        const P2 a = snapped(fm.local(c->a)), b = snapped(fm.local(c->b));
         bool drop = dist2(a, b) <= snap * snap;
         for (size_t i = 0; i < boundary.size() && !drop; ++i)
           drop = seg_dist(a, boundary[i].first, boundary[i].second) <= snap &&
@@ -497,7 +553,7 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
               node = same->second;
             } else {
               node = int(nodes[k].size());
-              nodes[k].push_back({fm.to3(q), int(k)});
+              nodes[k].push_back({fm.place(v), int(k)});
               if (!v->info().on_d0) smooth_nodes.emplace(std::pair<double, double>(q.x, q.y), node);
             }
             ++fans_with_nodes;
@@ -509,9 +565,11 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
       if (v->info().on_d0 && fans_with_nodes > 1) duplicated[k] += fans_with_nodes - 1;
     }
     for (FaceH f : fm.domain) {
-      const double a = fm.area_of(f);
-      if (!keep(f)) { ++dropped[k]; dropped_area[k] += std::max(a, 0.0); continue; }
-      elements[k].push_back({{f->info().node[0], f->info().node[1], f->info().node[2]}, int(k), a});
+      if (!keep(f)) { ++dropped[k]; dropped_area[k] += std::max(fm.scene_area(f), 0.0); continue; }
+      // The area of the placed nodes' triangle (they tile the face, see place()).
+      const std::array<int, 3> n{f->info().node[0], f->info().node[1], f->info().node[2]};
+      const Vec3 a = nodes[k][n[0]].position, b = nodes[k][n[1]].position, c = nodes[k][n[2]].position;
+      elements[k].push_back({n, int(k), 0.5 * dot(cross(b - a, c - a), fm.normal)});
     }
   });
   out.face_elements.resize(nf);
@@ -559,7 +617,8 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
                                            const std::function<double(int face, Vec3 p)>& light,
                                            const MeshParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
-  Refiner r{mesh, {}, std::max(mesh.diagonal(), 1e-300)};
+  Refiner r{mesh, {}, 1.0};
+  r.unit = std::max(mesh.diagonal(), 1e-300);
   r.snap = params.snap * r.diagonal;
   triangulate(r, curves, params);
   const double min_edge = params.min_edge * r.diagonal;
@@ -677,7 +736,8 @@ DiscontinuityMesh build_uniform_mesh(const Polyhedra& mesh, size_t target_elemen
   DiscontinuityMesh best;
   double best_miss = INFINITY;
   for (int iter = 0; iter < 4; ++iter) {
-    Refiner r{mesh, {}, std::max(mesh.diagonal(), 1e-300)};
+    Refiner r{mesh, {}, 1.0};
+    r.unit = std::max(mesh.diagonal(), 1e-300);
     MeshParams p;
     p.conform_to_curves = false;
     r.snap = p.snap * r.diagonal;
@@ -685,7 +745,7 @@ DiscontinuityMesh build_uniform_mesh(const Polyhedra& mesh, size_t target_elemen
     r.rounds(std::numeric_limits<size_t>::max() / 4, [&](FaceMesher& fm, FaceH f) {
       double l = 0;
       for (int i = 0; i < 3; ++i) l = std::max(l, dist2(fm.pt(f, CDTP::cw(i)), fm.pt(f, CDTP::ccw(i))));
-      return std::sqrt(l) / h;
+      return std::sqrt(l) * r.unit / h;
     });
     DiscontinuityMesh m = assemble(r, t0);
     const double n = double(m.elements.size());
