@@ -6,16 +6,15 @@
 //
 // usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S]
 //                    [--reference-faces N]   (the reference too up to N faces; default 1300)
-//                    [--no-reference]
+//                    [--no-reference]        (--help lists them)
 #include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/renderer/box_stack.hpp"
@@ -38,15 +37,6 @@ long peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss / 1024;
-}
-
-std::vector<int> int_list(const char* s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(std::stoi(item));
-  return out;
 }
 
 struct Run {
@@ -123,21 +113,18 @@ int main(int argc, char** argv) {
   std::vector<int> stacks = {10, 16, 20, 24}, boxes = {20, 40, 80};
   int layers = 2, reference_faces = 1300;
   uint64_t seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const bool more = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--stacks") && more) stacks = int_list(argv[++i]);
-    else if (!std::strcmp(argv[i], "--layers") && more) layers = std::stoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--boxes") && more) boxes = int_list(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seed") && more) seed = std::stoull(argv[++i]);
-    else if (!std::strcmp(argv[i], "--reference-faces") && more) reference_faces = std::stoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--no-reference")) reference_faces = -1;
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S] "
-                   "[--reference-faces N] [--no-reference]\n");
-      return 2;
-    }
-  }
+  bool no_reference = false;
+  CLI::App app("bench_sweep: the σ-aspect graph by the sweep against the reference construction, complete "
+               "(curves, arrangements, structures by the traversal), light 0; prints a Markdown table",
+               "bench_sweep");
+  app.add_option("--stacks", stacks, "box stacks: k × k boxes per layer")->delimiter(',');
+  app.add_option("--layers", layers, "layers of each box stack")->check(CLI::Range(1, 100));
+  app.add_option("--boxes", boxes, "random-box scenes (renderer/random_boxes.hpp)")->delimiter(',');
+  app.add_option("--seed", seed, "random boxes' seed");
+  app.add_option("--reference-faces", reference_faces, "also run the reference construction up to this many faces");
+  app.add_flag("--no-reference", no_reference, "the sweep only");
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
+  if (no_reference) reference_faces = -1;
   std::printf("| scene | faces | construction | surfaces cast | exist | curves | regions | events vertex / edge | "
               "backprojection mean / max | enumerate s | cast s | total s | CPU s | arrangements + structures s | peak MiB | "
               "µs per curve+region | |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
