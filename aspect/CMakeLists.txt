@@ -1,6 +1,7 @@
 # aspect: computational geometry on plain data (no files, images or materials).
 add_library(penumbra_aspect
   src/polyhedra.cpp
+  src/planar_patches.cpp
   src/light_polygon.cpp
   src/front_pieces.cpp
   src/backprojection.cpp

@@ -1,5 +1,7 @@
 #include "penumbra/aspect/polyhedra.hpp"
 
+#include "penumbra/aspect/planar_patches.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -145,7 +147,10 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
     if (alive[t])
       for (int k = 0; k < 3; ++k) edge_tris[edge_key(tri[t][k], tri[t][(k + 1) % 3])].push_back(int(t));
 
-  // 3. Merge coplanar neighbours of one group (same orientation, same plane).
+  // 3. Merge coplanar neighbours of one group (same orientation, same plane): patches
+  // planar within params.planarity_tolerance of their size (planar_patches.hpp). The strict
+  // test (normals within coplanar_tolerance, corners within weld_tol of each other's plane)
+  // gives the components a patch falls back to when it is not planar.
   auto coplanar = [&](int a, int b) {
     const Vec3 na = tri_normal[a], nb = tri_normal[b];
     if (dot(na, nb) <= 0 || length(cross(na, nb)) > params.coplanar_tolerance) return false;
@@ -156,12 +161,18 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
     return true;
   };
   UnionFind uf(nt);
+  TriangleNeighbours neighbours(nt);
   auto uses = [&](int t, int a, int b) {  // does triangle t run along a → b?
     for (int k = 0; k < 3; ++k)
       if (tri[t][k] == a && tri[t][(k + 1) % 3] == b) return true;
     return false;
   };
-  for (const auto& [key, ts] : edge_tris) {
+  std::vector<uint64_t> keys;
+  keys.reserve(edge_tris.size());
+  for (const auto& kv : edge_tris) keys.push_back(kv.first);
+  std::sort(keys.begin(), keys.end());  // patch growth order must not depend on hashing
+  for (uint64_t key : keys) {
+    const auto& ts = edge_tris[key];
     // Two triangles continue one surface across an edge when they traverse it in opposite
     // directions and are coplanar with the same orientation. At a non-manifold edge (a
     // two-sided sheet, touching solids) only such pairs join.
@@ -170,14 +181,21 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
       for (size_t j = i + 1; j < ts.size(); ++j) {
         const int s = ts[i], t = ts[j];
         const bool opposite = (uses(s, a, b) && uses(t, b, a)) || (uses(s, b, a) && uses(t, a, b));
-        if (opposite && soup.group[s] == soup.group[t] && coplanar(s, t)) uf.unite(s, t);
+        if (!opposite || soup.group[s] != soup.group[t]) continue;
+        neighbours[s].push_back(t);
+        neighbours[t].push_back(s);
+        if (coplanar(s, t)) uf.unite(s, t);
       }
   }
+  std::vector<int> strict(nt);
+  for (size_t t = 0; t < nt; ++t) strict[t] = uf.find(int(t));
+  const std::vector<int> patch =
+      grow_planar_patches(out.vertices, tri, alive, neighbours, strict, params.planarity_tolerance, weld_tol);
 
   // 4. Faces: boundary loops of each merged group.
   std::map<int, std::vector<int>> members;
   for (size_t t = 0; t < nt; ++t)
-    if (alive[t]) members[uf.find(int(t))].push_back(int(t));
+    if (alive[t]) members[patch[t]].push_back(int(t));
   for (auto& [root, ts] : members) {
     Face f;
     f.group = soup.group[ts.front()];
@@ -228,10 +246,50 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
     for (const auto& loop : f.loops)
       for (int v : loop) {
         offset += dot(f.normal, out.vertices[v]);
-        f.bounds.extend(out.vertices[v]);
         ++count;
       }
     f.offset = count ? offset / count : 0;
+    const int id = int(out.faces.size());
+    for (int t : ts) out.triangle_face[t] = id;
+    out.faces.push_back(std::move(f));
+  }
+
+  // 4b. Faces planar only within the relaxed tolerance: move their vertices onto the
+  // fitted planes (and onto the planes of the other faces sharing them).
+  {
+    std::vector<Plane> planes;
+    std::vector<std::vector<int>> face_vertices;
+    std::vector<double> face_diagonal;
+    std::vector<bool> snap;
+    for (const Face& f : out.faces) {
+      planes.push_back({f.normal, f.offset});
+      std::vector<int> vs;
+      Box3 b;
+      double deviation = 0;
+      for (const auto& t : f.triangles)
+        for (int v : t) {
+          vs.push_back(v);
+          b.extend(out.vertices[v]);
+          deviation = std::max(deviation, std::fabs(dot(f.normal, out.vertices[v]) - f.offset));
+        }
+      face_vertices.push_back(std::move(vs));
+      face_diagonal.push_back(length(b.diagonal()));
+      snap.push_back(deviation > weld_tol);
+      if (deviation > weld_tol) ++out.planarity.snapped_faces;
+      if (face_diagonal.back() > 0)
+        out.planarity.largest_deviation = std::max(out.planarity.largest_deviation, deviation / face_diagonal.back());
+    }
+    if (out.planarity.snapped_faces > 0) {
+      const PlaneSnapStats st = snap_to_planes(out.vertices, planes, face_vertices, face_diagonal, snap);
+      out.planarity.moved_vertices = st.moved_vertices;
+      out.planarity.largest_correction = st.largest_correction;
+      out.planarity.largest_relative_correction = st.largest_relative_correction;
+      out.planarity.largest_residual = st.largest_residual;
+    }
+  }
+  for (Face& f : out.faces) {
+    for (const auto& loop : f.loops)
+      for (int v : loop) f.bounds.extend(out.vertices[v]);
     for (const auto& loop : f.loops) {
       std::vector<Vec3> pts;
       for (int v : loop) pts.push_back(out.vertices[v]);
@@ -242,10 +300,9 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
       for (int v : f.loops[0]) pts.push_back(out.vertices[v]);
       f.convex = convex_loop(pts, f.normal);
     }
-    const int id = int(out.faces.size());
-    for (int t : ts) out.triangle_face[t] = id;
-    out.faces.push_back(std::move(f));
   }
+  out.bounds = Box3{};
+  for (const Vec3& p : out.vertices) out.bounds.extend(p);
 
   // 5. Edges: each undirected boundary edge once, with its faces.
   std::unordered_map<uint64_t, int> edge_id;

@@ -22,6 +22,11 @@ struct PolyhedraParams {
   /// Adjacent triangles merge when the sine of the angle between their normals is below
   /// this and each lies within weld_tolerance × diagonal of the other's plane.
   double coplanar_tolerance = 1e-9;
+  /// A patch of adjacent same-group triangles is one planar face when every corner lies
+  /// within this × the patch's bounding-box diagonal of its fitted plane; its vertices are
+  /// then moved onto that plane. 1e-5 covers positions written with six significant digits
+  /// or as float32 (docs/planarity.md) and changes irradiance by about as little.
+  double planarity_tolerance = 1e-5;
   /// Triangles whose area is below this × diagonal² are degenerate and dropped.
   double degenerate_area = 1e-14;
 };
@@ -47,6 +52,16 @@ struct Edge {
   bool flat = false;   ///< all incident faces coplanar: not a real edge, casts nothing
 };
 
+/// What planarity within export precision did (planar_patches.hpp).
+struct PlanarityReport {
+  int snapped_faces = 0;                   ///< faces planar only within the relaxed tolerance
+  int moved_vertices = 0;
+  double largest_deviation = 0;            ///< before: largest vertex distance from its face's plane / face diagonal
+  double largest_correction = 0;           ///< largest vertex move (scene units)
+  double largest_relative_correction = 0;  ///< largest move / the face's diagonal
+  double largest_residual = 0;             ///< after: largest distance of a moved vertex from an incident plane
+};
+
 struct Polyhedra {
   std::vector<Vec3> vertices;
   std::vector<Face> faces;
@@ -54,6 +69,7 @@ struct Polyhedra {
   std::vector<int> triangle_face;        ///< per input triangle: its face, or -1 if dropped
   std::vector<int> dropped_triangles;    ///< degenerate input triangles
   int welded_corners = 0;                ///< input corners (3 per triangle)
+  PlanarityReport planarity;
   Box3 bounds;
   double diagonal() const { return length(bounds.diagonal()); }
   Vec3 vertex(int face, int loop, int k) const { return vertices[faces[face].loops[loop][k]]; }
