@@ -14,6 +14,7 @@ endfunction()
 penumbra_test(test_lambert)
 penumbra_test(test_polyhedra)
 penumbra_test(test_loader)
+penumbra_test(test_gltf_scenes)
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)

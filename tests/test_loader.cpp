@@ -529,14 +529,16 @@ TEST(BadInput, SceneWithoutLightsCannotBeRendered) {
   EXPECT_FALSE(fs::exists(test_dir() / "dark.exr"));
 }
 
-TEST(BadInput, BentEmissivePatchIsNotPlanar) {
-  // Two emissive triangles of one material sharing the edge x = 0 at a 90° angle.
+TEST(Loader, BentEmissivePatchIsOneLightPerPlanarPart) {
+  // Two emissive triangles of one material sharing the edge x = 0 at a 90° angle: two σ.
   fx::Builder b;
   const int lamp = b.material({.name = "lamp", .emissive = {1, 1, 1}, .strength = 3});
   b.node({.mesh = b.mesh({{.positions = b.positions({{0, 0, 0}, {1, 0, 0}, {0, 0, -1},     // y = 0, facing +y
                                                      {0, 0, 0}, {0, 0, -1}, {0, 1, 0}}),  // x = 0, facing +x
                            .material = lamp}}, "lamp")});
-  expect_rejected(b.write_gltf(test_dir() / "bent_light.gltf"), {"mesh 0 ('lamp')", "not planar"});
+  const Scene s = load_gltf(b.write_gltf(test_dir() / "bent_light.gltf"));
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_NEAR(s.lights[0].polygon.area + s.lights[1].polygon.area, 1.0, 1e-12);
 }
 
 TEST(BadInput, MaterialIndexOutOfRangeIsRejected) {

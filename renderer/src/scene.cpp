@@ -18,8 +18,10 @@ void finish_scene(Scene& scene, const TriangleSoup& soup, const std::vector<std:
   }
   if (mesh.faces.empty()) throw InputError(scene.path + ": every triangle is degenerate");
 
-  // Coplanar adjacent triangles of one material are one face, so an edge joining two
-  // emissive faces that are not coplanar means the emissive patch bends: σ must be planar.
+  // Every emissive face is one light σ: faces are planar patches (planar within
+  // PolyhedraParams::planarity_tolerance), so a curved emissive mesh becomes one σ per
+  // planar patch. Two emissive faces of one material back to back along an edge are a
+  // winding error, not a bend.
   for (const Edge& e : mesh.edges) {
     if (e.faces.size() < 2 || e.flat) continue;
     for (size_t i = 0; i < e.faces.size(); ++i)
@@ -31,8 +33,6 @@ void finish_scene(Scene& scene, const TriangleSoup& soup, const std::vector<std:
           throw InputError(scene.path + ": " + names[a.source_triangles.front()] + " and " +
                            names[b.source_triangles.front()] +
                            ": emissive triangles of one patch are wound inconsistently (they face opposite ways)");
-        throw InputError(scene.path + ": " + names[a.source_triangles.front()] +
-                         ": emissive patch is not planar (an area light must be a planar polygon)");
       }
   }
   scene.face_light.assign(mesh.faces.size(), -1);
