@@ -2,6 +2,8 @@
 add_library(penumbra_renderer
   src/gltf_loader.cpp
   src/scene.cpp
+  src/texture.cpp
+  src/scene_report.cpp
   src/ray_tracer.cpp
   src/monte_carlo.cpp
   src/camera.cpp

@@ -15,6 +15,7 @@ penumbra_test(test_lambert)
 penumbra_test(test_polyhedra)
 penumbra_test(test_loader)
 penumbra_test(test_gltf_scenes)
+target_link_libraries(test_gltf_scenes PRIVATE OpenImageIO::OpenImageIO)  # writes its test PNGs
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)

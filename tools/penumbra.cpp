@@ -28,6 +28,7 @@
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/render.hpp"
+#include "penumbra/renderer/scene_report.hpp"
 #include "penumbra/viewer/view_command.hpp"
 
 using namespace penumbra;
@@ -544,6 +545,7 @@ int cmd_info(int argc, char** argv) {
                 k, L.polygon.face, L.polygon.loops[0].size(), L.polygon.area, L.radiance.r, L.radiance.g,
                 L.radiance.b, L.polygon.normal.x, L.polygon.normal.y, L.polygon.normal.z);
   }
+  print_scene_report(scene, stdout);
   std::printf("bounds       (%.6g, %.6g, %.6g) – (%.6g, %.6g, %.6g)\n", m.bounds.lo.x, m.bounds.lo.y, m.bounds.lo.z,
               m.bounds.hi.x, m.bounds.hi.y, m.bounds.hi.z);
   const Camera& c = scene.camera;

@@ -170,10 +170,24 @@ double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const 
   return out;
 }
 
+std::vector<Rgb> node_reflectance(const DiscontinuityMesh& mesh, const std::vector<Rgb>& element_reflectance) {
+  std::vector<Rgb> sum(mesh.nodes.size());
+  std::vector<double> area(mesh.nodes.size(), 0.0);
+  for (size_t e = 0; e < mesh.elements.size(); ++e)
+    for (int v : mesh.elements[e].nodes) {
+      sum[v] += mesh.elements[e].area * element_reflectance[e];
+      area[v] += mesh.elements[e].area;
+    }
+  for (size_t v = 0; v < sum.size(); ++v)
+    if (area[v] > 0) sum[v] = (1.0 / area[v]) * sum[v];
+  return sum;
+}
+
 RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
                                   const DiscontinuityMesh& mesh,
                                   const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
-                                  const Visibility& visibility, const RadiosityParams& params) {
+                                  const Visibility& visibility, const RadiosityParams& params,
+                                  const std::vector<Rgb>& element_reflectance) {
   RadiositySolution sol;
   RadiosityStats& st = sol.stats;
   const size_t N = mesh.nodes.size(), M = mesh.elements.size();
@@ -181,7 +195,9 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   st.elements = M;
   const std::vector<Vec3> points = node_evaluation_points(mesh);
   auto normal = [&](size_t v) { return polyhedra.faces[mesh.nodes[v].face].normal; };
-  auto rho = [&](size_t v) { return materials[mesh.nodes[v].face].reflectance; };
+  const bool per_element = !element_reflectance.empty();
+  const std::vector<Rgb> node_rho = per_element ? node_reflectance(mesh, element_reflectance) : std::vector<Rgb>{};
+  auto rho = [&](size_t v) { return per_element ? node_rho[v] : materials[mesh.nodes[v].face].reflectance; };
 
   // Direct light at every node, exact.
   auto t0 = std::chrono::steady_clock::now();
@@ -248,15 +264,17 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
     sol.radiosity[v] = std::numbers::pi * materials[mesh.nodes[v].face].emission + R[v];
 
   // Power balance over the linear interpolant: each element's mean is its nodes' mean.
-  for (const MeshElement& e : mesh.elements) {
+  for (size_t ei = 0; ei < mesh.elements.size(); ++ei) {
+    const MeshElement& e = mesh.elements[ei];
     const SurfaceMaterial& m = materials[e.face];
+    const Rgb rho_e = per_element ? element_reflectance[ei] : m.reflectance;
     Rgb total, refl;
     for (int v : e.nodes) {
       total += (1.0 / 3) * (sol.direct[v] + sol.indirect[v]);
       refl += (1.0 / 3) * R[v];
     }
     st.emitted_power += (std::numbers::pi * e.area) * m.emission;
-    st.absorbed_power += e.area * (Rgb{1 - m.reflectance.r, 1 - m.reflectance.g, 1 - m.reflectance.b} * total);
+    st.absorbed_power += e.area * (Rgb{1 - rho_e.r, 1 - rho_e.g, 1 - rho_e.b} * total);
     st.reflected_power += e.area * refl;
   }
   return sol;

@@ -8,6 +8,7 @@
 #include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
 
@@ -17,6 +18,22 @@ std::vector<SurfaceMaterial> surface_materials(const Scene& scene) {
   for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
     m.push_back({scene.material(f).reflectance, scene.material(f).emission});
   return m;
+}
+
+std::vector<Rgb> element_reflectances(const Scene& scene, const DiscontinuityMesh& mesh) {
+  bool varies = false;
+  for (int f = 0; f < int(scene.mesh.faces.size()) && !varies; ++f) varies = reflectance_varies(scene, f);
+  if (!varies) return {};
+  std::vector<Rgb> rho(mesh.elements.size());
+  tbb::parallel_for(size_t(0), mesh.elements.size(), [&](size_t e) {
+    const MeshElement& el = mesh.elements[e];
+    rho[e] = reflectance_varies(scene, el.face)
+                 ? mean_reflectance(scene, el.face,
+                                    {mesh.nodes[el.nodes[0]].position, mesh.nodes[el.nodes[1]].position,
+                                     mesh.nodes[el.nodes[2]].position})
+                 : scene.material(el.face).reflectance;
+  });
+  return rho;
 }
 
 GlobalIllumination::~GlobalIllumination() = default;
@@ -69,20 +86,26 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
 
   RadiosityParams solve = params.solve;
   const std::vector<SurfaceMaterial> materials = surface_materials(scene);
+  // A textured (or vertex-coloured) face reflects with each element's mean reflectance.
+  const std::vector<Rgb> solve_rho = element_reflectances(scene, solve_mesh_);
   const RayVisibility visibility(tracer);
   auto direct_at = [&](int face, Vec3 p, Vec3 n) { return direct.irradiance(p, n, face); };
   {
     Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
                       params.progress && solve.bounces != 0);
     solve.progress = [&](long long nodes) { progress.advance(nodes); };
-    solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
+    solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve, solve_rho);
     progress.finish();
   }
   stats_.solve = solution_.stats;
   if (!two_pass) {
     mesh_ = std::move(solve_mesh_);
     solve_mesh_ = {};
+    element_reflectance_ = solve_rho;
   } else {
+    element_reflectance_ = element_reflectances(scene, mesh_);
+    const std::vector<Rgb> fine_rho =
+        element_reflectance_.empty() ? std::vector<Rgb>{} : node_reflectance(mesh_, element_reflectance_);
     // The shading mesh: exact direct light at its nodes, indirect by one gather from the
     // solution, then B = π·Le + ρ·(E_d + E_i).
     t0 = std::chrono::steady_clock::now();
@@ -104,7 +127,8 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     fine.radiosity.resize(mesh_.nodes.size());
     for (size_t v = 0; v < mesh_.nodes.size(); ++v) {
       const SurfaceMaterial& m = materials[mesh_.nodes[v].face];
-      fine.radiosity[v] = M_PI * m.emission + m.reflectance * (fine.direct[v] + fine.indirect[v]);
+      const Rgb rho = fine_rho.empty() ? m.reflectance : fine_rho[v];
+      fine.radiosity[v] = M_PI * m.emission + rho * (fine.direct[v] + fine.indirect[v]);
     }
     fine.stats = solution_.stats;
     solution_ = std::move(fine);

@@ -1,5 +1,8 @@
 #include "penumbra/renderer/path_tracer.hpp"
 
+#include "penumbra/renderer/texture.hpp"
+#include "penumbra/renderer/texture.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -139,10 +142,10 @@ Rgb PathTracer::trace(Ray ray, int bounces, Rgb T, bool emission_only, const Pat
     if (dot(ray.dir, n) < 0) {
       if (mat.emissive()) {
         if (ray.from_face < 0) {
-          L += T * mat.emission;
+          L += T * scene_.emitted_radiance(hit.face);
         } else if (params.mis && scene_.face_light[hit.face] >= 0) {
           const double w = cosine_weight(size_t(scene_.face_light[hit.face]), ray.from, p, ray.pdf, params.light_samples);
-          L += w * (T * mat.emission);
+          L += w * (T * scene_.emitted_radiance(hit.face));
         }
       }
     } else {
@@ -152,12 +155,14 @@ Rgb PathTracer::trace(Ray ray, int bounces, Rgb T, bool emission_only, const Pat
     if (emission_only) break;
     const Vec3 o = p + offset_ * n;
     ++stats.vertices;
-    const Rgb f = kInvPi * (T * mat.reflectance);
+    const Rgb rho = reflectance_varies(scene_, hit.face) ? reflectance_at(scene_, hit.face, hit.triangle, p)
+                                                          : mat.reflectance;
+    const Rgb f = kInvPi * (T * rho);
     if (max_component(f) > 0) L += f * direct(p, o, n, hit.face, params.light_samples, params.mis, rng, stats);
     const bool last = params.max_bounces >= 0 && bounces >= params.max_bounces;
     if (last && !params.mis) break;
     // Cosine sampling makes ρ/π · cos / pdf = ρ: the throughput picks up the reflectance.
-    T = T * mat.reflectance;
+    T = T * rho;
     if (last ? !(max_component(T) > 0) : !survive(T, bounces, params, rng)) break;
     ray.dir = cosine_direction(n, rng);
     ray.pdf = dot(n, ray.dir) * kInvPi;

@@ -13,6 +13,7 @@ struct RayTracer::Impl {
   RTCScene scene = nullptr;
   Vec3 center;
   std::vector<int> prim_face;
+  std::vector<int> prim_triangle;   ///< index into its face's triangles
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -38,9 +39,11 @@ RayTracer::RayTracer(const Polyhedra& mesh) : impl_(std::make_unique<Impl>()) {
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntri));
   size_t k = 0;
   for (int fi = 0; fi < int(mesh.faces.size()); ++fi)
-    for (const auto& t : mesh.faces[fi].triangles) {
+    for (size_t ti = 0; ti < mesh.faces[fi].triangles.size(); ++ti) {
+      const auto& t = mesh.faces[fi].triangles[ti];
       idx[3 * k] = unsigned(t[0]); idx[3 * k + 1] = unsigned(t[1]); idx[3 * k + 2] = unsigned(t[2]);
       impl_->prim_face.push_back(fi);
+      impl_->prim_triangle.push_back(int(ti));
       ++k;
     }
   rtcCommitGeometry(geom);
@@ -70,6 +73,7 @@ RayHit RayTracer::intersect(Vec3 o, Vec3 d, double tnear, double tfar) const {
   hit.hit = true;
   hit.t = rh.ray.tfar;
   hit.face = impl_->prim_face[rh.hit.primID];
+  hit.triangle = impl_->prim_triangle[rh.hit.primID];
   hit.point = o + hit.t * d;
   return hit;
 }

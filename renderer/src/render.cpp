@@ -20,6 +20,7 @@
 #include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
 
@@ -113,6 +114,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   if (method == RenderMethod::mc) tracer_mc = std::make_unique<PathTracer>(scene, tracer);
 
   const int spp = std::max(1, params.spp);
+  // The angle one camera sample stands for (at the image centre): a texture's filter width.
+  const double sample_spread = 2 * std::tan(0.5 * scene.camera.yfov) / height / std::sqrt(double(spp));
   const int side = int(std::lround(std::sqrt(double(spp))));
   const bool square = side * side == spp;
   std::atomic<long long> shading_points{0};
@@ -171,8 +174,11 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
             sum += (1.0 / std::numbers::pi) * gi->radiosity(hit.face, p);
             continue;
           }
-          if (front && mat.emissive()) sum += mat.emission;
+          if (front && mat.emissive()) sum += scene.emitted_radiance(hit.face);
           Rgb e;
+          const Rgb rho = reflectance_varies(scene, hit.face)
+                              ? reflectance_at(scene, hit.face, hit.triangle, p, dir, hit.t, sample_spread)
+                              : mat.reflectance;
           if (aspect && front) {
             e = aspect->irradiance(p, n, hit.face);
             if (gi) e += gi->indirect(hit.face, p);
@@ -181,7 +187,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
             // do not cover (direct light only there).
             e = oracle->irradiance(p, n, hit.face, &local);
           }
-          sum += (1.0 / std::numbers::pi) * (mat.reflectance * e);
+          sum += (1.0 / std::numbers::pi) * (rho * e);
         }
         image.set(x, y, (1.0 / spp) * sum);
       }

@@ -90,11 +90,17 @@ double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const 
                            int element, const Visibility& visibility, int visibility_samples);
 
 /// Solves the interreflection. `direct(face, p, n)` is the exact direct irradiance (called
-/// in parallel, once per node, at node_evaluation_points).
+/// in parallel, once per node, at node_evaluation_points). `element_reflectance`, when not
+/// empty, is each element's mean reflectance (a textured face's varies over it): a node then
+/// reflects with the area-weighted mean of its elements'.
 RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
                                   const DiscontinuityMesh& mesh,
                                   const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
-                                  const Visibility& visibility, const RadiosityParams& params);
+                                  const Visibility& visibility, const RadiosityParams& params,
+                                  const std::vector<Rgb>& element_reflectance = {});
+
+/// Per node: the area-weighted mean of its elements' reflectances.
+std::vector<Rgb> node_reflectance(const DiscontinuityMesh& mesh, const std::vector<Rgb>& element_reflectance);
 
 /// A final gather (two-pass radiosity): the indirect irradiance at every node of `target`
 /// from the converged reflected exitance that `solution` holds on `source` — so that a fine

@@ -55,6 +55,8 @@ class GlobalIllumination {
   const DiscontinuityMesh& mesh() const { return mesh_; }
   const RadiositySolution& solution() const { return solution_; }
   const GlobalIlluminationStats& stats() const { return stats_; }
+  /// Per element of mesh(): its mean reflectance; empty when no face's reflectance varies.
+  const std::vector<Rgb>& element_reflectance() const { return element_reflectance_; }
 
  private:
   Rgb interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const;
@@ -62,9 +64,14 @@ class GlobalIllumination {
   std::unique_ptr<MeshLocator> locator_;
   RadiositySolution solution_;
   GlobalIlluminationStats stats_;
+  std::vector<Rgb> element_reflectance_;
 };
 
 /// Per-face surface properties for the solver from the scene's materials.
 std::vector<SurfaceMaterial> surface_materials(const Scene& scene);
+
+/// Per element of `mesh`: the mean reflectance over it (the texture integrated, texture.hpp);
+/// empty when every face's reflectance is constant.
+std::vector<Rgb> element_reflectances(const Scene& scene, const DiscontinuityMesh& mesh);
 
 }  // namespace penumbra

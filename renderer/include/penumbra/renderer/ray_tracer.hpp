@@ -11,6 +11,7 @@ struct RayHit {
   bool hit = false;
   double t = 0;
   int face = -1;
+  int triangle = -1;   ///< index into the face's triangles
   Vec3 point;
 };
 

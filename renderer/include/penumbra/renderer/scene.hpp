@@ -1,10 +1,12 @@
 // The scene model the renderer owns: welded polyhedra, materials, lights, camera.
 #pragma once
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 #include "penumbra/aspect/polyhedra.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
 
@@ -13,6 +15,9 @@ struct Material {
   Rgb reflectance{0.8, 0.8, 0.8};   ///< diffuse, from baseColorFactor
   Rgb emission;                     ///< radiance: emissiveFactor × emissive strength
   bool double_sided = false;
+  TextureBinding base_color_texture;  ///< × reflectance (renderer/texture.hpp)
+  TextureBinding emissive_texture;    ///< × emission, averaged per light σ
+  bool vertex_colors = false;         ///< COLOR_0 × reflectance on some primitive using it
   bool emissive() const { return emission.r > 0 || emission.g > 0 || emission.b > 0; }
 };
 
@@ -35,8 +40,19 @@ struct Scene {
   Camera camera;
   std::vector<std::string> warnings;
   size_t input_triangles = 0;
+  /// Textures and per-triangle uv/colour (empty when no material needs them).
+  std::shared_ptr<const SceneTextures> textures;
+  std::vector<TriangleAttributes> triangle_attributes;   ///< per input triangle
+  /// Per light whose emission is textured: the largest relative deviation of the texture
+  /// from the light's mean radiance (the closed form needs one radiance per σ); else 0.
+  std::vector<double> light_texture_deviation;
 
   const Material& material(int face) const { return materials[mesh.faces[face].group]; }
+  /// A face's emitted radiance: its light σ's (textured emission averaged over σ), else the
+  /// material's.
+  Rgb emitted_radiance(int face) const {
+    return face_light[face] >= 0 ? lights[face_light[face]].radiance : material(face).emission;
+  }
 };
 
 /// Builds the scene model from loaded triangles: welds, merges, finds the lights.
