@@ -4,6 +4,7 @@ add_library(penumbra_renderer
   src/scene.cpp
   src/texture.cpp
   src/scene_report.cpp
+  src/light_split.cpp
   src/ray_tracer.cpp
   src/monte_carlo.cpp
   src/camera.cpp

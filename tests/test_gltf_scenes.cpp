@@ -388,3 +388,82 @@ TEST(EmissiveMesh, AnEmissiveTextureIsAveragedPerLightWithPowerPreserved) {
   std::printf("emissive texture: radiance / (strength x texel mean) - 1 = %.2g, deviation noted %.3g\n",
               s.lights[0].radiance.r / (10 * mean.r) - 1, s.light_texture_deviation[0]);
 }
+
+// ===== Many lights =========================================================================
+
+namespace {
+
+// Six square lights of different sizes and strengths at y = 2 facing down over a 4 × 4 m
+// floor with a 0.6 m box in the middle.
+fx::Builder six_lights() {
+  fx::Builder b;
+  const int white = b.material({.name = "white", .base = {0.7, 0.7, 0.7}});
+  b.node({.mesh = b.mesh({{.positions = b.positions({{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {-2, 0, -2}, {2, 0, 2}, {2, 0, -2}}),
+                           .material = white}}, "floor")});
+  // The box: five faces (its bottom rests on the floor), outward.
+  const float lo = -0.3f, hi = 0.3f, top = 0.6f;
+  b.node({.mesh = b.mesh({{.positions = b.positions({
+                               {lo, top, lo}, {lo, top, hi}, {hi, top, hi}, {lo, top, lo}, {hi, top, hi}, {hi, top, lo},  // +y
+                               {lo, 0, hi}, {hi, 0, hi}, {hi, top, hi}, {lo, 0, hi}, {hi, top, hi}, {lo, top, hi},        // +z
+                               {hi, 0, lo}, {lo, 0, lo}, {lo, top, lo}, {hi, 0, lo}, {lo, top, lo}, {hi, top, lo},        // -z
+                               {hi, 0, hi}, {hi, 0, lo}, {hi, top, lo}, {hi, 0, hi}, {hi, top, lo}, {hi, top, hi},        // +x
+                               {lo, 0, lo}, {lo, 0, hi}, {lo, top, hi}, {lo, 0, lo}, {lo, top, hi}, {lo, top, lo}}),      // -x
+                           .material = white}}, "box")});
+  const double strengths[6] = {30, 2, 12, 0.5, 6, 1};
+  const float sizes[6] = {0.4f, 0.3f, 0.5f, 0.2f, 0.25f, 0.6f};
+  const float xs[6] = {-1.2f, 0, 1.2f, -1.2f, 0, 1.2f}, zs[6] = {-0.8f, -0.8f, -0.8f, 0.8f, 0.8f, 0.8f};
+  for (int k = 0; k < 6; ++k) {
+    const int lamp = b.material({.name = "lamp" + std::to_string(k), .emissive = {1, 0.9, 0.8}, .strength = strengths[k]});
+    const float h = sizes[k] / 2, x = xs[k], z = zs[k];
+    b.node({.mesh = b.mesh({{.positions = b.positions({{x - h, 2, z - h}, {x + h, 2, z - h}, {x + h, 2, z + h},
+                                                       {x - h, 2, z - h}, {x + h, 2, z + h}, {x - h, 2, z + h}}),
+                             .material = lamp}})});
+  }
+  return b;
+}
+
+double relative_rms_difference(const Image& a, const Image& b) {
+  double diff = 0, energy = 0;
+  for (size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
+    auto y = [](const Image& im, size_t j) { return 0.2126 * im.rgb[j] + 0.7152 * im.rgb[j + 1] + 0.0722 * im.rgb[j + 2]; };
+    diff += (y(a, i) - y(b, i)) * (y(a, i) - y(b, i));
+    energy += y(b, i) * y(b, i);
+  }
+  return std::sqrt(diff / energy);
+}
+
+}  // namespace
+
+TEST(ManyLights, SampledLightsAgreeWithAllExactWithinTheStatedError) {
+  const Scene s = load_gltf(six_lights().write_gltf(test_dir() / "six_lights.gltf"));
+  ASSERT_EQ(s.lights.size(), 6u);
+  for (RenderMethod method : {RenderMethod::aspect, RenderMethod::exact}) {
+    RenderParams rp;
+    rp.width = rp.height = 48;
+    rp.spp = 4;
+    rp.method = method;
+    rp.bounces = method == RenderMethod::exact ? 1 : 0;
+    rp.elements = rp.solve_elements = 400;
+    // One mesh for both runs: the discontinuity mesh follows the exact lights' curves, so
+    // with fewer exact lights it would differ by its own discretisation, not by the sampling.
+    rp.uniform_mesh = true;
+    rp.progress = false;
+    RenderStats all_stats, split_stats;
+    const Image all = render(s, rp, &all_stats);
+    EXPECT_EQ(all_stats.lights_exact, 6);
+    EXPECT_EQ(all_stats.lights_sampled, 0);
+    rp.exact_lights = 2;
+    const Image split = render(s, rp, &split_stats);
+    EXPECT_EQ(split_stats.lights_exact, 2);
+    EXPECT_EQ(split_stats.lights_sampled, 4);
+    // The two most powerful: strength × area = 30·0.16 = 4.8 and 12·0.25 = 3, of 10.05 in all.
+    const double total = 30 * 0.16 + 2 * 0.09 + 12 * 0.25 + 0.5 * 0.04 + 6 * 0.0625 + 1 * 0.36;
+    EXPECT_NEAR(split_stats.exact_power_fraction, (4.8 + 3) / total, 1e-6);
+    EXPECT_GT(split_stats.sampled_error, 0);
+    const double diff = relative_rms_difference(split, all);
+    EXPECT_LT(diff, 2 * split_stats.sampled_error) << to_string(method) << ": stated " << split_stats.sampled_error;
+    EXPECT_GT(diff, 0);
+    std::printf("%s: stated error %.3g, measured %.3g (exact power %.3g)\n", to_string(method),
+                split_stats.sampled_error, diff, split_stats.exact_power_fraction);
+  }
+}

@@ -86,6 +86,14 @@ options:
   --visibility-samples N  shadow rays per node-element pair in the form factors: 1, 4, 16
                           (default 4)
   --light-samples N       mc: light samples per light at every path vertex (default 1)
+  --exact-lights N        exact, radiosity, aspect: the N most powerful lights exact through
+                          their σ-aspect graphs, the others sampled with Embree shadow rays
+                          (next-event estimation; the statistics give the fraction of the
+                          emitted power handled exactly and the sampled part's standard
+                          error); default: all lights exact up to 64, else the 64 most
+                          powerful (see 'penumbra info' for the ranking)
+  --sampled-light-samples N  stratified samples per sampled light per shading point
+                          (default 16)
   --seed N                random seed (default 1)
   --png PREVIEW.png       also write an sRGB 8-bit preview (clamped, no tone mapping)
   --quiet                 no progress bar or statistics
@@ -229,7 +237,8 @@ int cmd_render(int argc, char** argv) {
   const Args a = parse(argc, argv,
                        with_gi_options({{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
                                         {"--method", true}, {"--light-samples", true}, {"--seed", true},
-                                        {"--png", true}, {"--quiet", false}}),
+                                        {"--png", true}, {"--quiet", false}, {"--exact-lights", true},
+                                        {"--sampled-light-samples", true}}),
                        kRenderUsage);
   const std::string path = scene_arg(a, kRenderUsage);
   if (!a.options.count("--output")) usage_error("missing -o OUT.exr", kRenderUsage);
@@ -239,6 +248,8 @@ int cmd_render(int argc, char** argv) {
   p.spp = int(int_option(a, "--spp", 4, 1, 65536, kRenderUsage));
   p.light_samples = int(int_option(a, "--light-samples", 1, 1, 1 << 24, kRenderUsage));
   p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
+  p.exact_lights = int(int_option(a, "--exact-lights", -1, 0, 1 << 24, kRenderUsage));
+  p.sampled_light_samples = int(int_option(a, "--sampled-light-samples", 16, 1, 1 << 16, kRenderUsage));
   const GiOptions g = gi_options(a, 0, kRenderUsage);  // 0: the method's default budget
   p.bounces = g.bounces;
   p.elements = g.elements;
@@ -279,6 +290,14 @@ int cmd_render(int argc, char** argv) {
     } else {
       std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions)\n", st.seconds_graph, st.curves,
                    st.regions);
+      if (st.lights_sampled)
+        std::fprintf(stderr,
+                     "  lights: %d exact (%.4g%% of the emitted power), %d sampled (%d samples each per shading "
+                     "point); sampled part's standard error %.3g%% of the image (RMS, luminance)\n",
+                     st.lights_exact, 100 * st.exact_power_fraction, st.lights_sampled, st.sampled_light_samples,
+                     100 * st.sampled_error);
+      else
+        std::fprintf(stderr, "  lights: all %d exact\n", st.lights_exact);
       if (st.elements)
         std::fprintf(stderr,
                      "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "

@@ -89,7 +89,11 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   // A textured (or vertex-coloured) face reflects with each element's mean reflectance.
   const std::vector<Rgb> solve_rho = element_reflectances(scene, solve_mesh_);
   const RayVisibility visibility(tracer);
-  auto direct_at = [&](int face, Vec3 p, Vec3 n) { return direct.irradiance(p, n, face); };
+  auto direct_at = [&](int face, Vec3 p, Vec3 n) {
+    Rgb e = direct.irradiance(p, n, face);
+    if (params.sampled_direct) e += params.sampled_direct(face, p, n);
+    return e;
+  };
   {
     Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
                       params.progress && solve.bounces != 0);

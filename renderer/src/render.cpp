@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -16,10 +17,12 @@
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/light_split.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/scene_report.hpp"
 #include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
@@ -92,10 +95,15 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     // brute force.
     oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
   }
+  // The most powerful lights exact through their graphs, the rest sampled (light_split.hpp).
+  const LightSplit split = split_lights(scene, needs_graph ? params.exact_lights : int(scene.lights.size()));
+  std::unique_ptr<SampledLights> sampled;
   if (needs_graph) {
     const auto t0 = std::chrono::steady_clock::now();
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, split.exact_lights);
     seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!split.sampled.empty())
+      sampled = std::make_unique<SampledLights>(scene, tracer, split.sampled, params.sampled_light_samples);
   }
   if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {
     GlobalIlluminationParams gp;
@@ -106,6 +114,14 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     gp.solve.bounces = params.bounces;
     gp.solve.visibility_samples = params.visibility_samples;
     gp.progress = params.progress;
+    if (sampled)
+      gp.sampled_direct = [&](int face, Vec3 p, Vec3 n) {
+        // Seeded by the node's position: the same node gets the same samples in every run.
+        uint64_t bits[3];
+        std::memcpy(bits, &p, sizeof bits);
+        Pcg32 rng(mix(bits[0] ^ mix(bits[1] ^ mix(bits[2] ^ params.seed))));
+        return sampled->irradiance(p, n, face, rng).value;
+      };
     gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
   }
   PathParams path_params;
@@ -120,6 +136,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const bool square = side * side == spp;
   std::atomic<long long> shading_points{0};
   tbb::combinable<BackprojectionStats> bp_stats;
+  tbb::combinable<double> sampled_variance;  // Σ over pixels of the sampled lights' variance (luminance)
   tbb::combinable<PathStats> path_stats;
   Progress progress("render " + std::to_string(width) + "x" + std::to_string(height) + " " +
                         to_string(method),
@@ -181,6 +198,12 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
                               : mat.reflectance;
           if (aspect && front) {
             e = aspect->irradiance(p, n, hit.face);
+            if (sampled) {
+              const RgbEstimate est = sampled->irradiance(p, n, hit.face, light_rng);
+              e += est.value;
+              const double sigma = luminance((1.0 / std::numbers::pi) * (rho * est.sigma)) / spp;
+              sampled_variance.local() += sigma * sigma;
+            }
             if (gi) e += gi->indirect(hit.face, p);
           } else {
             // Brute force; also the back of a double-sided face, which the graph and the mesh
@@ -219,6 +242,19 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
       stats->residual = g.solve.residual;
       stats->emitted_power = g.solve.emitted_power;
       stats->absorbed_power = g.solve.absorbed_power;
+    }
+    stats->lights_exact = int(split.exact.size());
+    stats->lights_sampled = sampled ? int(split.sampled.size()) : 0;
+    stats->exact_power_fraction = sampled ? split.exact_power_fraction : 1.0;
+    stats->sampled_light_samples = sampled ? sampled->samples() : 0;
+    if (sampled) {
+      double variance = 0, energy = 0;
+      sampled_variance.combine_each([&](double v) { variance += v; });
+      for (size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+        const double y = luminance({image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]});
+        energy += y * y;
+      }
+      stats->sampled_error = energy > 0 ? std::sqrt(variance / energy) : 0;
     }
     if (aspect)
       for (size_t k = 0; k < aspect->light_count(); ++k) {

@@ -28,6 +28,9 @@ struct GlobalIlluminationParams {
   RadiosityParams solve;          ///< bounces, residual, visibility samples
   bool uniform_mesh = false;      ///< a uniform mesh of mesh.max_elements instead (for comparison)
   bool progress = true;
+  /// Direct irradiance from lights outside the graphs (sampled, light_split.hpp), added at
+  /// the nodes; empty: none.
+  std::function<Rgb(int face, Vec3 p, Vec3 n)> sampled_direct;
 };
 
 struct GlobalIlluminationStats {

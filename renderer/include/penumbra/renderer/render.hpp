@@ -42,6 +42,10 @@ struct RenderParams {
   int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
   uint64_t seed = 1;
   bool progress = true;
+  /// exact/radiosity/aspect: the N most powerful lights exact through their graphs, the rest
+  /// sampled (light_split.hpp); -1: all up to kDefaultExactLights
+  int exact_lights = -1;
+  int sampled_light_samples = 16; ///< stratified samples per sampled light per shading point
 };
 
 struct RenderStats {
@@ -57,6 +61,11 @@ struct RenderStats {
   size_t solve_elements = 0;   ///< two passes: the elements solved on (0: one pass)
   int iterations = 0;
   double residual = 0;
+  int lights_exact = 0, lights_sampled = 0;   ///< through graphs / by next-event estimation
+  double exact_power_fraction = 1;            ///< of the emitted power handled exactly
+  int sampled_light_samples = 0;
+  /// The sampled lights' standard error over the image: √(Σ pixel variance / Σ pixel²), luminance.
+  double sampled_error = 0;
   Rgb emitted_power, absorbed_power;
   long long paths = 0, path_rays = 0;          ///< mc
 };
