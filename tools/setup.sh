@@ -6,4 +6,6 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --parallel "$(nproc)"
+# The furnished room (~0.8 MB .glb) is generated rather than committed.
+[ -f scenes/large/furnished_room.glb ] || python3 tools/make_scenes.py --large >/dev/null
 echo "setup: built build/bin/penumbra"
