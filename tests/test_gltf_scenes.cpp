@@ -4,6 +4,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -17,6 +19,7 @@
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/render.hpp"
 #include "penumbra/renderer/scene.hpp"
+#include "penumbra/renderer/scene_report.hpp"
 #include "penumbra/renderer/texture.hpp"
 
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
@@ -28,6 +31,18 @@ namespace fx = gltf_fixture;
 namespace {
 
 fs::path test_dir() { return fx::temp_dir("gltf_scenes"); }
+
+// Removes this process's fixture files after the last test.
+class TempDirCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    const fs::path dir = test_dir();
+    fs::remove_all(dir, ec);
+    fs::remove(dir.parent_path(), ec);  // only when nothing else is left in it
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
 
 // Emitted power of every light: Σ π L A (one-sided Lambertian emitters).
 Rgb emitted_power(const Scene& s) {
@@ -387,6 +402,17 @@ TEST(EmissiveMesh, AnEmissiveTextureIsAveragedPerLightWithPowerPreserved) {
   EXPECT_GT(s.light_texture_deviation[0], 0.01);
   std::printf("emissive texture: radiance / (strength x texel mean) - 1 = %.2g, deviation noted %.3g\n",
               s.lights[0].radiance.r / (10 * mean.r) - 1, s.light_texture_deviation[0]);
+  // `info` lists the texture with its size, the deviation and the light's power.
+  char* text = nullptr;
+  size_t size = 0;
+  std::FILE* out = open_memstream(&text, &size);
+  print_scene_report(s, out);
+  std::fclose(out);
+  const std::string report(text, size);
+  std::free(text);
+  EXPECT_NE(report.find("texture 0: image 0 from data URI, 2 x 2"), std::string::npos) << report;
+  EXPECT_NE(report.find("deviates from it by up to"), std::string::npos) << report;
+  EXPECT_NE(report.find("#1 light 0"), std::string::npos) << report;
 }
 
 // ===== Many lights =========================================================================
