@@ -2,6 +2,9 @@
 add_library(penumbra_renderer
   src/gltf_loader.cpp
   src/scene.cpp
+  src/texture.cpp
+  src/scene_report.cpp
+  src/light_split.cpp
   src/ray_tracer.cpp
   src/monte_carlo.cpp
   src/camera.cpp

@@ -14,6 +14,7 @@ struct RenderOptions {
   std::string scene, output, png, method = "exact";
   std::string construction = "reference";
   int width = 256, height = 0, spp = 4, light_samples = 1;
+  int exact_lights = -1, sampled_light_samples = 16;
   unsigned long long seed = 1;
   bool quiet = false;
   GiOptions gi;
@@ -41,6 +42,14 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
   } else {
     std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions)\n", st.seconds_graph, st.curves,
                  st.regions);
+    if (st.lights_sampled)
+      std::fprintf(stderr,
+                   "  lights: %d exact (%.4g%% of the emitted power), %d sampled (%d samples each per shading "
+                   "point); sampled part's standard error %.3g%% of the image (RMS, luminance)\n",
+                   st.lights_exact, 100 * st.exact_power_fraction, st.lights_sampled, st.sampled_light_samples,
+                   100 * st.sampled_error);
+    else
+      std::fprintf(stderr, "  lights: all %d exact\n", st.lights_exact);
     if (st.elements)
       std::fprintf(stderr,
                    "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "
@@ -60,6 +69,8 @@ int run(const RenderOptions& o) {
   p.spp = o.spp;
   p.light_samples = o.light_samples;
   p.seed = o.seed;
+  p.exact_lights = o.exact_lights;
+  p.sampled_light_samples = o.sampled_light_samples;
   p.bounces = o.gi.bounces;
   p.elements = o.gi.elements;
   p.solve_elements = o.gi.solve_elements;
@@ -117,6 +128,19 @@ Command add_render(CLI::App& app) {
   cmd->add_option("--light-samples", o->light_samples, "mc: light samples per light at every path vertex (default 1)")
       ->type_name("N")
       ->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--exact-lights", o->exact_lights,
+                  "exact, radiosity, aspect: the N most powerful lights exact through\n"
+                  "their σ-aspect graphs, the others sampled with Embree shadow rays\n"
+                  "(next-event estimation; the statistics give the fraction of the\n"
+                  "emitted power handled exactly and the sampled part's standard\n"
+                  "error); default: all lights exact up to 64, else the 64 most\n"
+                  "powerful (see 'penumbra info' for the ranking)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1 << 24));
+  cmd->add_option("--sampled-light-samples", o->sampled_light_samples,
+                  "stratified samples per sampled light per shading point (default 16)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1 << 16));
   cmd->add_option("--seed", o->seed, "random seed (default 1)")->type_name("N")->check(CLI::Range(0ULL, 1ULL << 62));
   cmd->add_option("--png", o->png, "also write an sRGB 8-bit preview (clamped, no tone mapping)")
       ->type_name("PREVIEW.png");
