@@ -9,90 +9,18 @@
 #include <numbers>
 #include <tuple>
 
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/radiosity/radiosity_solver.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
 #include "penumbra/renderer/scene.hpp"
+#include "closed_scenes.hpp"
 
 using namespace penumbra;
+using namespace penumbra::testing;
 
 namespace {
-
-// Two triangles for the quad a b c d, wound so that their normal is `normal`.
-void add_quad(TriangleSoup& soup, Vec3 a, Vec3 b, Vec3 c, Vec3 d, Vec3 normal, int group) {
-  if (dot(cross(b - a, c - a), normal) < 0) std::swap(b, d);
-  soup.triangles.push_back({a, b, c});
-  soup.triangles.push_back({a, c, d});
-  soup.group.push_back(group);
-  soup.group.push_back(group);
-}
-
-// An axis-aligned box lo..hi: faces pointing inwards (a room) or outwards (a block).
-// `group(k)` gives face k's material: k = 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z side.
-template <class Group>
-void add_box(TriangleSoup& soup, Vec3 lo, Vec3 hi, bool inward, Group group) {
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      Vec3 corner[4];
-      for (int k = 0; k < 4; ++k) {
-        Vec3 p;
-        p[axis] = side ? hi[axis] : lo[axis];
-        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
-        p[v] = (k >= 2) ? hi[v] : lo[v];
-        corner[k] = p;
-      }
-      Vec3 n;
-      n[axis] = (side ? 1.0 : -1.0) * (inward ? -1.0 : 1.0);
-      add_quad(soup, corner[0], corner[1], corner[2], corner[3], n, group(2 * axis + side));
-    }
-}
-
-Scene make_scene(const TriangleSoup& soup, std::vector<Material> materials) {
-  Scene scene;
-  scene.path = "test";
-  scene.materials = std::move(materials);
-  std::vector<std::string> names(soup.triangles.size(), "triangle");
-  finish_scene(scene, soup, names);
-  return scene;
-}
-
-// A plain test mesh: every face's welded triangles split `levels` times at their edge
-// midpoints; nodes shared within a face (identical midpoints from both sides).
-DiscontinuityMesh subdivided_mesh(const Polyhedra& mesh, int levels) {
-  DiscontinuityMesh out;
-  out.face_elements.resize(mesh.faces.size());
-  for (int f = 0; f < int(mesh.faces.size()); ++f) {
-    std::map<std::tuple<double, double, double>, int> ids;
-    auto node = [&](Vec3 p) {
-      auto [it, fresh] = ids.insert({{p.x, p.y, p.z}, int(out.nodes.size())});
-      if (fresh) out.nodes.push_back({p, f});
-      return it->second;
-    };
-    std::function<void(Vec3, Vec3, Vec3, int)> split = [&](Vec3 a, Vec3 b, Vec3 c, int level) {
-      if (level == 0) {
-        MeshElement e;
-        e.nodes = {node(a), node(b), node(c)};
-        e.face = f;
-        e.area = 0.5 * length(cross(b - a, c - a));
-        out.face_elements[f].push_back(int(out.elements.size()));
-        out.elements.push_back(e);
-        return;
-      }
-      const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-      split(a, ab, ca, level - 1);
-      split(ab, b, bc, level - 1);
-      split(ca, bc, c, level - 1);
-      split(ab, bc, ca, level - 1);
-    };
-    for (const auto& t : mesh.faces[f].triangles)
-      split(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], levels);
-  }
-  out.stats.nodes = out.nodes.size();
-  out.stats.elements = out.elements.size();
-  return out;
-}
 
 std::vector<SurfaceMaterial> surface_materials(const Scene& scene) {
   std::vector<SurfaceMaterial> m;
@@ -108,34 +36,6 @@ RadiositySolution solve(const Scene& scene, const DiscontinuityMesh& dmesh, cons
   return solve_radiosity(
       scene.mesh, surface_materials(scene), dmesh,
       [&](int face, Vec3 p, Vec3 n) { return oracle.irradiance(p, n, face); }, visibility, params);
-}
-
-// The unit room with every wall emitting Le = 1 and reflecting ρ.
-Scene furnace(double rho) {
-  TriangleSoup soup;
-  add_box(soup, {0, 0, 0}, {1, 1, 1}, true, [](int k) { return k; });
-  std::vector<Material> mats(6);
-  for (auto& m : mats) {
-    m.reflectance = {rho, rho, rho};
-    m.emission = {1, 1, 1};
-  }
-  return make_scene(soup, mats);
-}
-
-// A closed room (ρ = 0.5 walls) with a ceiling light (Le = 1) and a block floating just
-// above the floor (resting on it would hide the floor under it and the block's bottom from
-// everything: no longer one enclosure).
-Scene closed_room_with_block() {
-  TriangleSoup soup;
-  add_box(soup, {0, 0, 0}, {1, 1, 1}, true, [](int) { return 0; });
-  add_box(soup, {0.3, 0.05, 0.35}, {0.6, 0.4, 0.65}, false, [](int) { return 0; });
-  const double y = 0.999;  // the light hangs just under the ceiling, facing down
-  add_quad(soup, {0.35, y, 0.35}, {0.65, y, 0.35}, {0.65, y, 0.65}, {0.35, y, 0.65}, {0, -1, 0}, 1);
-  std::vector<Material> mats(2);
-  mats[0].reflectance = {0.5, 0.5, 0.5};
-  mats[1].reflectance = {0.2, 0.2, 0.2};
-  mats[1].emission = {1, 1, 1};
-  return make_scene(soup, mats);
 }
 
 }  // namespace
@@ -281,20 +181,41 @@ TEST(Radiosity, FormFactorsAreReciprocal) {
   EXPECT_LT(sum_diff / sum_both, 0.03);
 }
 
-// At convergence a closed room absorbs what its light emits.
+// At convergence a closed room absorbs what its light emits. Where the all-pairs solve
+// loses energy, each term measured (closed room with a floating block, green channel):
+// - the direct light's element mean: taken as the mean of its three nodes (the linear
+//   interpolant) it misses the light's curvature, −1.4% of the emitted power at 1,664
+//   elements, −5.9% at 416; by 16-point quadrature of the exact direct light (the default,
+//   RadiosityParams::direct_quadrature) 0.01%;
+// - collocation of the gather at the nodes: what the elements receive, as the mean of their
+//   nodes' gathers, falls short of what they send by 0.47% on a mesh conforming to the
+//   contacts (1.6% on a plain subdivision, whose elements straddle the light's footprint on
+//   the ceiling: the nodes under the light see only its black back);
+// - sweeps (stopped at a residual of 1e-9 here: nothing), visibility sampling (4 or 16
+//   rays: 0.005%) and the light's one-sided back (the 1 mm gap under the ceiling: ~1e-4).
 TEST(Radiosity, ClosedRoomAbsorbsWhatItEmits) {
   const Scene room = closed_room_with_block();
-  const DiscontinuityMesh dmesh = subdivided_mesh(room.mesh, 4);
-  RadiosityParams params;
-  params.tolerance = 1e-7;
-  const RadiositySolution sol = solve(room, dmesh, params);
-  const double emitted = sol.stats.emitted_power.g, absorbed = sol.stats.absorbed_power.g;
-  std::printf("closed room: %zu elements, emitted %.6f, absorbed %.6f (%.2f%%), %d sweeps, %.3f s form factors\n",
-              sol.stats.elements, emitted, absorbed, 100 * (absorbed - emitted) / emitted, sol.stats.iterations,
-              sol.stats.seconds_form_factors);
-  EXPECT_NEAR(emitted, std::numbers::pi * 0.09, 1e-9);
-  // Measured −0.8% with 6,656 elements: the gather's element means and the visibility
-  // sampling, not the iteration (stopped at 1e-7).
-  EXPECT_LT(std::fabs(absorbed - emitted) / emitted, 0.03);
-  for (const Rgb& b : sol.radiosity) ASSERT_TRUE(std::isfinite(b.r) && b.r >= 0);
+  MeshParams mp;
+  mp.max_elements = 1664;
+  mp.base_budget = 1.0;
+  mp.base_edge = 1e-4;
+  const DiscontinuityMesh dmesh = build_discontinuity_mesh(room.mesh, contact_curves(room.mesh), {}, mp);
+  double imbalance[2] = {0, 0};
+  for (int quadrature : {0, 16}) {
+    RadiosityParams params;
+    params.tolerance = 1e-9;
+    params.direct_quadrature = quadrature;
+    const RadiositySolution sol = solve(room, dmesh, params);
+    const double emitted = sol.stats.emitted_power.g, absorbed = sol.stats.absorbed_power.g;
+    imbalance[quadrature > 0] = (absorbed - emitted) / emitted;
+    std::printf("closed room: %zu elements, direct quadrature %d points: emitted %.6f, absorbed %.6f (%+.3f%%), "
+                "%d sweeps\n",
+                sol.stats.elements, quadrature, emitted, absorbed, 100 * imbalance[quadrature > 0],
+                sol.stats.iterations);
+    EXPECT_NEAR(emitted, std::numbers::pi * 0.09, 1e-9);
+    for (const Rgb& b : sol.radiosity) ASSERT_TRUE(std::isfinite(b.r) && b.r >= 0);
+  }
+  // Measured −1.33% with node means, −0.45% with quadrature (the node collocation left).
+  EXPECT_LT(std::fabs(imbalance[1]), 0.006);
+  EXPECT_LT(std::fabs(imbalance[1]), 0.5 * std::fabs(imbalance[0]));
 }

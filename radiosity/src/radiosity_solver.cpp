@@ -143,6 +143,33 @@ class RowBuilder {
 
 }  // namespace
 
+std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
+                                      const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct, int points,
+                                      const std::vector<Rgb>& node_direct) {
+  std::vector<Rgb> out(mesh.elements.size());
+  const int level = points >= 64 ? 3 : points >= 16 ? 2 : points >= 4 ? 1 : 0;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.elements.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<Vec3> pts(size_t(1) << (2 * level));
+    for (size_t e = r.begin(); e < r.end(); ++e) {
+      const MeshElement& el = mesh.elements[e];
+      Rgb sum;
+      if (points <= 0) {
+        for (int v : el.nodes) sum += node_direct[v];
+        out[e] = (1.0 / 3) * sum;
+        continue;
+      }
+      int count = 0;
+      const Vec3 a = mesh.nodes[el.nodes[0]].position, b = mesh.nodes[el.nodes[1]].position,
+                 c = mesh.nodes[el.nodes[2]].position;
+      stratified_points(a, b, c, level, pts.data(), count);
+      const Vec3 n = polyhedra.faces[el.face].normal;
+      for (int i = 0; i < count; ++i) sum += direct(el.face, pts[i], n);
+      out[e] = (1.0 / count) * sum;
+    }
+  });
+  return out;
+}
+
 std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   std::vector<Vec3> points(mesh.nodes.size());
   std::vector<char> done(mesh.nodes.size(), 0);
@@ -213,8 +240,11 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   st.matrix_bytes = size_t(st.pairs_kept) * sizeof(std::pair<int, float>);
   st.seconds_form_factors = seconds_since(t0);
 
-  // Jacobi sweeps on the reflected exitance R = ρ (E_d + Σ F V R̄).
+  // Jacobi sweeps on the reflected exitance R = ρ (E_d + Σ F V R̄). An element's mean R̄
+  // takes the direct light's exact mean over the element (element_direct_means) and the
+  // indirect light's mean over its nodes (it is smooth: linear interpolation holds).
   t0 = std::chrono::steady_clock::now();
+  const std::vector<Rgb> direct_mean = element_direct_means(polyhedra, mesh, direct, params.direct_quadrature, sol.direct);
   std::vector<Rgb> R(N), element_mean(M);
   for (size_t v = 0; v < N; ++v) R[v] = rho(v) * sol.direct[v];
   sol.indirect.assign(N, Rgb{});
@@ -222,7 +252,8 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     for (size_t e = 0; e < M; ++e) {
       const auto& nd = mesh.elements[e].nodes;
-      element_mean[e] = (1.0 / 3) * (R[nd[0]] + R[nd[1]] + R[nd[2]]);
+      const Rgb ei = (1.0 / 3) * (sol.indirect[nd[0]] + sol.indirect[nd[1]] + sol.indirect[nd[2]]);
+      element_mean[e] = materials[mesh.elements[e].face].reflectance * (direct_mean[e] + ei);
     }
     std::vector<Rgb> next(N);
     tbb::parallel_for(size_t(0), N, [&](size_t v) {
@@ -246,15 +277,21 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   sol.radiosity.resize(N);
   for (size_t v = 0; v < N; ++v)
     sol.radiosity[v] = std::numbers::pi * materials[mesh.nodes[v].face].emission + R[v];
+  sol.element_exitance.resize(M);
+  for (size_t e = 0; e < M; ++e) {
+    const auto& nd = mesh.elements[e].nodes;
+    const Rgb ei = (1.0 / 3) * (sol.indirect[nd[0]] + sol.indirect[nd[1]] + sol.indirect[nd[2]]);
+    sol.element_exitance[e] = materials[mesh.elements[e].face].reflectance * (direct_mean[e] + ei);
+  }
 
-  // Power balance over the linear interpolant: each element's mean is its nodes' mean.
-  for (const MeshElement& e : mesh.elements) {
+  // Power balance over the elements' means: the direct light's by quadrature, the indirect
+  // light's of the nodes (the linear interpolant's).
+  for (size_t k = 0; k < M; ++k) {
+    const MeshElement& e = mesh.elements[k];
     const SurfaceMaterial& m = materials[e.face];
-    Rgb total, refl;
-    for (int v : e.nodes) {
-      total += (1.0 / 3) * (sol.direct[v] + sol.indirect[v]);
-      refl += (1.0 / 3) * R[v];
-    }
+    Rgb total = direct_mean[k];
+    for (int v : e.nodes) total += (1.0 / 3) * sol.indirect[v];
+    const Rgb refl = m.reflectance * total;
     st.emitted_power += (std::numbers::pi * e.area) * m.emission;
     st.absorbed_power += e.area * (Rgb{1 - m.reflectance.r, 1 - m.reflectance.g, 1 - m.reflectance.b} * total);
     st.reflected_power += e.area * refl;
@@ -267,7 +304,8 @@ std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<S
                                  const DiscontinuityMesh& target, const Visibility& visibility,
                                  const RadiosityParams& params) {
   std::vector<Rgb> element_mean(source.elements.size());
-  for (size_t e = 0; e < source.elements.size(); ++e) {
+  if (solution.element_exitance.size() == source.elements.size()) element_mean = solution.element_exitance;
+  else for (size_t e = 0; e < source.elements.size(); ++e) {
     const auto& nd = source.elements[e].nodes;
     const Rgb emitted = std::numbers::pi * materials[source.elements[e].face].emission;
     Rgb sum;

@@ -47,6 +47,12 @@ struct RadiosityParams {
   /// Pairs whose unoccluded form factor is below this get a single ray (at the element's
   /// centroid) instead of visibility_samples; 0 gives every pair the full count.
   double far_form_factor = 1e-3;
+  /// Points per element (1, 4, 16 or 64, stratified) at which the exact direct light is
+  /// averaged for the element's mean exitance — the power it sends into the gather and the
+  /// power it absorbs. 0: the mean of its three nodes (the linear interpolant's mean, which
+  /// misses the direct light's curvature: −1.4% of the first bounce in a closed room of
+  /// 1,664 elements).
+  int direct_quadrature = 16;
   /// Called with the number of nodes just finished (form factors, or a final gather), from
   /// any thread; may be empty.
   std::function<void(long long nodes)> progress;
@@ -68,6 +74,7 @@ struct RadiositySolution {
   std::vector<Rgb> direct;      ///< per node: direct irradiance E_d
   std::vector<Rgb> indirect;    ///< per node: indirect irradiance E_i
   std::vector<Rgb> radiosity;   ///< per node: exitance B = π·Le + ρ·(E_d + E_i)
+  std::vector<Rgb> element_exitance;  ///< per element: mean reflected exitance R̄ (what it sends)
   RadiosityStats stats;
 
   /// A per-node quantity interpolated linearly at barycentric coordinates in an element.
@@ -75,6 +82,13 @@ struct RadiositySolution {
     return b[0] * values[e.nodes[0]] + b[1] * values[e.nodes[1]] + b[2] * values[e.nodes[2]];
   }
 };
+
+/// Per element, the mean of the exact direct irradiance over `points` stratified points
+/// (the centroids of its 4^k midpoint subdivisions, `points` = 4^k), in parallel; `points`
+/// 0 gives the mean of the values at its three nodes (`node_direct`).
+std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
+                                      const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct, int points,
+                                      const std::vector<Rgb>& node_direct);
 
 /// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
 /// the way) towards the centroid of one of its elements. On a face's boundary the limit
