@@ -7,6 +7,9 @@ add_library(penumbra_radiosity
   src/discontinuity_mesh.cpp
   src/radiosity_solver.cpp
   src/contact_curves.cpp
+  src/hierarchy.cpp
+  src/link_refinement.cpp
+  src/hierarchical_solver.cpp
 )
 target_include_directories(penumbra_radiosity PUBLIC include)
 target_link_libraries(penumbra_radiosity PUBLIC penumbra_aspect)

@@ -24,6 +24,7 @@ penumbra_test(test_traversal)
 penumbra_test(test_discontinuity_mesh)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity)
+penumbra_test(test_hierarchical_radiosity)
 penumbra_test(test_global_illumination)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
 

@@ -143,6 +143,14 @@ class RowBuilder {
 
 }  // namespace
 
+const char* to_string(RadiositySolver s) { return s == RadiositySolver::hierarchical ? "hierarchical" : "all-pairs"; }
+
+bool parse_radiosity_solver(const std::string& s, RadiositySolver& out) {
+  if (s == "hierarchical") { out = RadiositySolver::hierarchical; return true; }
+  if (s == "all-pairs") { out = RadiositySolver::all_pairs; return true; }
+  return false;
+}
+
 std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
                                       const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct, int points,
                                       const std::vector<Rgb>& node_direct) {

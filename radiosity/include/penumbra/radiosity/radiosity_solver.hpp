@@ -18,6 +18,7 @@
 // their front side only.
 #pragma once
 #include <functional>
+#include <string>
 #include <vector>
 #include "penumbra/aspect/polyhedra.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
@@ -39,7 +40,14 @@ struct SurfaceMaterial {
   Rgb emission;
 };
 
+/// How the gather is carried: every node against every element (this file), or links
+/// between nodes of a hierarchy refined by an error bound (hierarchical_solver.hpp).
+enum class RadiositySolver { all_pairs, hierarchical };
+const char* to_string(RadiositySolver s);
+bool parse_radiosity_solver(const std::string& s, RadiositySolver& out);
+
 struct RadiosityParams {
+  RadiositySolver solver = RadiositySolver::all_pairs;
   int bounces = -1;             ///< -1: to convergence; 0: direct light only; N: N indirect bounces
   double tolerance = 1e-4;      ///< converged when no node's R changes by more than this × max R
   int max_iterations = 500;
@@ -47,6 +55,11 @@ struct RadiosityParams {
   /// Pairs whose unoccluded form factor is below this get a single ray (at the element's
   /// centroid) instead of visibility_samples; 0 gives every pair the full count.
   double far_form_factor = 1e-3;
+  /// hierarchical: a link may mis-transport at most this fraction of the scene's reflected
+  /// power (link_refinement.hpp); refinement rounds against the exitance (1: against ρ·E_d
+  /// only).
+  double link_tolerance = 1e-5;
+  int refinement_rounds = 2;
   /// Points per element (1, 4, 16 or 64, stratified) at which the exact direct light is
   /// averaged for the element's mean exitance — the power it sends into the gather and the
   /// power it absorbs. 0: the mean of its three nodes (the linear interpolant's mean, which
@@ -61,7 +74,8 @@ struct RadiosityParams {
 struct RadiosityStats {
   size_t nodes = 0, elements = 0;
   long long pairs_examined = 0, pairs_kept = 0, shadow_rays = 0;
-  size_t matrix_bytes = 0;
+  size_t matrix_bytes = 0;      ///< the gather matrix, or the links and the hierarchy
+  size_t hierarchy_nodes = 0;   ///< hierarchical: nodes of the hierarchy (pairs_kept: its links)
   int iterations = 0;
   double residual = 0;          ///< the last sweep's max change over max R
   double seconds_direct = 0, seconds_form_factors = 0, seconds_solve = 0;
