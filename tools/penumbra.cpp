@@ -84,6 +84,14 @@ options:
                           mesh (for comparison)
   --visibility-samples N  shadow rays per node-element pair in the form factors: 1, 4, 16
                           (default 4)
+  --solver S              interreflection: all-pairs (every node against every element,
+                          default) or hierarchical (links refined by an error bound)
+  --link-tolerance T      hierarchical: the power a link may mis-transport, relative to
+                          the scene's reflected power (default 1e-5)
+  --point-gather T        hierarchical, exact: elements whose interpolated indirect light
+                          misses a gather at their centroid by more than T of the total
+                          irradiance are shaded by a gather per point (default 0.01; 0:
+                          everywhere, -1: nowhere)
   --light-samples N       mc: light samples per light at every path vertex (default 1)
   --seed N                random seed (default 1)
   --png PREVIEW.png       also write an sRGB 8-bit preview (clamped, no tone mapping)
@@ -203,11 +211,16 @@ struct GiOptions {
   double mesh_tolerance = 0.005;
   bool uniform_mesh = false;
   int visibility_samples = 4;
+  RadiositySolver solver = RadiositySolver::all_pairs;
+  double link_tolerance = 1e-5;
+  double point_gather = 1e-2;
 };
 
 std::map<std::string, bool> with_gi_options(std::map<std::string, bool> known) {
   known.insert({{"--bounces", true}, {"--elements", true}, {"--solve-elements", true}, {"--mesh-tolerance", true},
-                {"--uniform-mesh", false}, {"--visibility-samples", true}});
+                {"--uniform-mesh", false}, {"--visibility-samples", true},
+                {"--solver", true}, {"--link-tolerance", true},
+                {"--point-gather", true}});
   return known;
 }
 
@@ -221,6 +234,10 @@ GiOptions gi_options(const Args& a, long long default_elements, const char* usag
     usage_error("--visibility-samples must be 1, 4 or 16", usage);
   g.mesh_tolerance = double_option(a, "--mesh-tolerance", 0.005, 1e-6, 1.0, usage);
   g.uniform_mesh = has_flag(a, "--uniform-mesh");
+  if (a.options.count("--solver") && !parse_radiosity_solver(a.options.at("--solver"), g.solver))
+    usage_error("unknown --solver '" + a.options.at("--solver") + "' (hierarchical or all-pairs)", usage);
+  g.link_tolerance = double_option(a, "--link-tolerance", 1e-5, 1e-9, 1.0, usage);
+  g.point_gather = double_option(a, "--point-gather", 1e-2, -1.0, 1.0, usage);
   return g;
 }
 
@@ -245,6 +262,9 @@ int cmd_render(int argc, char** argv) {
   p.visibility_samples = g.visibility_samples;
   p.mesh_tolerance = g.mesh_tolerance;
   p.uniform_mesh = g.uniform_mesh;
+  p.solver = g.solver;
+  p.link_tolerance = g.link_tolerance;
+  p.point_gather_threshold = g.point_gather;
   if (a.options.count("--method") && !parse_render_method(a.options.at("--method"), p.method))
     usage_error("unknown --method '" + a.options.at("--method") + "' (exact, radiosity, mc, aspect or bruteforce)",
                 kRenderUsage);
@@ -286,6 +306,10 @@ int cmd_render(int argc, char** argv) {
                      st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
                                        : "",
                      st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
+      if (st.elements && p.solver == RadiositySolver::hierarchical)
+        std::fprintf(stderr, "  hierarchical: %lld links (%.1f per element), %zu elements gathered per shading point\n",
+                     st.links, double(st.links) / double(st.solve_elements ? st.solve_elements : st.elements),
+                     st.point_gather_elements);
       std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
     }
   }
@@ -574,6 +598,10 @@ options:
                           (default 0.005)
   --uniform-mesh          a uniform mesh of the same budget instead
   --visibility-samples N  shadow rays per node-element pair: 1, 4 or 16 (default 4)
+  --solver S              interreflection: all-pairs (every node against every element,
+                          default) or hierarchical (links refined by an error bound)
+  --link-tolerance T      hierarchical: the power a link may mis-transport, relative to
+                          the scene's reflected power (default 1e-5)
   --quiet                 no progress bar or statistics
 )";
 
@@ -590,6 +618,8 @@ int cmd_bake(int argc, char** argv) {
   gp.mesh.tolerance = g.mesh_tolerance;
   gp.uniform_mesh = g.uniform_mesh;
   gp.solve.visibility_samples = g.visibility_samples;
+  gp.solve.solver = g.solver;
+  gp.solve.link_tolerance = g.link_tolerance;
   const bool quiet = has_flag(a, "--quiet");
   gp.progress = !quiet;
   const auto t0 = std::chrono::steady_clock::now();

@@ -75,7 +75,13 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
                       params.progress && solve.bounces != 0);
     solve.progress = [&](long long nodes) { progress.advance(nodes); };
-    solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
+    if (solve.solver == RadiositySolver::hierarchical) {
+      hierarchical_ = std::make_unique<HierarchicalState>();
+      solution_ = solve_hierarchical(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve,
+                                     hierarchical_.get());
+    } else {
+      solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
+    }
     progress.finish();
   }
   stats_.solve = solution_.stats;
@@ -96,7 +102,19 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     if (solve.bounces != 0) {
       Progress progress("radiosity final gather", (long long)mesh_.nodes.size(), params.progress);
       solve.progress = [&](long long nodes) { progress.advance(nodes); };
-      fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
+      if (hierarchical_) {
+        // Each shading node gathers through the links of the solve mesh's element it lies in.
+        const MeshLocator solve_locator(scene.mesh, solve_mesh_);
+        fine.indirect.assign(mesh_.nodes.size(), Rgb{});
+        tbb::parallel_for(size_t(0), mesh_.nodes.size(), [&](size_t v) {
+          const int f = mesh_.nodes[v].face;
+          std::array<double, 3> b;
+          const int e = solve_locator.locate(f, points[v], b);
+          if (e >= 0) fine.indirect[v] = gather_at(*hierarchical_, solve_mesh_, e, points[v], scene.mesh.faces[f].normal);
+        });
+      } else {
+        fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
+      }
       progress.finish();
     } else {
       fine.indirect.assign(mesh_.nodes.size(), Rgb{});
@@ -112,6 +130,28 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   }
   stats_.mesh = mesh_.stats;
   locator_ = std::make_unique<MeshLocator>(scene.mesh, mesh_);
+  polyhedra_ = &scene.mesh;
+  if (hierarchical_ && !two_pass && params.point_gather_threshold >= 0 && solve.bounces != 0) {
+    // Where linear interpolation of the indirect light is worst (contacts, concave corners:
+    // it varies fastest there), shade by a final gather per point. The test: the gather at
+    // the element's centroid against the interpolant there, relative to the total
+    // irradiance (what the pixel shows).
+    t0 = std::chrono::steady_clock::now();
+    point_gather_.assign(mesh_.elements.size(), 0);
+    auto lum = [](Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; };
+    tbb::parallel_for(size_t(0), mesh_.elements.size(), [&](size_t e) {
+      const MeshElement& el = mesh_.elements[e];
+      const Vec3 c = (1.0 / 3) * (mesh_.nodes[el.nodes[0]].position + mesh_.nodes[el.nodes[1]].position +
+                                  mesh_.nodes[el.nodes[2]].position);
+      const std::array<double, 3> third{1.0 / 3, 1.0 / 3, 1.0 / 3};
+      const double interpolated = lum(RadiositySolution::interpolate(solution_.indirect, el, third));
+      const double gathered = lum(gather_at(*hierarchical_, mesh_, int(e), c, scene.mesh.faces[el.face].normal));
+      const double total = lum(RadiositySolution::interpolate(solution_.direct, el, third)) + gathered;
+      point_gather_[e] = std::fabs(interpolated - gathered) > params.point_gather_threshold * total;
+    });
+    for (char f : point_gather_) stats_.point_gather_elements += f;
+    stats_.seconds_point_gather_test = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 }
 
 Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const {
@@ -121,7 +161,14 @@ Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Ve
   return RadiositySolution::interpolate(values, mesh_.elements[e], b);
 }
 
-Rgb GlobalIllumination::indirect(int face, Vec3 p) const { return interpolate(solution_.indirect, face, p); }
+Rgb GlobalIllumination::indirect(int face, Vec3 p) const {
+  std::array<double, 3> b;
+  const int e = locator_->locate(face, p, b);
+  if (e < 0) return {};
+  if (!point_gather_.empty() && point_gather_[e])
+    return gather_at(*hierarchical_, mesh_, e, p, polyhedra_->faces[face].normal);
+  return RadiositySolution::interpolate(solution_.indirect, mesh_.elements[e], b);
+}
 Rgb GlobalIllumination::radiosity(int face, Vec3 p) const { return interpolate(solution_.radiosity, face, p); }
 
 }  // namespace penumbra

@@ -104,6 +104,9 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     gp.uniform_mesh = params.uniform_mesh;
     gp.solve.bounces = params.bounces;
     gp.solve.visibility_samples = params.visibility_samples;
+    gp.solve.solver = params.solver;
+    gp.solve.link_tolerance = params.link_tolerance;
+    gp.point_gather_threshold = params.point_gather_threshold;
     gp.progress = params.progress;
     gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
   }
@@ -213,6 +216,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
       stats->residual = g.solve.residual;
       stats->emitted_power = g.solve.emitted_power;
       stats->absorbed_power = g.solve.absorbed_power;
+      stats->point_gather_elements = g.point_gather_elements;
+      stats->links = g.solve.pairs_kept;
     }
     if (aspect)
       for (size_t k = 0; k < aspect->light_count(); ++k) {

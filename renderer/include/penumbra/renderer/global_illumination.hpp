@@ -9,6 +9,7 @@
 #include <string>
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
+#include "penumbra/radiosity/hierarchical_solver.hpp"
 #include "penumbra/radiosity/radiosity_solver.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/scene.hpp"
@@ -27,6 +28,11 @@ struct GlobalIlluminationParams {
   size_t solve_elements = 4000;   ///< element budget of the mesh the interreflection is solved on
   RadiosityParams solve;          ///< bounces, residual, visibility samples
   bool uniform_mesh = false;      ///< a uniform mesh of mesh.max_elements instead (for comparison)
+  /// Hierarchical solve, one pass: an element whose interpolated indirect light misses a
+  /// final gather at its centroid by more than this fraction of the total irradiance there
+  /// takes a final gather at every shading point inside it instead of the interpolation
+  /// (contacts, corners); 0: every element, negative: none.
+  double point_gather_threshold = 1e-2;
   bool progress = true;
 };
 
@@ -38,6 +44,8 @@ struct GlobalIlluminationStats {
   bool two_pass = false;
   std::string solve_constraints = "D0 curves";  ///< or "none (uniform)"
   double seconds_final_gather = 0;  ///< direct light at the shading nodes + the gather
+  size_t point_gather_elements = 0; ///< elements shaded by a final gather per point
+  double seconds_point_gather_test = 0;  ///< the centroid gathers that chose them
 };
 
 class GlobalIllumination {
@@ -61,6 +69,9 @@ class GlobalIllumination {
   DiscontinuityMesh mesh_, solve_mesh_;
   std::unique_ptr<MeshLocator> locator_;
   RadiositySolution solution_;
+  std::unique_ptr<HierarchicalState> hierarchical_;  ///< the hierarchical solve's links (else null)
+  std::vector<char> point_gather_;  ///< per element of mesh_: gather per shading point
+  const Polyhedra* polyhedra_ = nullptr;
   GlobalIlluminationStats stats_;
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/radiosity/radiosity_solver.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -40,6 +41,9 @@ struct RenderParams {
   double mesh_tolerance = 0.005;///< exact/radiosity: refinement tolerance (relative light error)
   bool uniform_mesh = false;   ///< exact/radiosity: a uniform mesh instead (for comparison)
   int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
+  RadiositySolver solver = RadiositySolver::all_pairs;  ///< exact/radiosity: how the gather is carried
+  double link_tolerance = 1e-5;  ///< hierarchical: RadiosityParams::link_tolerance
+  double point_gather_threshold = 1e-2;  ///< hierarchical: GlobalIlluminationParams::point_gather_threshold
   uint64_t seed = 1;
   bool progress = true;
 };
@@ -58,6 +62,8 @@ struct RenderStats {
   int iterations = 0;
   double residual = 0;
   Rgb emitted_power, absorbed_power;
+  size_t point_gather_elements = 0;            ///< hierarchical: elements shaded by a gather per point
+  long long links = 0;                         ///< hierarchical: links (all-pairs: matrix entries)
   long long paths = 0, path_rays = 0;          ///< mc
 };
 
