@@ -12,6 +12,7 @@ add_library(penumbra_renderer
   src/path_tracer.cpp
   src/global_illumination.cpp
   src/lit_ply.cpp
+  src/lit_gltf.cpp
   src/random_boxes.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)

@@ -27,6 +27,7 @@ penumbra_test(test_radiosity)
 penumbra_test(test_hierarchical_radiosity)
 penumbra_test(test_global_illumination)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
+target_link_libraries(test_global_illumination PRIVATE TinyGLTF::TinyGLTF)  # reads the .glb bake back
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only

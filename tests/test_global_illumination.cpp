@@ -2,11 +2,13 @@
 // solution on the discontinuity mesh against the project's own path tracer, the meshes
 // against each other, bounce counts against the direct-only renders, and `penumbra bake`.
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -16,6 +18,7 @@
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/lit_gltf.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/render.hpp"
@@ -261,3 +264,67 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, EveryScene,
                            for (char& c : s) if (c == '/') c = '_';
                            return s;
                          });
+
+// `penumbra bake -o LIT.glb` writes glTF 2.0 binary that tinygltf loads back: one triangle
+// primitive with as many vertices and elements as the PLY bake of the same scene and
+// options, COLOR_0 the PLY's linear radiance clamped to [0, 1], drawn unlit
+// (KHR_materials_unlit); read_lit_glb returns the PLY's record.
+TEST(GlobalIllumination, BakeWritesGltfBinary) {
+  const fs::path dir = test_dir();
+  const std::string glb = (dir / "single.glb").string(), ply = (dir / "single_for_glb.ply").string();
+  const std::string args = kScenes + "single_occluder.gltf --elements 1500 --solve-elements 600 --quiet -o ";
+  ASSERT_EQ(run("bake " + args + glb), 0);
+  ASSERT_EQ(run("bake " + args + ply), 0);
+  const LitPly ref = read_lit_ply(ply);
+
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, glb)) << err;
+  ASSERT_EQ(model.meshes.size(), 1u);
+  ASSERT_EQ(model.meshes[0].primitives.size(), 1u);
+  const tinygltf::Primitive& prim = model.meshes[0].primitives[0];
+  EXPECT_EQ(prim.mode, TINYGLTF_MODE_TRIANGLES);
+  ASSERT_TRUE(prim.attributes.count("POSITION") && prim.attributes.count("COLOR_0") && prim.attributes.count("NORMAL"));
+  EXPECT_NE(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_materials_unlit"),
+            model.extensionsUsed.end());
+  ASSERT_GE(prim.material, 0);
+  EXPECT_TRUE(model.materials[prim.material].extensions.count("KHR_materials_unlit"));
+  const tinygltf::Accessor& color = model.accessors[prim.attributes.at("COLOR_0")];
+  const tinygltf::Accessor& position = model.accessors[prim.attributes.at("POSITION")];
+  const tinygltf::Accessor& indices = model.accessors[prim.indices];
+  EXPECT_EQ(position.count, ref.positions.size());
+  EXPECT_EQ(color.count, ref.positions.size());
+  EXPECT_EQ(indices.count, 3 * ref.triangles.size());
+  ASSERT_EQ(color.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+  ASSERT_EQ(color.type, TINYGLTF_TYPE_VEC3);
+  const tinygltf::BufferView& view = model.bufferViews[color.bufferView];
+  const unsigned char* data = model.buffers[view.buffer].data.data() + view.byteOffset + color.byteOffset;
+  double brightest = 0;
+  for (size_t v = 0; v < color.count; ++v) {
+    float c[3];
+    std::memcpy(c, data + 12 * v, 12);
+    const Rgb want = ref.radiance[v];
+    ASSERT_NEAR(c[0], std::clamp(want.r, 0.0, 1.0), 1e-6 + 1e-6 * want.r) << "vertex " << v;
+    ASSERT_NEAR(c[1], std::clamp(want.g, 0.0, 1.0), 1e-6 + 1e-6 * want.g) << "vertex " << v;
+    ASSERT_NEAR(c[2], std::clamp(want.b, 0.0, 1.0), 1e-6 + 1e-6 * want.b) << "vertex " << v;
+    brightest = std::max(brightest, double(c[1]));
+  }
+  EXPECT_GT(brightest, 0);
+  const LitPly back = read_lit_glb(glb);
+  ASSERT_EQ(back.triangles, ref.triangles);
+  ASSERT_EQ(back.face, ref.face);
+  for (size_t v = 0; v < back.positions.size(); ++v) {
+    EXPECT_NEAR(back.radiance[v].g, ref.radiance[v].g, 1e-6 * (1 + ref.radiance[v].g));
+    EXPECT_NEAR(length(back.positions[v] - ref.positions[v]), 0, 1e-6 * (1 + length(ref.positions[v])));
+  }
+  // Not a bake: an error naming the file.
+  const std::string bad = (dir / "bad.glb").string();
+  std::ofstream(bad) << "glTF but not really";
+  try {
+    read_lit_glb(bad);
+    FAIL() << "a broken .glb was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.glb"), std::string::npos) << e.what();
+  }
+}

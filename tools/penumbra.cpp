@@ -22,6 +22,7 @@
 #include "penumbra/renderer/aspect_export.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/lit_gltf.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -44,8 +45,9 @@ commands:
                               direct irradiance at points on the scene's faces
   info SCENE                  faces, edges, vertices, lights, bounds after welding/merging
   mesh SCENE [-o OUT.json]    the σ-aspect graph: curves and regions per face (JSON, OBJ)
-  bake SCENE -o LIT.ply       the radiosity solution on the discontinuity mesh, as a PLY
-                              with vertex colours (any viewer; 'penumbra view --lit')
+  bake SCENE -o LIT.ply|.glb  the radiosity solution on the discontinuity mesh, as a PLY
+                              with vertex colours (any viewer; 'penumbra view --lit') or
+                              glTF binary (engines: COLOR_0 linear, KHR_materials_unlit)
   view SCENE                  interactive OpenGL view of the lit mesh (--screenshot: headless)
 
 Run 'penumbra <command> --help' for a command's options.
@@ -579,17 +581,20 @@ int cmd_info(int argc, char** argv) {
 
 }  // namespace
 
-const char* kBakeUsage = R"(usage: penumbra bake SCENE -o LIT.ply [options]
+const char* kBakeUsage = R"(usage: penumbra bake SCENE -o LIT.ply|LIT.glb [options]
 
 Computes the σ-aspect graph of every light, the discontinuity mesh of every face, the exact
 direct light at its nodes and the diffuse interreflection (radiosity/README.md), and writes
 the lit mesh as ASCII PLY: per vertex its position, normal, sRGB colour (clamped, no tone
 mapping), linear radiance and face; per element three vertex indices. Vertices are
 duplicated across contact (D0) curves so shadows stay sharp with per-vertex colours.
-'penumbra view SCENE --lit LIT.ply' shows the file without recomputing.
+With a .glb name it writes glTF 2.0 binary instead (renderer/lit_gltf.hpp): the same mesh
+as triangles, COLOR_0 the linear radiance clamped to [0, 1], KHR_materials_unlit, the
+unclamped radiance and the face in _RADIANCE and _FACE.
+'penumbra view SCENE --lit LIT.ply' (or LIT.glb) shows the file without recomputing.
 
 options:
-  -o, --output LIT.ply    output file (required)
+  -o, --output FILE       output file, .ply or .glb (required)
   --bounces N             indirect bounces: 0 = direct only, -1 = to convergence (default)
   --elements N            element budget of the baked mesh (default 20000)
   --solve-elements N      element budget of the mesh the interreflection is solved on
@@ -644,7 +649,11 @@ int cmd_bake(int argc, char** argv) {
     lit.face.push_back(f);
   }
   for (const MeshElement& e : dm.elements) lit.triangles.push_back(e.nodes);
-  write_lit_ply(a.options.at("--output"), lit);
+  const std::string& out = a.options.at("--output");
+  if (out.size() >= 4 && out.compare(out.size() - 4, 4, ".glb") == 0)
+    write_lit_glb(out, lit);  // glTF binary for engines
+  else
+    write_lit_ply(out, lit);
   if (!quiet) {
     const GlobalIlluminationStats& st = gi.stats();
     std::fprintf(stderr,

@@ -14,6 +14,7 @@
 
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/lit_gltf.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/viewer/lit_mesh_cache.hpp"
 #include "view_modes.hpp"
@@ -54,7 +55,7 @@ options:
   --bounces N             indirect bounces of the radiosity solution: -1 to convergence
                           (default), 0 = direct light only (no radiosity solve)
   --gi-elements N         element budget of the radiosity solve (default 4000)
-  --lit LIT.ply           show this baked lit mesh ('penumbra bake SCENE -o LIT.ply')
+  --lit LIT.ply|LIT.glb   show this baked lit mesh ('penumbra bake SCENE -o LIT.ply')
                           instead of computing one: no graph, no solve, no curves
   --cache FILE            reuse the lit mesh (and the curves) in FILE when it matches the scene
                           file (size and modification time) and the options; otherwise
@@ -240,7 +241,7 @@ ViewOptions parse_options(int argc, char** argv) {
 // A baked lit mesh (penumbra bake) as the viewer's LitMesh: vertices and elements grouped
 // by face, as UniformMesh keeps them.
 LitMesh lit_mesh_from_ply(const Scene& scene, const std::string& path) {
-  const LitPly ply = read_lit_ply(path);
+  const LitPly ply = read_lit_mesh(path);  // .glb or PLY
   const size_t faces = scene.mesh.faces.size();
   for (size_t v = 0; v < ply.face.size(); ++v)
     if (ply.face[v] < 0 || size_t(ply.face[v]) >= faces)
