@@ -60,6 +60,7 @@ double kernel_weight(Vec3 x, Vec3 n, Vec3 y, Vec3 ny) {
 // Kronecker-sequence coordinate pair).
 struct SurfaceSample {
   Vec3 p, n;
+  int leaf = -1;  ///< the hierarchy leaf it lies on
 };
 
 SurfaceSample area_sample(const Hierarchy& h, const Polyhedra& polyhedra, const DiscontinuityMesh& mesh, int node,
@@ -74,7 +75,8 @@ SurfaceSample area_sample(const Hierarchy& h, const Polyhedra& polyhedra, const 
   double b2 = std::fmod(0.5 + 0.5698402909980532 * (k + 1) + 0.3 * node, 1.0);
   if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
   const Triangle t = triangle(mesh, e);
-  return {(1 - b1 - b2) * t.a + b1 * t.b + b2 * t.c, polyhedra.faces[mesh.elements[e].face].normal};
+  return {(1 - b1 - b2) * t.a + b1 * t.b + b2 * t.c, polyhedra.faces[mesh.elements[e].face].normal,
+          h.leaf_of_element[e]};
 }
 
 // Stratified points of a triangle: centroids of its 4^level midpoint subdivisions.
@@ -96,12 +98,17 @@ struct Visibility01 {
   int rays = 0;
 };
 
-// The kernel-weighted fraction of shadow rays from points of r to points of s that
-// arrive: from r's centroid when r is a leaf (where its gather is evaluated) or when
+// The fraction of the transport F·R̄(s) that arrives: over shadow rays from points of r to
+// points y of s, Σ K·R(y)·v / Σ K·R(y), K the point kernel, v 1 for a ray that arrives,
+// R(y) the exitance of the leaf y lies on (the plain kernel-weighted fraction when s sends
+// nothing yet). Weighting by R(y) matters for a group: R̄(s) already averages in its dark
+// parts (the floor under a box), which must not count again as blocked rays (that loses
+// f·(1 − f) of the light of a group a fraction f of which is hidden). Rays go from r's centroid when r is a leaf (where its gather is evaluated) or when
 // `spread_origins` is false, else from 4 area samples; to s's stratified points when s is
 // a leaf, else to 4 area samples.
 Visibility01 link_visibility(const Hierarchy& h, const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
-                             const Visibility& visibility, int r, int s, int samples, bool spread_origins) {
+                             const Visibility& visibility, const std::vector<double>& exitance, int r, int s,
+                             int samples, bool spread_origins) {
   const HierarchyNode &R = h.nodes[r], &S = h.nodes[s];
   const double offset = 1e-6 * polyhedra.diagonal(), lift = 1e-5 * polyhedra.diagonal();
   SurfaceSample origins[4];
@@ -113,19 +120,23 @@ Visibility01 link_visibility(const Hierarchy& h, const Polyhedra& polyhedra, con
   }
   std::vector<Vec3> pts;
   std::vector<Vec3> normals;
+  std::vector<double> weight_r;  // R(y) / R̄(s)
   if (S.leaf()) {
     const Triangle t = triangle(mesh, S.element);
     stratified_points(t.a, t.b, t.c, samples >= 16 ? 2 : samples >= 4 ? 1 : 0, pts);
     normals.assign(pts.size(), S.axis);
+    weight_r.assign(pts.size(), 1.0);
   } else {
+    const double mean = exitance[s];
     for (int k = 0; k < 4; ++k) {
       const SurfaceSample q = area_sample(h, polyhedra, mesh, s, k, 4);
       pts.push_back(q.p);
       normals.push_back(q.n);
+      weight_r.push_back(mean > 0 ? exitance[q.leaf] / mean : 1.0);
     }
   }
   Visibility01 out;
-  double seen = 0, total = 0;
+  double seen = 0, total = 0, plain_seen = 0, plain_total = 0;
   int hits = 0, misses = 0;
   Vec3 targets[16];
   float arrive[16];
@@ -140,16 +151,18 @@ Visibility01 link_visibility(const Hierarchy& h, const Polyhedra& polyhedra, con
     out.rays += count;
     for (int i = 0; i < count; ++i) {
       if (w[i] <= 0) continue;
-      total += w[i];
+      total += w[i] * weight_r[i];
+      plain_total += w[i];
+      if (arrive[i] > 0.5f) plain_seen += w[i];
       if (arrive[i] > 0.5f) {
-        seen += w[i];
+        seen += w[i] * weight_r[i];
         ++hits;
       } else {
         ++misses;
       }
     }
   }
-  out.fraction = total > 0 ? seen / total : 1.0;
+  out.fraction = total > 0 ? seen / total : plain_total > 0 ? plain_seen / plain_total : 1.0;
   out.partial = hits > 0 && misses > 0;
   return out;
 }
@@ -212,7 +225,7 @@ struct Refiner {
       // its visibility: rays from the receiver's centroid only (one packet) for it, from
       // points spread over the receiver otherwise.
       const double power = R.area * source * est.form_factor;
-      v = link_visibility(h, polyhedra, mesh, visibility, r, s, samples, power > 0.1 * tau);
+      v = link_visibility(h, polyhedra, mesh, visibility, exitance, r, s, samples, power > 0.1 * tau);
       rays += v.rays;
       if (can_split && v.partial && power > tau) return split(r, s);
     }
