@@ -21,6 +21,7 @@
 
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/render.hpp"
 
@@ -30,8 +31,10 @@ namespace {
 
 const char* kUsage = R"(usage: bench_gi [options] [SCENE...]
 
-Speed against error of exact, radiosity (discontinuity and uniform meshes) and Monte
-Carlo, for direct light and full global illumination. Default scenes: scenes/cornell.gltf,
+Speed against error of exact, radiosity (discontinuity and uniform meshes; the all-pairs
+and the hierarchical solve: exact-hier, radiosity-hier) and Monte Carlo, for direct light
+and full global illumination; per row the relative RMS, the mean relative pixel error and
+the bias against the reference. Default scenes: scenes/cornell.gltf,
 scenes/boxes_on_floor.glb, scenes/single_occluder.gltf.
 
 options:
@@ -42,6 +45,15 @@ options:
                   the sampling of shadow edges inside pixels stays below the methods' own
                   error; the reference and mc use their own counts)
   --direct-only   only the direct-light comparison (cheap at large sizes)
+  --reference F   the global-illumination reference of the first scene from F (an EXR
+                  written by an earlier run with --save-reference); its noise is then
+                  unknown (printed as 0)
+  --save-reference F  write the first scene's reference to F
+  --gi-only       skip the direct-light rows
+  --compare IMG   only print IMG's errors against --reference (first scene's mask) and exit
+  --max-elements N  skip exact/radiosity settings above N elements
+  --methods LIST  only these global-illumination rows (comma-separated: mc, exact,
+                  exact-hier, radiosity, radiosity-uniform, radiosity-hier)
   --quick         fewer and cheaper settings (a smoke run)
 )";
 
@@ -82,6 +94,24 @@ double relative_rms(const Image& a, const Image& ref, const std::vector<char>& m
   return n && sum > 0 ? std::sqrt(se / n) / (sum / n) : 0;
 }
 
+// Mean over the masked pixels of |a − ref| / ref, and the bias Σ(a − ref) / Σ ref
+// (luminance; pixels with ref ≤ 0 are left out of the mean).
+std::pair<double, double> mean_relative_error_and_bias(const Image& a, const Image& ref, const std::vector<char>& mask) {
+  double rel = 0, diff = 0, sum = 0;
+  long n = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    const double r = luminance(&ref.rgb[3 * i]), d = luminance(&a.rgb[3 * i]) - r;
+    diff += d;
+    sum += r;
+    if (r > 0) {
+      rel += std::fabs(d) / r;
+      ++n;
+    }
+  }
+  return {n ? rel / n : 0, sum > 0 ? diff / sum : 0};
+}
+
 Image average(const Image& a, const Image& b) {
   Image out(a.width, a.height);
   for (size_t i = 0; i < a.rgb.size(); ++i) out.rgb[i] = 0.5f * (a.rgb[i] + b.rgb[i]);
@@ -92,8 +122,10 @@ Image average(const Image& a, const Image& b) {
 
 int main(int argc, char** argv) {
   int size = 64, ref_spp = 4096, spp = 256;
-  bool quick = false, direct_only = false;
-  std::string csv = "speed_error.csv";
+  bool quick = false, direct_only = false, gi_only = false;
+  std::string csv = "speed_error.csv", reference_in, reference_out, compare;
+  size_t max_elements = 1000000;
+  std::string methods = "mc,exact,exact-hier,radiosity,radiosity-uniform,radiosity-hier";
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
@@ -108,17 +140,37 @@ int main(int argc, char** argv) {
     else if (s == "--spp") spp = std::atoi(value().c_str());
     else if (s == "--quick") quick = true;
     else if (s == "--direct-only") direct_only = true;
+    else if (s == "--gi-only") gi_only = true;
+    else if (s == "--reference") reference_in = value();
+    else if (s == "--save-reference") reference_out = value();
+    else if (s == "--compare") compare = value();
+    else if (s == "--max-elements") max_elements = size_t(std::atol(value().c_str()));
+    else if (s == "--methods") methods = "," + value() + ",";
     else if (s.rfind("--", 0) == 0) { std::fprintf(stderr, "bench_gi: unknown option %s\n\n%s", s.c_str(), kUsage); return 2; }
     else scenes.push_back(s);
   }
+  methods = "," + methods + ",";
+  auto wanted = [&](const std::string& m) { return methods.find("," + m + ",") != std::string::npos; };
   if (size < 8 || ref_spp < 16) { std::fprintf(stderr, "bench_gi: --size ≥ 8 and --ref-spp ≥ 16\n"); return 2; }
   if (scenes.empty())
     scenes = {"scenes/cornell.gltf", "scenes/boxes_on_floor.glb", "scenes/single_occluder.gltf"};
+  if (!compare.empty()) {
+    if (reference_in.empty()) { std::fprintf(stderr, "bench_gi: --compare needs --reference\n"); return 2; }
+    const Scene scene = load_gltf(scenes.front());
+    const Image img = read_image(compare), ref = read_image(reference_in);
+    if (img.width != ref.width || img.height != ref.height) { std::fprintf(stderr, "bench_gi: sizes differ\n"); return 1; }
+    const std::vector<char> mask = interior_mask(scene, ref.width, ref.height);
+    const auto [mre, bias] = mean_relative_error_and_bias(img, ref, mask);
+    std::printf("%s: relative RMS %.3e, mean relative error %.3f%%, bias %+.3f%%\n", compare.c_str(),
+                relative_rms(img, ref, mask), 100 * mre, 100 * bias);
+    return 0;
+  }
   std::ofstream out(csv);
   if (!out) { std::fprintf(stderr, "bench_gi: cannot write %s\n", csv.c_str()); return 1; }
-  out << "scene,light,method,setting,seconds,relative_rms_error,elements,spp,reference_noise\n";
-  std::printf("%-16s %-6s %-18s %-22s %9s %10s %9s\n", "scene", "light", "method", "setting", "seconds", "rel. RMS",
-              "elements");
+  out << "scene,light,method,setting,seconds,relative_rms_error,elements,spp,reference_noise,mean_relative_error,"
+         "bias\n";
+  std::printf("%-16s %-6s %-18s %-26s %9s %10s %9s %9s %9s\n", "scene", "light", "method", "setting", "seconds",
+              "rel. RMS", "mean rel.", "bias", "elements");
 
   for (const std::string& path : scenes) {
     Scene scene;
@@ -139,18 +191,24 @@ int main(int argc, char** argv) {
       return std::pair<Image, double>(std::move(img),
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
+    const Image* current_ref = nullptr;  // the rows' mean relative error and bias are against it
+    const Image* last = nullptr;
     auto row = [&](const char* light, const char* method, const std::string& setting, double secs, double err,
                    size_t elements, int spp, double noise) {
-      std::printf("%-16s %-6s %-18s %-22s %9.3f %10.2e %9zu\n", name.c_str(), light, method, setting.c_str(), secs, err,
-                  elements);
+      std::pair<double, double> mb{0, 0};
+      if (current_ref && last) mb = mean_relative_error_and_bias(*last, *current_ref, mask);
+      std::printf("%-16s %-6s %-18s %-26s %9.3f %10.2e %8.3f%% %+8.3f%% %9zu\n", name.c_str(), light, method,
+                  setting.c_str(), secs, err, 100 * mb.first, 100 * mb.second, elements);
       std::fflush(stdout);
       out << name << "," << light << "," << method << "," << setting << "," << secs << "," << err << "," << elements
-          << "," << spp << "," << noise << "\n";
+          << "," << spp << "," << noise << "," << mb.first << "," << mb.second << "\n";
+      last = nullptr;
     };
 
     // Direct light: the brute force is exact; every method sees the same 16 camera samples.
     const int direct_spp = 16;
     RenderParams p = base;
+    if (!gi_only) {
     p.spp = direct_spp;
     p.bounces = 0;
     p.method = RenderMethod::bruteforce;
@@ -168,6 +226,7 @@ int main(int argc, char** argv) {
       row("direct", "mc", std::to_string(ls) + " light samples", t, relative_rms(img, direct_ref, mask), 0,
           direct_spp, 0);
     }
+    }
 
     if (direct_only) continue;
     // Global illumination: the reference from two independent halves (their difference
@@ -175,44 +234,71 @@ int main(int argc, char** argv) {
     p = base;
     p.method = RenderMethod::mc;
     p.spp = quick ? 256 : ref_spp / 2;
-    p.seed = 1001;
-    const auto [half_a, ta] = run(p);
-    p.seed = 2002;
-    const auto [half_b, tb] = run(p);
-    const Image gi_ref = average(half_a, half_b);
-    const double ref_noise = 0.5 * relative_rms(half_a, half_b, mask);
-    row("gi", "mc", "reference " + std::to_string(2 * p.spp) + " spp", ta + tb, 0, 0, 2 * p.spp, ref_noise);
+    Image gi_ref;
+    double ref_noise = 0;
+    if (!reference_in.empty() && &path == &scenes.front()) {
+      gi_ref = read_image(reference_in);
+      if (gi_ref.width != size || gi_ref.height != size) {
+        std::fprintf(stderr, "bench_gi: %s is not %dx%d\n", reference_in.c_str(), size, size);
+        return 1;
+      }
+      row("gi", "mc", "reference from " + reference_in, 0, 0, 0, 0, 0);
+    } else {
+      p.seed = 1001;
+      const auto [half_a, ta] = run(p);
+      p.seed = 2002;
+      const auto [half_b, tb] = run(p);
+      gi_ref = average(half_a, half_b);
+      ref_noise = 0.5 * relative_rms(half_a, half_b, mask);
+      row("gi", "mc", "reference " + std::to_string(2 * p.spp) + " spp", ta + tb, 0, 0, 2 * p.spp, ref_noise);
+      if (!reference_out.empty() && &path == &scenes.front()) write_image(gi_ref, reference_out);
+    }
+    current_ref = &gi_ref;
     for (int s : quick ? std::vector<int>{16, 64} : std::vector<int>{4, 16, 64, 256, 1024}) {
+      if (!wanted("mc")) break;
       RenderParams q = base;
       q.method = RenderMethod::mc;
       q.spp = s;
       const auto [img, t] = run(q);
+      last = &img;
       row("gi", "mc", std::to_string(s) + " spp", t, relative_rms(img, gi_ref, mask), 0, s, ref_noise);
     }
-    for (size_t elements : quick ? std::vector<size_t>{1000} : std::vector<size_t>{500, 1000, 2000, 4000, 8000}) {
-      RenderParams q = base;
-      q.method = RenderMethod::exact;
-      q.spp = spp;
-      q.elements = q.solve_elements = elements;
-      q.mesh_tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
-      RenderStats st;
-      const auto [img, t] = run(q, &st);
-      row("gi", "exact", std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp,
-          ref_noise);
-    }
-    for (bool uniform : {false, true})
+    for (RadiositySolver solver : {RadiositySolver::all_pairs, RadiositySolver::hierarchical})
+      for (size_t elements : quick ? std::vector<size_t>{1000}
+                             : solver == RadiositySolver::all_pairs ? std::vector<size_t>{500, 1000, 2000, 4000, 8000}
+                                                                    : std::vector<size_t>{1000, 4000, 16000, 64000}) {
+        if (elements > max_elements || !wanted(solver == RadiositySolver::hierarchical ? "exact-hier" : "exact")) continue;
+        RenderParams q = base;
+        q.method = RenderMethod::exact;
+        q.spp = spp;
+        q.elements = q.solve_elements = elements;
+        q.mesh_tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
+        q.solver = solver;
+        RenderStats st;
+        const auto [img, t] = run(q, &st);
+        last = &img;
+        row("gi", solver == RadiositySolver::hierarchical ? "exact-hier" : "exact",
+            std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp, ref_noise);
+      }
+    for (int variant : {0, 1, 2})  // all-pairs, uniform all-pairs, hierarchical
       for (size_t elements : quick ? std::vector<size_t>{2000} : std::vector<size_t>{1000, 4000, 16000, 32000}) {
+        if (elements > max_elements ||
+            !wanted(variant == 1 ? "radiosity-uniform" : variant == 2 ? "radiosity-hier" : "radiosity"))
+          continue;
         RenderParams q = base;
         q.method = RenderMethod::radiosity;
         q.spp = spp;
-        q.uniform_mesh = uniform;
+        q.uniform_mesh = variant == 1;
         q.elements = elements;
-        q.solve_elements = std::min<size_t>(elements, 4000);
+        q.solver = variant == 2 ? RadiositySolver::hierarchical : RadiositySolver::all_pairs;
+        // The hierarchical solve is linear in the elements: it solves on the shading mesh.
+        q.solve_elements = variant == 2 ? elements : std::min<size_t>(elements, 4000);
         q.mesh_tolerance = 1e-4;
         RenderStats st;
         const auto [img, t] = run(q, &st);
-        row("gi", uniform ? "radiosity-uniform" : "radiosity", std::to_string(elements) + " elements", t,
-            relative_rms(img, gi_ref, mask), st.elements, spp, ref_noise);
+        last = &img;
+        row("gi", variant == 1 ? "radiosity-uniform" : variant == 2 ? "radiosity-hier" : "radiosity",
+            std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp, ref_noise);
       }
   }
   std::printf("wrote %s\n", csv.c_str());

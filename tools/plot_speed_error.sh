@@ -12,7 +12,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scenes=$(tail -n +2 "$csv" | cut -d, -f1 | awk '!seen[$0]++')
 n=$(echo "$scenes" | wc -l)
-methods="exact radiosity radiosity-uniform mc"
+methods="exact exact-hier radiosity radiosity-uniform radiosity-hier mc"
 # One data file per scene, light and method, in the order of the settings (the references
 # left out; an error of 0 drawn
 # at 1e-15, the floor of the plot).
