@@ -46,6 +46,8 @@ done
       if [ -s "$tmp/$s.$light.noise" ]; then
         plot="$plot$sep $(cat "$tmp/$s.$light.noise") with lines dt 2 lc rgb 'gray' title 'reference noise'"
       fi
+      # A light with no rows (bench_gi --gi-only or --direct-only): an empty panel.
+      [ "$plot" = "plot" ] && plot="plot [1:10] [1e-3:1] NaN notitle"
       echo "$plot"
     done
   done
