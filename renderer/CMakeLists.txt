@@ -15,6 +15,7 @@ add_library(penumbra_renderer
   src/path_tracer.cpp
   src/global_illumination.cpp
   src/lit_ply.cpp
+  src/lit_gltf.cpp
   src/random_boxes.cpp
   src/box_stack.cpp
   src/point_csv.cpp

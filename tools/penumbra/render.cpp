@@ -58,6 +58,10 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
                    st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
                                      : "",
                    st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
+    if (st.elements && p.solver == RadiositySolver::hierarchical)
+      std::fprintf(stderr, "  hierarchical: %lld links (%.1f per element), %zu elements gathered per shading point\n",
+                   st.links, double(st.links) / double(st.solve_elements ? st.solve_elements : st.elements),
+                   st.point_gather_elements);
     std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
   }
 }
@@ -77,6 +81,9 @@ int run(const RenderOptions& o) {
   p.visibility_samples = o.gi.visibility_samples;
   p.mesh_tolerance = o.gi.mesh_tolerance;
   p.uniform_mesh = o.gi.uniform_mesh;
+  parse_radiosity_solver(o.gi.solver, p.solver);  // IsMember checked the name
+  p.link_tolerance = o.gi.link_tolerance;
+  p.point_gather_threshold = o.gi.point_gather;
   parse_render_method(o.method, p.method);  // IsMember checked the name
   p.construction = o.construction == "sweep" ? Construction::sweep : Construction::reference;
   p.progress = !o.quiet;

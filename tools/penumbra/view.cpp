@@ -97,7 +97,7 @@ Command add_view(CLI::App& app) {
   cmd->add_option("--lit", o.lit,
                   "show this baked lit mesh ('penumbra bake SCENE -o LIT.ply')\n"
                   "instead of computing one: no graph, no solve, no curves")
-      ->type_name("LIT.ply")
+      ->type_name("LIT.ply|LIT.glb")
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? "--lit needs a file name" : ""; }, ""));
   cmd->add_option("--cache", o.cache,
                   "reuse the lit mesh (and the curves) in FILE when it matches the scene\n"

@@ -12,6 +12,7 @@
 
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/lit_gltf.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/viewer/lit_mesh_cache.hpp"
 #include "view_modes.hpp"
@@ -100,7 +101,7 @@ namespace {
 // A baked lit mesh (penumbra bake) as the viewer's LitMesh: vertices and elements grouped
 // by face, as UniformMesh keeps them.
 LitMesh lit_mesh_from_ply(const Scene& scene, const std::string& path) {
-  const LitPly ply = read_lit_ply(path);
+  const LitPly ply = read_lit_mesh(path);  // .glb or PLY
   const size_t faces = scene.mesh.faces.size();
   for (size_t v = 0; v < ply.face.size(); ++v)
     if (ply.face[v] < 0 || size_t(ply.face[v]) >= faces)
