@@ -203,13 +203,14 @@ TEST(AspectGraph, SkewBarsAgreeOutsideTheChordBand) {
     ++points;
     if (g.distance_to_eee_curves(f, p) <= g.chord_band()) { ++in_band; continue; }
     const Backprojection bp = occ.backprojection(p, face.normal, f);
-    const bool s = structure_of(bp) == g.region(r).structure;
+    const Structure& retrieved = aspect.traversal(0)->materialized(r);
+    const bool s = structure_of(bp) == retrieved;
     same += s;
     const double full = form_factor(p, face.normal, g.light().loops);
     const double err = std::fabs(aspect.form_factor(0, p, face.normal, f) - form_factor(p, face.normal, bp.rings)) / full;
     same_f += err <= 1e-9;
     max_error = std::max(max_error, err);
-    EXPECT_TRUE(s) << "face " << f << " region " << r << ": " << to_string(g.region(r).structure) << " vs "
+    EXPECT_TRUE(s) << "face " << f << " region " << r << ": " << to_string(retrieved) << " vs "
                    << to_string(structure_of(bp));
   }
   std::printf("  skew_bars: %zu curves, %zu regions, chord band %.3g: %d of %d points in it; outside, structure "

@@ -160,7 +160,7 @@ TEST(GlobalIllumination, ZeroBouncesIsDirectLight) {
   p.width = p.height = 24;
   p.spp = 1;
   p.progress = false;
-  p.bounces = 0;
+  p.gi.solve.bounces = 0;
   p.method = RenderMethod::exact;
   const Image exact = render(scene, p);
   p.method = RenderMethod::aspect;
@@ -168,7 +168,7 @@ TEST(GlobalIllumination, ZeroBouncesIsDirectLight) {
   ASSERT_EQ(exact.rgb.size(), aspect.rgb.size());
   for (size_t i = 0; i < exact.rgb.size(); ++i) ASSERT_EQ(exact.rgb[i], aspect.rgb[i]) << "pixel value " << i;
   p.method = RenderMethod::exact;
-  p.bounces = -1;
+  p.gi.solve.bounces = -1;
   const Image full = render(scene, p);
   double direct_sum = 0, full_sum = 0;
   for (size_t i = 0; i < full.rgb.size(); ++i) {
@@ -229,7 +229,7 @@ TEST_P(EveryScene, RendersGlobalIlluminationWithoutNaN) {
   p.width = p.height = 20;
   p.spp = 1;
   p.progress = false;
-  p.elements = p.solve_elements = 800;
+  p.gi.mesh.max_elements = p.gi.solve_elements = 800;
   for (RenderMethod m : {RenderMethod::exact, RenderMethod::radiosity}) {
     p.method = m;
     RenderStats st;
@@ -240,7 +240,7 @@ TEST_P(EveryScene, RendersGlobalIlluminationWithoutNaN) {
       sum += img.rgb[i];
     }
     EXPECT_GT(st.elements, 0u);
-    EXPECT_LE(st.solve_elements ? st.solve_elements : st.elements, 2 * p.solve_elements);
+    EXPECT_LE(st.solve_elements ? st.solve_elements : st.elements, 2 * p.gi.solve_elements);
     EXPECT_GE(st.absorbed_power.g, 0);
     EXPECT_LE(st.absorbed_power.g, st.emitted_power.g * (1 + 1e-6)) << "absorbed more than emitted";
     std::printf("%s %s: %zu elements, image sum %.4g, emitted %.4g, absorbed %.4g\n", GetParam(), to_string(m),

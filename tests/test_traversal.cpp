@@ -312,5 +312,5 @@ TEST(Traversal, AspectIrradianceQueries) {
               "max |ΔF| %.2g\n", ua, uc, ub, worst);
   EXPECT_LE(worst, 1e-12);
   for (size_t i = 0; i < a.graph(0).regions().size(); ++i)
-    EXPECT_EQ(canonical(a.graph(0).region(int(i)).structure), canonical(b.graph(0).region(int(i)).structure)) << i;
+    EXPECT_EQ(canonical(a.traversal(0)->materialized(int(i))), canonical(b.graph(0).region(int(i)).structure)) << i;
 }

@@ -64,7 +64,7 @@ void bench(const std::string& name, const Scene& scene, const std::vector<double
     double sum_err = 0, sum_f = 0, max_err = 0;
     for (const Query& q : pts) {
       const Vec3 n = scene.mesh.faces[q.face].normal;
-      const double f = form_factor(q.p, n, g.visible_part(q.face, q.p, n));
+      const double f = aspect.form_factor(0, q.p, n, q.face);
       const double e = std::fabs(f - q.exact);
       within += e <= 1e-9 * q.full;
       sum_err += e;
@@ -75,7 +75,7 @@ void bench(const std::string& name, const Scene& scene, const std::vector<double
     const long long eee_pieces = st.cast.curves[int(SurfaceKind::eee_light_edge)] + st.cast.curves[int(SurfaceKind::eee_scene)];
     std::printf("%-22s %9.0e %9.2e %8lld %8zu %8zu %7.2f %7.3f %7.3f | %6.1f%% %9.2g %9.2g\n", name.c_str(), tol,
                 tol * scene.mesh.diagonal(), eee_pieces, st.curves, st.regions, seconds, st.seconds_arrange,
-                st.seconds_structures, 100.0 * within / std::max<size_t>(pts.size(), 1), sum_err / std::max(sum_f, 1e-300),
+                aspect.traversal(0)->stats().seconds, 100.0 * within / std::max<size_t>(pts.size(), 1), sum_err / std::max(sum_f, 1e-300),
                 max_err);
     std::fflush(stdout);
   }

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     const int direct_spp = 16;
     RenderParams p = base;
     p.spp = direct_spp;
-    p.bounces = 0;
+    p.gi.solve.bounces = 0;
     p.method = RenderMethod::bruteforce;
     const auto [direct_ref, t_bf] = run(p);
     row("direct", "bruteforce", "reference", t_bf, 0, 0, direct_spp, 0);
@@ -182,8 +182,8 @@ int main(int argc, char** argv) {
       RenderParams q = base;
       q.method = RenderMethod::exact;
       q.spp = spp;
-      q.elements = q.solve_elements = elements;
-      q.mesh_tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
+      q.gi.mesh.max_elements = q.gi.solve_elements = elements;
+      q.gi.mesh.tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
       RenderStats st;
       const auto [img, t] = run(q, &st);
       row("gi", "exact", std::to_string(elements) + " elements", t, relative_rms(img, gi_ref, mask), st.elements, spp,
@@ -194,10 +194,10 @@ int main(int argc, char** argv) {
         RenderParams q = base;
         q.method = RenderMethod::radiosity;
         q.spp = spp;
-        q.uniform_mesh = uniform;
-        q.elements = elements;
-        q.solve_elements = std::min<size_t>(elements, 4000);
-        q.mesh_tolerance = 1e-4;
+        q.gi.uniform_mesh = uniform;
+        q.gi.mesh.max_elements = elements;
+        q.gi.solve_elements = std::min<size_t>(elements, 4000);
+        q.gi.mesh.tolerance = 1e-4;
         RenderStats st;
         const auto [img, t] = run(q, &st);
         row("gi", uniform ? "radiosity-uniform" : "radiosity", std::to_string(elements) + " elements", t,

@@ -433,8 +433,6 @@ std::vector<RegionCrossing> AspectGraph::crossings() const {
   return out;
 }
 
-void AspectGraph::set_structure(int region, Structure s) { regions_[region].structure = std::move(s); }
-
 std::vector<Ring> AspectGraph::visible_part(int face, Vec3 p, Vec3 n) const {
   const int r = locate(face, p);
   if (r < 0) return {};

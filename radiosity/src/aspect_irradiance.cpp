@@ -11,33 +11,27 @@ AspectIrradiance::AspectIrradiance(const Polyhedra& mesh, const std::vector<Area
 
 AspectIrradiance::AspectIrradiance(const Polyhedra& mesh, const std::vector<AreaLight>& lights,
                                    const AspectIrradianceOptions& options)
-    : lights_(lights), materialize_(options.materialize || !options.traversal) {
+    : lights_(lights) {
   graphs_.reserve(lights.size());
   for (const AreaLight& light : lights) {
     AspectGraphOptions go;
     go.brute_force_structures = !options.traversal;
     go.eee = options.eee;
-    graphs_.emplace_back(mesh, light.polygon, go);
+    graphs_.push_back(std::make_unique<AspectGraph>(mesh, light.polygon, go));
     if (!options.traversal) continue;
     TraversalOptions to;
     to.check = options.check;
     to.keep_materialized = options.materialize;
-    auto t = std::make_unique<BackprojectionTraversal>(graphs_.back(), to);
-    const TraversalStats& st = t->stats();
-    graphs_.back().set_traversal_stats(st.seconds, st.fallbacks, st.bytes_traversal, st.bytes_materialized);
-    if (options.materialize) {
-      auto structures = t->take_materialized();
-      for (size_t i = 0; i < structures.size(); ++i) graphs_.back().set_structure(int(i), std::move(structures[i]));
-    }
-    traversals_.push_back(std::move(t));
+    traversals_.push_back(std::make_unique<BackprojectionTraversal>(*graphs_.back(), to));
   }
 }
 
+std::vector<Ring> AspectIrradiance::visible_part(size_t k, Vec3 p, Vec3 n, int face) const {
+  return k < traversals_.size() ? traversals_[k]->visible_part(face, p, n) : graphs_[k]->visible_part(face, p, n);
+}
+
 double AspectIrradiance::form_factor(size_t k, Vec3 p, Vec3 n, int face) const {
-  if (materialize_) return penumbra::form_factor(p, n, graphs_[k].visible_part(face, p, n));
-  const int r = graphs_[k].locate(face, p);
-  if (r < 0) return 0;
-  return penumbra::form_factor(p, n, instantiate(traversals_[k]->structure(r), graphs_[k].light(), graphs_[k].mesh(), p, n));
+  return penumbra::form_factor(p, n, visible_part(k, p, n, face));
 }
 
 Rgb AspectIrradiance::irradiance(Vec3 p, Vec3 n, int face) const {

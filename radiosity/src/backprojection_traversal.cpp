@@ -1401,7 +1401,8 @@ bool BackprojectionTraversal::rebuild(const std::vector<Feature>& fs, Structure&
   return true;
 }
 
-BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options) {
+BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options)
+    : graph_(&graph) {
   const auto t_start = Clock::now();
   const Polyhedra& mesh = graph.mesh();
   const LightPolygon& L = graph.light();
@@ -1933,6 +1934,13 @@ Structure BackprojectionTraversal::structure(int id) const {
   Structure s;
   from_tree(id, s);
   return s;
+}
+
+std::vector<Ring> BackprojectionTraversal::visible_part(int face, Vec3 p, Vec3 n) const {
+  const int r = graph_->locate(face, p);
+  if (r < 0) return {};
+  if (has_materialized()) return instantiate(materialized_[r], graph_->light(), graph_->mesh(), p, n);
+  return instantiate(structure(r), graph_->light(), graph_->mesh(), p, n);
 }
 
 }  // namespace penumbra

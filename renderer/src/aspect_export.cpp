@@ -18,7 +18,8 @@ Json point(Vec3 p) { return Json::array({p.x, p.y, p.z}); }
 // Compact, one value a line (a curve, a region), so that the file reads as the graph does.
 std::string compact(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace); }
 
-void write_face(std::ostream& out, const Polyhedra& mesh, const AspectGraph& g, int f) {
+void write_face(std::ostream& out, const Polyhedra& mesh, const BackprojectionTraversal& t, int f) {
+  const AspectGraph& g = t.graph();
   Json polygon = Json::array();
   for (const auto& loop : mesh.faces[f].loops) {
     Json l = Json::array();
@@ -42,7 +43,7 @@ void write_face(std::ostream& out, const Polyhedra& mesh, const AspectGraph& g, 
   first = true;
   for (const Region& r : g.regions()) {
     if (r.face != f) continue;
-    const Json region = {{"id", r.id}, {"sample", point(r.sample)}, {"structure", to_string(r.structure)}};
+    const Json region = {{"id", r.id}, {"sample", point(r.sample)}, {"structure", to_string(t.region_structure(r.id))}};
     out << (first ? "\n" : ",\n") << "            " << compact(region);
     first = false;
   }
@@ -51,11 +52,11 @@ void write_face(std::ostream& out, const Polyhedra& mesh, const AspectGraph& g, 
 
 }  // namespace
 
-void write_aspect_json(std::ostream& out, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
-                       const std::vector<int>& lights) {
+void write_aspect_json(std::ostream& out, const Scene& scene,
+                       const std::vector<const BackprojectionTraversal*>& traversals, const std::vector<int>& lights) {
   out << "{\n  \"scene\": " << compact(scene.path) << ",\n  \"lights\": [\n";
-  for (size_t k = 0; k < graphs.size(); ++k) {
-    const AspectGraph& g = *graphs[k];
+  for (size_t k = 0; k < traversals.size(); ++k) {
+    const AspectGraph& g = traversals[k]->graph();
     const AspectStats& st = g.stats();
     const Json stats = {{"lit_faces", st.lit_faces},
                         {"curves", st.curves},
@@ -69,9 +70,9 @@ void write_aspect_json(std::ostream& out, const Scene& scene, const std::vector<
       if (!g.lit(f)) continue;
       if (!first) out << ",\n";
       first = false;
-      write_face(out, scene.mesh, g, f);
+      write_face(out, scene.mesh, *traversals[k], f);
     }
-    out << "\n      ]\n    }" << (k + 1 < graphs.size() ? "," : "") << "\n";
+    out << "\n      ]\n    }" << (k + 1 < traversals.size() ? "," : "") << "\n";
   }
   out << "  ]\n}\n";
 }

@@ -114,6 +114,19 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   locator_ = std::make_unique<MeshLocator>(scene.mesh, mesh_);
 }
 
+SceneLight light_scene(const Scene& scene, const RayTracer& tracer, const GlobalIlluminationParams* gi,
+                       const std::function<bool()>& proceed) {
+  SceneLight light;
+  auto t0 = std::chrono::steady_clock::now();
+  light.direct = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+  light.seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!gi || (proceed && !proceed())) return light;
+  t0 = std::chrono::steady_clock::now();
+  light.interreflection = std::make_unique<GlobalIllumination>(scene, tracer, *light.direct, *gi);
+  light.seconds_interreflection = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return light;
+}
+
 Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const {
   std::array<double, 3> b;
   const int e = locator_->locate(face, p, b);

@@ -79,10 +79,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const RayTracer tracer(scene.mesh);
   const PinholeCamera camera(scene.camera, width, height);
   std::unique_ptr<DirectIrradianceOracle> oracle;
-  std::unique_ptr<AspectIrradiance> aspect;
-  std::unique_ptr<GlobalIllumination> gi;
+  SceneLight light;
   std::unique_ptr<PathTracer> tracer_mc;
-  double seconds_graph = 0;
   const RenderMethod method = params.method;
   const bool needs_graph =
       method == RenderMethod::aspect || method == RenderMethod::exact || method == RenderMethod::radiosity;
@@ -92,23 +90,17 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
   }
   if (needs_graph) {
-    const auto t0 = std::chrono::steady_clock::now();
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
-    seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {
-    GlobalIlluminationParams gp;
-    gp.mesh.max_elements = params.elements ? params.elements : method == RenderMethod::exact ? 4000 : 20000;
-    gp.solve_elements = params.solve_elements;
-    gp.mesh.tolerance = params.mesh_tolerance;
-    gp.uniform_mesh = params.uniform_mesh;
-    gp.solve.bounces = params.bounces;
-    gp.solve.visibility_samples = params.visibility_samples;
+    GlobalIlluminationParams gp = params.gi;
+    if (!gp.mesh.max_elements) gp.mesh.max_elements = method == RenderMethod::exact ? 4000 : 20000;
     gp.progress = params.progress;
-    gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
+    const bool interreflection =
+        (method == RenderMethod::exact && gp.solve.bounces != 0) || method == RenderMethod::radiosity;
+    light = light_scene(scene, tracer, interreflection ? &gp : nullptr);
   }
+  const AspectIrradiance* aspect = light.direct.get();
+  const GlobalIllumination* gi = light.interreflection.get();
   PathParams path_params;
-  path_params.max_bounces = params.bounces;
+  path_params.max_bounces = params.gi.solve.bounces;
   path_params.light_samples = std::max(1, params.light_samples);
   if (method == RenderMethod::mc) tracer_mc = std::make_unique<PathTracer>(scene, tracer);
 
@@ -195,7 +187,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     stats->camera_rays = (long long)width * height * spp;
     stats->shading_points = shading_points;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
-    stats->seconds_graph = seconds_graph;
+    stats->seconds_graph = light.seconds_graph;
     path_stats.combine_each([&](const PathStats& ps) {
       stats->paths += ps.paths;
       stats->path_rays += ps.rays;

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "command.hpp"
-#include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
@@ -19,26 +18,20 @@ namespace {
 struct BakeOptions {
   std::string scene, output;
   bool quiet = false;
-  GiOptions gi;
+  /// The command line's defaults: 20000 baked elements, mesh tolerance 0.005.
+  GlobalIlluminationParams gi = gi_params(20000, 0.005);
 };
 
 int run(const BakeOptions& o) {
-  GlobalIlluminationParams gp;
-  gp.solve.bounces = o.gi.bounces;
-  gp.mesh.max_elements = o.gi.elements;
-  gp.solve_elements = o.gi.solve_elements;
-  gp.mesh.tolerance = o.gi.mesh_tolerance;
-  gp.uniform_mesh = o.gi.uniform_mesh;
-  gp.solve.visibility_samples = o.gi.visibility_samples;
+  GlobalIlluminationParams gp = o.gi;
   gp.progress = !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
   const Scene scene = load_scene(o.scene, o.quiet);
   if (scene.lights.empty()) throw InputError(o.scene + ": the scene has no emissive material, so nothing is lit");
   const RayTracer tracer(scene.mesh);
-  const auto tg = std::chrono::steady_clock::now();
-  const AspectIrradiance direct(scene.mesh, scene.lights);
-  const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tg).count();
-  const GlobalIllumination gi(scene, tracer, direct, gp);
+  const SceneLight light = light_scene(scene, tracer, &gp);
+  const double graph_s = light.seconds_graph;
+  const GlobalIllumination& gi = *light.interreflection;
   const DiscontinuityMesh& dm = gi.mesh();
   LitPly lit;
   lit.comments.push_back("penumbra bake " + o.scene);
@@ -76,7 +69,6 @@ int run(const BakeOptions& o) {
 
 Command add_bake(CLI::App& app) {
   auto o = std::make_shared<BakeOptions>();
-  o->gi.elements = 20000;
   CLI::App* cmd = app.add_subcommand(
       "bake", "the radiosity solution on the discontinuity mesh, as a PLY\nwith vertex colours (any viewer; "
               "'penumbra view --lit')");

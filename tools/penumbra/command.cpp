@@ -21,11 +21,11 @@ Scene load_scene(const std::string& path, bool quiet) {
 
 int cores() { return tbb::this_task_arena::max_concurrency(); }
 
-void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_help) {
-  cmd.add_option("--bounces", g.bounces, "indirect bounces: 0 = direct light only, -1 = to convergence\n(default -1)")
+void add_gi_options(CLI::App& cmd, GlobalIlluminationParams& g, const std::string& elements_help) {
+  cmd.add_option("--bounces", g.solve.bounces, "indirect bounces: 0 = direct light only, -1 = to convergence\n(default -1)")
       ->type_name("N")
       ->check(CLI::Range(-1, 1000));
-  cmd.add_option("--elements", g.elements, "element budget of the shading mesh (default: " + elements_help)
+  cmd.add_option("--elements", g.mesh.max_elements, "element budget of the shading mesh (default: " + elements_help)
       ->type_name("N")
       ->check(CLI::Range(size_t(10), size_t(10000000)));
   cmd.add_option("--solve-elements", g.solve_elements,
@@ -33,14 +33,14 @@ void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_hel
                  "gets one final gather")
       ->type_name("N")
       ->check(CLI::Range(size_t(10), size_t(10000000)));
-  cmd.add_option("--mesh-tolerance", g.mesh_tolerance,
+  cmd.add_option("--mesh-tolerance", g.mesh.tolerance,
                  "refine the mesh until linear interpolation of the direct light\nis within T of its maximum "
                  "(default 0.005)")
       ->type_name("T")
       ->check(CLI::Range(1e-6, 1.0));
   cmd.add_flag("--uniform-mesh", g.uniform_mesh,
                "a uniform mesh of the same budget instead of the discontinuity\nmesh (for comparison)");
-  cmd.add_option("--visibility-samples", g.visibility_samples,
+  cmd.add_option("--visibility-samples", g.solve.visibility_samples,
                  "shadow rays per node-element pair in the form factors: 1, 4, 16\n(default 4)")
       ->type_name("N")
       ->check(CLI::IsMember({1, 4, 16}));

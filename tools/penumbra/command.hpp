@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 namespace penumbra::cli {
@@ -39,18 +40,10 @@ Scene load_scene(const std::string& path, bool quiet);
 /// The threads TBB runs parallel work on (what "N cores" in the statistics means).
 int cores();
 
-/// The interreflection options `render` and `bake` share.
-struct GiOptions {
-  int bounces = -1;
-  size_t elements = 0, solve_elements = 4000;
-  double mesh_tolerance = 0.005;
-  bool uniform_mesh = false;
-  int visibility_samples = 4;
-};
-
-/// Registers --bounces, --elements, --solve-elements, --mesh-tolerance, --uniform-mesh and
-/// --visibility-samples on `cmd`, bound to `g`; `elements_help` says what --elements
+/// The interreflection options `render` and `bake` share: registers --bounces, --elements,
+/// --solve-elements, --mesh-tolerance, --uniform-mesh and --visibility-samples on `cmd`,
+/// bound to `g` (whose values are the defaults); `elements_help` says what --elements
 /// defaults to for this command.
-void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_help);
+void add_gi_options(CLI::App& cmd, GlobalIlluminationParams& g, const std::string& elements_help);
 
 }  // namespace penumbra::cli

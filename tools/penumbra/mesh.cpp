@@ -26,16 +26,17 @@ struct MeshOptions {
   bool stats = false, quiet = false;
 };
 
-void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
-                 const std::vector<TraversalStats>& traversal_stats, const std::vector<int>& lights, double secs) {
+void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<const BackprojectionTraversal*>& traversals,
+                 const std::vector<int>& lights, double secs) {
   std::fprintf(stderr, "penumbra: σ-aspect graph of %s, %zu light(s), %.3f s on %d cores\n", o.scene.c_str(),
                lights.size(), secs, cores());
   std::fprintf(stderr,
                "  EV curves: exact segments; EEE curves: polylines, chord tolerance %.3g (1e-6 x diagonal);"
                " snap-rounding pixel %.3g (power of two <= 1e-9 x diagonal)\n",
                EeeParams{}.chord_tolerance * scene.mesh.diagonal(), snap_pixel(scene.mesh.diagonal()));
-  for (size_t i = 0; i < graphs.size(); ++i) {
-    const AspectStats& st = graphs[i]->stats();
+  for (size_t i = 0; i < traversals.size(); ++i) {
+    const AspectStats& st = traversals[i]->graph().stats();
+    const TraversalStats& ts = traversals[i]->stats();
     std::fprintf(stderr,
                  "  light %d: %zu lit faces, %zu curves, %zu regions, %zu arrangement vertices, %zu edges, "
                  "%zu dangling curve ends\n",
@@ -49,8 +50,7 @@ void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<con
                  "    EEE critical parameters (where a surface's landing may change, each stretch sampled): %lld\n",
                  st.cast.critical_parameters);
     std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
-                 st.seconds_arrange, st.seconds_structures);
-    const TraversalStats& ts = traversal_stats[i];
+                 st.seconds_arrange, ts.seconds);
     std::fprintf(stderr,
                  "    structures by traversal: %zu roots (oracle), %zu derived across curves, %zu fallbacks "
                  "(%.2f%%); storage %zu bytes in the interval tree vs %zu materialized (%.2fx)\n",
@@ -73,9 +73,10 @@ int run(const MeshOptions& o) {
   } else {
     for (size_t k = 0; k < scene.lights.size(); ++k) lights.push_back(int(k));
   }
-  std::vector<std::unique_ptr<AspectGraph>> owned;
-  std::vector<const AspectGraph*> graphs;
-  std::vector<TraversalStats> traversal_stats;
+  std::vector<std::unique_ptr<AspectGraph>> graphs;
+  std::vector<std::unique_ptr<BackprojectionTraversal>> owned;
+  std::vector<const BackprojectionTraversal*> traversals;
+  std::vector<const AspectGraph*> graph_list;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k : lights) {
     // One bar per stage that has many steps (arrangements per face, structures per region).
@@ -96,16 +97,11 @@ int run(const MeshOptions& o) {
     // connected part of a face and at fallbacks), as `render --method aspect` has them.
     AspectGraphOptions go;
     go.brute_force_structures = false;
-    owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, go, progress));
+    graphs.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, go, progress));
     if (bar) bar->finish();
-    AspectGraph& graph = *owned.back();
-    BackprojectionTraversal traversal(graph);
-    const TraversalStats& ts = traversal.stats();
-    graph.set_traversal_stats(ts.seconds, ts.fallbacks, ts.bytes_traversal, ts.bytes_materialized);
-    traversal_stats.push_back(ts);
-    auto structures = traversal.take_materialized();
-    for (size_t i = 0; i < structures.size(); ++i) graph.set_structure(int(i), std::move(structures[i]));
-    graphs.push_back(&graph);
+    owned.push_back(std::make_unique<BackprojectionTraversal>(*graphs.back()));
+    traversals.push_back(owned.back().get());
+    graph_list.push_back(graphs.back().get());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool want_json = !o.output.empty() || (o.obj.empty() && !o.stats);
@@ -113,17 +109,17 @@ int run(const MeshOptions& o) {
     if (!o.output.empty()) {
       std::ofstream out(o.output);
       if (!out) throw InputError(o.output + ": cannot write");
-      write_aspect_json(out, scene, graphs, lights);
+      write_aspect_json(out, scene, traversals, lights);
     } else {
-      write_aspect_json(std::cout, scene, graphs, lights);
+      write_aspect_json(std::cout, scene, traversals, lights);
     }
   }
   if (!o.obj.empty()) {
     std::ofstream out(o.obj);
     if (!out) throw InputError(o.obj + ": cannot write");
-    write_curves_obj(out, graphs, lights);
+    write_curves_obj(out, graph_list, lights);
   }
-  if (o.stats) print_stats(o, scene, graphs, traversal_stats, lights, secs);
+  if (o.stats) print_stats(o, scene, traversals, lights, secs);
   return 0;
 }
 

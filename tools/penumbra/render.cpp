@@ -15,7 +15,7 @@ struct RenderOptions {
   int width = 256, height = 0, spp = 4, light_samples = 1;
   unsigned long long seed = 1;
   bool quiet = false;
-  GiOptions gi;
+  RenderParams params;  ///< its interreflection options bound to the command line
 };
 
 void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& scene, const Image& img,
@@ -31,7 +31,7 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
   if (p.method == RenderMethod::mc) {
     std::fprintf(stderr, ", paths %lld, rays %lld + shadow rays %lld (%d per light per vertex), %s bounces\n",
                  st.paths, st.path_rays, st.shadow_rays, p.light_samples,
-                 p.bounces < 0 ? "unbounded (Russian roulette)" : std::to_string(p.bounces).c_str());
+                 p.gi.solve.bounces < 0 ? "unbounded (Russian roulette)" : std::to_string(p.gi.solve.bounces).c_str());
   } else if (p.method == RenderMethod::bruteforce) {
     std::fprintf(stderr, ", occluder faces per point-light: %.2f tested, %.2f projected; %.1f%% needed Booleans\n",
                  double(st.backprojection.faces_tested) / std::max(1LL, st.backprojection.queries),
@@ -44,7 +44,7 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
       std::fprintf(stderr,
                    "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "
                    "power emitted %.4g, absorbed %.4g (green)\n",
-                   p.uniform_mesh ? "uniform" : "discontinuity", st.seconds_mesh, st.elements, st.nodes,
+                   p.gi.uniform_mesh ? "uniform" : "discontinuity", st.seconds_mesh, st.elements, st.nodes,
                    st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
                                      : "",
                    st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
@@ -53,18 +53,12 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
 }
 
 int run(const RenderOptions& o) {
-  RenderParams p;
+  RenderParams p = o.params;
   p.width = o.width;
   p.height = o.height;
   p.spp = o.spp;
   p.light_samples = o.light_samples;
   p.seed = o.seed;
-  p.bounces = o.gi.bounces;
-  p.elements = o.gi.elements;
-  p.solve_elements = o.gi.solve_elements;
-  p.visibility_samples = o.gi.visibility_samples;
-  p.mesh_tolerance = o.gi.mesh_tolerance;
-  p.uniform_mesh = o.gi.uniform_mesh;
   parse_render_method(o.method, p.method);  // IsMember checked the name
   p.progress = !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -108,7 +102,7 @@ Command add_render(CLI::App& app) {
                   "bruteforce: direct light only, exact visible light per point")
       ->type_name("M")
       ->check(CLI::IsMember({"exact", "radiosity", "mc", "aspect", "bruteforce"}));
-  add_gi_options(*cmd, o->gi,
+  add_gi_options(*cmd, o->params.gi,
                  "4000 for exact,\nwhere it carries only the smooth indirect light; 20000 for radiosity)");
   cmd->add_option("--light-samples", o->light_samples, "mc: light samples per light at every path vertex (default 1)")
       ->type_name("N")

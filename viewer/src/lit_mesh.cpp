@@ -145,26 +145,26 @@ LitMesh compute_lit_mesh(const Scene& scene, const LitMeshParams& params, LitMes
   const DirectIrradianceOracle oracle(scene.mesh, scene.lights);
   // The indirect light: the σ-aspect graphs (also the curves overlay), the mesh and the
   // radiosity solve, as `render --method exact` has them.
-  std::unique_ptr<AspectIrradiance> graphs;
+  SceneLight light;
   std::unique_ptr<RayTracer> tracer;
-  std::unique_ptr<GlobalIllumination> gi;
   if (params.bounces != 0 && !scene.lights.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    graphs = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
-    lit.graph_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (watcher) watcher->graphs_done = int(scene.lights.size());
-    if (watcher && watcher->cancel) return lit;
-    const auto t1 = std::chrono::steady_clock::now();
     tracer = std::make_unique<RayTracer>(scene.mesh);
     GlobalIlluminationParams gp;
     gp.mesh.max_elements = params.gi_elements;
     gp.solve_elements = params.gi_elements;
     gp.solve.bounces = params.bounces;
     gp.progress = params.progress;
-    gi = std::make_unique<GlobalIllumination>(scene, *tracer, *graphs, gp);
-    lit.gi_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    lit.gi_elements = gi->mesh().elements.size();
+    light = light_scene(scene, *tracer, &gp, [&] {
+      if (watcher) watcher->graphs_done = int(scene.lights.size());
+      return !(watcher && watcher->cancel);
+    });
+    lit.graph_seconds = light.seconds_graph;
+    if (!light.interreflection) return lit;  // cancelled
+    lit.gi_seconds = light.seconds_interreflection;
+    lit.gi_elements = light.interreflection->mesh().elements.size();
   }
+  const AspectIrradiance* graphs = light.direct.get();
+  const GlobalIllumination* gi = light.interreflection.get();
   lit.direct.assign(nv, Rgb{});
   Progress bar("lit mesh: " + std::to_string(nv) + " vertices", (long long)nv, params.progress);
   std::atomic<int> nonfinite{0};

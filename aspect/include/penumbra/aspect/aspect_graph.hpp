@@ -22,7 +22,10 @@ namespace penumbra {
 struct Region {
   int id = -1;
   int face = -1;
-  Vec3 sample;          ///< a point strictly inside, where the structure was computed
+  Vec3 sample;          ///< a point strictly inside, where structures are computed
+  /// The oracle's structure at `sample` when the graph was built with
+  /// brute_force_structures; empty otherwise (BackprojectionTraversal retrieves them,
+  /// radiosity/backprojection_traversal.hpp).
   Structure structure;
 };
 
@@ -34,19 +37,14 @@ struct AspectStats {
   /// missed by more than the snap pixel, or the curve it ends on was not cast) that joins
   /// the regions on its two sides around its end.
   size_t dangling_ends = 0;
-  double seconds_cast = 0, seconds_arrange = 0, seconds_structures = 0;
-  /// Set when the structures came from the Gigus–Canny–Seidel traversal
-  /// (radiosity/backprojection_traversal.hpp; seconds_structures is then its time).
-  bool structures_by_traversal = false;
-  size_t structure_fallbacks = 0;      ///< regions beyond the first per face that needed the oracle
-  size_t bytes_structures_tree = 0;    ///< the traversal's interval-tree storage
-  size_t bytes_structures_materialized = 0;  ///< every region's Structure
+  double seconds_cast = 0, seconds_arrange = 0;
+  double seconds_structures = 0;  ///< the brute-force structures (0 without them)
 };
 
 struct AspectGraphOptions {
   /// Compute every region's structure by the brute-force oracle at its sample point. Off:
-  /// structures stay empty until set_structure (the Gigus–Canny–Seidel traversal,
-  /// radiosity/backprojection_traversal.hpp, retrieves them from one region per face).
+  /// structures stay empty; the Gigus–Canny–Seidel traversal
+  /// (radiosity/backprojection_traversal.hpp) retrieves them from one region per face.
   bool brute_force_structures = true;
   /// EEE casting: samples and the polylines' chord tolerance (tools/bench_chords measures
   /// what the tolerance costs in time and in irradiance error).
@@ -81,8 +79,10 @@ class AspectGraph {
   const AspectStats& stats() const { return stats_; }
   const LightPolygon& light() const { return light_; }
 
-  /// The visible rings at p (on `face`, normal n): locate, then instantiate the region's
-  /// structure at p — no brute force per query. Empty for unlit faces.
+  /// The visible rings at p (on `face`, normal n) from the graph's own brute-force
+  /// structures: locate, then instantiate the region's structure at p. Empty for unlit
+  /// faces. A graph built without them is queried through its traversal
+  /// (BackprojectionTraversal::visible_part).
   std::vector<Ring> visible_part(int face, Vec3 p, Vec3 n) const;
 
   /// Pairs of regions (lower id first, each pair once) that share an arrangement edge: the
@@ -92,17 +92,6 @@ class AspectGraph {
   /// neighbours() with, for each pair, the curves of the arrangement edges they share:
   /// crossing from a to b crosses exactly those curves.
   std::vector<RegionCrossing> crossings() const;
-
-  /// Replaces a region's structure (e.g. one retrieved by the traversal).
-  void set_structure(int region, Structure s);
-  /// Records how the structures were retrieved (see AspectStats).
-  void set_traversal_stats(double seconds, size_t fallbacks, size_t bytes_tree, size_t bytes_materialized) {
-    stats_.structures_by_traversal = true;
-    stats_.seconds_structures = seconds;
-    stats_.structure_fallbacks = fallbacks;
-    stats_.bytes_structures_tree = bytes_tree;
-    stats_.bytes_structures_materialized = bytes_materialized;
-  }
 
   const Polyhedra& mesh() const { return mesh_; }
 

@@ -15,7 +15,7 @@ namespace penumbra {
 struct AspectIrradianceOptions {
   /// Structures by the traversal (false: the graph's brute force at every region).
   bool traversal = true;
-  /// Keep every region's structure in the graph (region(i).structure, the fastest query);
+  /// Keep every region's structure materialized in the traversal (the fastest query);
   /// false: queries retrieve the structure from the traversal's interval tree.
   bool materialize = true;
   /// Check every retrieved structure against the brute force (TraversalStats::mismatches).
@@ -33,18 +33,20 @@ class AspectIrradiance {
   Rgb irradiance(Vec3 p, Vec3 n, int face) const;
   double form_factor(size_t light, Vec3 p, Vec3 n, int face) const;
 
-  const AspectGraph& graph(size_t light) const { return graphs_[light]; }
+  const AspectGraph& graph(size_t light) const { return *graphs_[light]; }
   size_t light_count() const { return graphs_.size(); }
   /// The traversal of light k (null when built with traversal = false).
   const BackprojectionTraversal* traversal(size_t light) const {
     return light < traversals_.size() ? traversals_[light].get() : nullptr;
   }
+  /// The visible rings of light k at p: through the traversal, or the graph's own
+  /// brute-force structures when built without one.
+  std::vector<Ring> visible_part(size_t light, Vec3 p, Vec3 n, int face) const;
 
  private:
   std::vector<AreaLight> lights_;
-  std::vector<AspectGraph> graphs_;
+  std::vector<std::unique_ptr<AspectGraph>> graphs_;  // stable addresses: the traversals point at them
   std::vector<std::unique_ptr<BackprojectionTraversal>> traversals_;
-  bool materialize_ = true;
 };
 
 }  // namespace penumbra

@@ -77,16 +77,22 @@ struct TraversalStats {
 class BackprojectionTraversal {
  public:
   /// Retrieves the structure of every region of `graph` (built with or without its own
-  /// brute-force structures; they are not read).
+  /// brute-force structures; they are not read). The graph must outlive the traversal.
   explicit BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options = {});
+
+  const AspectGraph& graph() const { return *graph_; }
 
   /// Region `id`'s structure (canonical form) by a stabbing query in the interval tree.
   Structure structure(int id) const;
   /// The materialized structure (only while keep_materialized).
   const Structure& materialized(int id) const { return materialized_[id]; }
   bool has_materialized() const { return !materialized_.empty(); }
-  /// Moves the materialized structures out (e.g. into AspectGraph::set_structure).
-  std::vector<Structure> take_materialized() { return std::move(materialized_); }
+  /// Region `id`'s structure: the materialized one when kept, else by a stabbing query.
+  Structure region_structure(int id) const { return has_materialized() ? materialized_[id] : structure(id); }
+
+  /// The visible rings at p (on `face`, normal n): locate p's region in the graph and
+  /// instantiate its structure at p — no brute force per query. Empty for unlit faces.
+  std::vector<Ring> visible_part(int face, Vec3 p, Vec3 n) const;
 
   /// The region's index in the walk (the preorder of the spanning tree).
   uint32_t walk_index(int id) const { return uint32_t(preorder_[id]); }
@@ -101,6 +107,7 @@ class BackprojectionTraversal {
   // The feature table, bit-packed: per feature the indices of a, b and c among the distinct
   // generators (c = their count for none) and k, at the widths the largest need (a few
   // hundred generators: 4 bytes a feature instead of 16).
+  const AspectGraph* graph_;
   std::vector<uint32_t> generators_;  ///< packed generators, sorted
   BitVector features_;
   unsigned generator_bits_ = 1, occurrence_bits_ = 1;

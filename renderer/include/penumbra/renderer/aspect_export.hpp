@@ -5,14 +5,16 @@
 #include <ostream>
 #include <vector>
 #include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 namespace penumbra {
 
-/// `graphs[k]` is the graph of scene.lights[lights[k]]. Numbers are written as the shortest
-/// decimal that reads back to the same double; a number that is not finite as null.
-void write_aspect_json(std::ostream& out, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
-                       const std::vector<int>& lights);
+/// `traversals[k]` holds the graph of scene.lights[lights[k]] and its regions' structures.
+/// Numbers are written as the shortest decimal that reads back to the same double; a
+/// number that is not finite as null.
+void write_aspect_json(std::ostream& out, const Scene& scene,
+                       const std::vector<const BackprojectionTraversal*>& traversals, const std::vector<int>& lights);
 
 /// Every curve as an OBJ line element, grouped by light ("g light_K") and order
 /// ("usemtl D0|D1|D2").

@@ -30,6 +30,15 @@ struct GlobalIlluminationParams {
   bool progress = true;
 };
 
+/// The parameters with this shading budget and refinement tolerance, the rest at their
+/// defaults (the command line's defaults are 0.005, tighter than MeshParams').
+inline GlobalIlluminationParams gi_params(size_t max_elements, double tolerance) {
+  GlobalIlluminationParams p;
+  p.mesh.max_elements = max_elements;
+  p.mesh.tolerance = tolerance;
+  return p;
+}
+
 struct GlobalIlluminationStats {
   double seconds_mesh = 0;        ///< both meshes
   MeshStats mesh;                 ///< the shading mesh
@@ -66,5 +75,21 @@ class GlobalIllumination {
 
 /// Per-face surface properties for the solver from the scene's materials.
 std::vector<SurfaceMaterial> surface_materials(const Scene& scene);
+
+/// The scene's light as every shading path builds it (render, the viewer's lit mesh,
+/// `penumbra bake`): per light the σ-aspect graph and the traversal of its regions'
+/// structures (exact direct light), then, when interreflection is asked for, the meshes and
+/// the radiosity solve on them.
+struct SceneLight {
+  std::unique_ptr<AspectIrradiance> direct;
+  std::unique_ptr<GlobalIllumination> interreflection;  ///< null when not asked for or stopped
+  double seconds_graph = 0;   ///< the graphs and their traversals
+  double seconds_interreflection = 0;  ///< the meshes and the solve
+};
+
+/// Graph → traversal → mesh → solve. `gi` null: the graphs only. `proceed`, when given, is
+/// asked once the graphs stand; false stops before the solve (a cancelled viewer).
+SceneLight light_scene(const Scene& scene, const RayTracer& tracer, const GlobalIlluminationParams* gi,
+                       const std::function<bool()>& proceed = {});
 
 }  // namespace penumbra

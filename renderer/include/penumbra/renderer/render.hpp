@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -31,15 +32,13 @@ struct RenderParams {
   int height = 0;              ///< 0: from the camera's aspect ratio, else square
   int spp = 4;                 ///< samples per pixel (stratified)
   RenderMethod method = RenderMethod::exact;
-  int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
+  /// exact, radiosity: the interreflection. gi.solve.bounces is every method's indirect
+  /// bounces (-1 to convergence, 0 direct only; mc: the path length). gi.mesh.max_elements
+  /// 0: the method's budget, 4000 for exact (the mesh only carries the smooth indirect
+  /// light there), 20000 for radiosity (it carries everything). gi.progress follows
+  /// `progress`.
+  GlobalIlluminationParams gi = gi_params(0, 0.005);
   int light_samples = 1;       ///< mc: light samples per light at every path vertex
-  /// exact/radiosity: element budget of the shading mesh; 0: 4000 for exact (the mesh only
-  /// carries the smooth indirect light there), 20000 for radiosity (it carries everything)
-  size_t elements = 0;
-  size_t solve_elements = 4000;///< exact/radiosity: budget of the mesh the interreflection is solved on
-  double mesh_tolerance = 0.005;///< exact/radiosity: refinement tolerance (relative light error)
-  bool uniform_mesh = false;   ///< exact/radiosity: a uniform mesh instead (for comparison)
-  int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
   uint64_t seed = 1;
   bool progress = true;
 };
