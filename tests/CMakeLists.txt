@@ -1,14 +1,36 @@
 # Unit and property tests (GoogleTest) and image regressions (idiff), run by ctest.
+#
+# Labels: `ctest -L fast` runs every case that took under 12 s while five builds shared this
+# 2-core machine (191 cases, 302 s of test time there, so well under 2 minutes on 2 quiet
+# cores); `ctest -L slow` runs the scale and end-to-end cases (the whole committed scene
+# set, skew_bars, random boxes, renders through the CLI, the viewer). Timeouts: 60 s for a
+# fast case, about twice its measured time (under that load) for a slow one.
 include(GoogleTest)
 
-# One executable per concept; each test case is registered with ctest by name.
+# One executable per concept; each test case is registered with ctest by name, labelled
+# fast, except the cases listed after SLOW as "Suite.Case=timeout_seconds", labelled slow.
 function(penumbra_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "" "SLOW")
+  add_executable(${name} ${name}.cpp ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE penumbra_renderer GTest::gtest GTest::gtest_main TBB::tbb)
   target_compile_definitions(${name} PRIVATE
     PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PENUMBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(slow_cases "")
+  foreach(entry IN LISTS T_SLOW)
+    string(REPLACE "=" ";" pair "${entry}")
+    list(GET pair 0 case)
+    list(GET pair 1 seconds)
+    add_test(NAME ${case} COMMAND ${name} --gtest_filter=${case})
+    set_tests_properties(${case} PROPERTIES LABELS slow TIMEOUT ${seconds})
+    list(APPEND slow_cases ${case})
+  endforeach()
+  if(slow_cases)
+    list(JOIN slow_cases ":" filter)
+    gtest_discover_tests(${name} TEST_FILTER "-${filter}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast TIMEOUT 60)
+  endif()
 endfunction()
 
 penumbra_test(test_lambert)
@@ -17,14 +39,24 @@ penumbra_test(test_loader)
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)
-penumbra_test(test_snap_rounding)
-penumbra_test(test_aspect_graph)
+penumbra_test(test_snap_rounding SLOW SnapRounding.EqualsCgalSnapRounding=60)
+penumbra_test(test_aspect_graph SLOW AspectGraph.EveryHardSceneBuildsWithoutNaN=700
+              AspectGraph.SkewBarsAgreeOutsideTheChordBand=120)
 penumbra_test(test_eee)
-penumbra_test(test_traversal)
-penumbra_test(test_discontinuity_mesh)
+penumbra_test(test_traversal SLOW Traversal.SkewBars=600 Traversal.RandomBoxes40=240)
+target_include_directories(test_traversal PRIVATE ${PROJECT_SOURCE_DIR}/radiosity/src)  # its internals
+penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByElementEdges=240
+              DiscontinuityMesh.ElementsArePositiveAndCounterClockwise=240
+              DiscontinuityMesh.ElementAreasSumToFaceAreaOnEveryScene=240
+              DiscontinuityMesh.LocatorFindsContainingElement=180)
 penumbra_test(test_path_tracer)
-penumbra_test(test_radiosity)
-penumbra_test(test_global_illumination)
+penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=60)
+penumbra_test(test_global_illumination SLOW
+              CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
+              GlobalIllumination.BakeWritesAReadablePly=90
+              GlobalIllumination.CornellIrradianceMatchesPathTracer=90
+              GlobalIllumination.ZeroBouncesIsDirectLight=60
+              GlobalIllumination.DiscontinuityMeshResolvesShadowsBetterThanUniform=60)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
@@ -61,4 +93,8 @@ add_test(NAME Regression.CornellExactGlobalIllumination
 add_test(NAME Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/irradiance_methods.sh $<TARGET_FILE:penumbra>
           ${PROJECT_SOURCE_DIR}/scenes/single_occluder.gltf ${PROJECT_BINARY_DIR}/test-irradiance)
+# Renders through the CLI: 13–24 s each under the shared load.
+set_tests_properties(Regression.CornellDirectBruteForce Regression.CornellMonteCarloMatchesBruteForce
+  Regression.CornellAspectMatchesBruteForce Regression.CornellExactGlobalIllumination
+  Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo PROPERTIES LABELS slow TIMEOUT 60)
 add_subdirectory(viewer)

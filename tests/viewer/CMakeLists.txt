@@ -17,7 +17,7 @@ function(viewer_unit_test name)
   target_compile_definitions(${name} PRIVATE
     PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PENUMBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast TIMEOUT 60)
 endfunction()
 
 viewer_unit_test(test_uniform_mesh)
@@ -49,13 +49,15 @@ foreach(case IN LISTS screenshot_cases)
     add_test(NAME viewer.${case}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
               $<TARGET_FILE:test_viewer_screenshots> --gtest_filter=${case})
+    # Each starts the tool under a virtual X server: 12–79 s under the shared load.
     set_tests_properties(viewer.${case} PROPERTIES
       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1"
-      TIMEOUT 600)
+      TIMEOUT 180)
   else()
     add_test(NAME viewer.${case}
       COMMAND ${CMAKE_COMMAND}
               "-DMESSAGE=xvfb-run not found: the viewer's screenshot tests need a virtual X server (Debian: apt-get install xvfb xauth), then re-run cmake"
               -P ${CMAKE_CURRENT_SOURCE_DIR}/fail.cmake)
   endif()
+  set_tests_properties(viewer.${case} PROPERTIES LABELS slow)
 endforeach()
