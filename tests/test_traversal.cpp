@@ -224,7 +224,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
     EXPECT_EQ(t.mismatches, 0u) << name;
     EXPECT_EQ(t.tree_mismatches, 0u) << name;
     EXPECT_EQ(t.exceptions, 0u) << name;  // the features rebuild every structure
-    EXPECT_LE(t.fallback_fraction(), 0.06) << name;
+    EXPECT_LE(t.fallback_fraction(), 0.02) << name;  // measured at most 1.47% (vertex_on_ev_plane)
     if (name == "cornell.gltf") {
       EXPECT_LE(t.fallbacks, 1u);
     }
@@ -232,10 +232,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
 }
 
 // skew_bars: thousands of EEE polyline regions. Every region's retrieved structure equals
-// the brute force at its sample — measured 0 mismatches of 9746 (253 before EEE runs were
-// sampled between critical parameters, rings touching the horizon made canonical and
-// samples put deep inside; 1 while the floor was walked whole, a 1e-8 sliver where four bar
-// edges' EEE curves meet, its sample inside the chord band). A mismatch whose sample lies
+// the brute force at its sample — measured 0 mismatches of 9746. A mismatch whose sample lies
 // in the chord band (closer to an EEE polyline than its stated distance to the conic) would
 // be the stated approximation, not a traversal error: counted apart.
 TEST(Traversal, SkewBars) {
@@ -249,21 +246,24 @@ TEST(Traversal, SkewBars) {
   EXPECT_LE(double(t.bytes_traversal), 0.1 * double(t.bytes_materialized));
 }
 
+// Fallbacks measured: 3 of 579 non-root regions (0.52%); bound 1% (the walk is
+// deterministic; the margin is for a changed scene generator).
 TEST(Traversal, RandomBoxes10) {
   const Totals t = run(random_boxes(10, 42 + 10), "random boxes 10");
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
   EXPECT_EQ(t.mismatches, 0u);
-  EXPECT_LE(t.fallback_fraction(), 0.1);
+  EXPECT_LE(t.fallback_fraction(), 0.01);
 }
 
 // The 40-box scaling scene: exact, and the interval tree against every region's structure.
+// Fallbacks measured: 37 of 7441 non-root regions (0.50%); bound 1%.
 TEST(Traversal, RandomBoxes40) {
   const Totals t = run(random_boxes(40, 42 + 40), "random boxes 40", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
   EXPECT_EQ(t.mismatches, 0u);
-  EXPECT_LE(t.fallback_fraction(), 0.1);
+  EXPECT_LE(t.fallback_fraction(), 0.01);
   // The target is 1/5. Measured 17.1 vs 152 bytes per region (0.11; 0.095 counting malloc's
   // overhead): about three features change per crossing, so ~2.8 intervals of 38 bits per
   // region (13.1 bytes), plus the feature table (1.5), the preorder index (1.6, 13 bits) and
