@@ -468,11 +468,11 @@ TEST(ManyLights, SampledLightsAgreeWithAllExactWithinTheStatedError) {
     rp.width = rp.height = 48;
     rp.spp = 4;
     rp.method = method;
-    rp.bounces = method == RenderMethod::exact ? 1 : 0;
-    rp.elements = rp.solve_elements = 400;
+    rp.gi.solve.bounces = method == RenderMethod::exact ? 1 : 0;
+    rp.gi.mesh.max_elements = rp.gi.solve_elements = 400;
     // One mesh for both runs: the discontinuity mesh follows the exact lights' curves, so
     // with fewer exact lights it would differ by its own discretisation, not by the sampling.
-    rp.uniform_mesh = true;
+    rp.gi.uniform_mesh = true;
     rp.progress = false;
     RenderStats all_stats, split_stats;
     const Image all = render(s, rp, &all_stats);

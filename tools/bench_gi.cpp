@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     RenderParams p = base;
     if (!gi_only) {
     p.spp = direct_spp;
-    p.bounces = 0;
+    p.gi.solve.bounces = 0;
     p.method = RenderMethod::bruteforce;
     const auto [direct_ref, t_bf] = run(p);
     row("direct", "bruteforce", "reference", t_bf, 0, 0, direct_spp, 0);
@@ -258,9 +258,9 @@ int main(int argc, char** argv) {
         RenderParams q = base;
         q.method = RenderMethod::exact;
         q.spp = spp;
-        q.elements = q.solve_elements = elements;
-        q.mesh_tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
-        q.solver = solver;
+        q.gi.mesh.max_elements = q.gi.solve_elements = elements;
+        q.gi.mesh.tolerance = 1e-4;  // the budget, not the tolerance, sets the element count
+        q.gi.solve.solver = solver;
         RenderStats st;
         const auto [img, t] = run(q, &st);
         last = &img;
@@ -275,12 +275,12 @@ int main(int argc, char** argv) {
         RenderParams q = base;
         q.method = RenderMethod::radiosity;
         q.spp = spp;
-        q.uniform_mesh = variant == 1;
-        q.elements = elements;
-        q.solver = variant == 2 ? RadiositySolver::hierarchical : RadiositySolver::all_pairs;
+        q.gi.uniform_mesh = variant == 1;
+        q.gi.mesh.max_elements = elements;
+        q.gi.solve.solver = variant == 2 ? RadiositySolver::hierarchical : RadiositySolver::all_pairs;
         // The hierarchical solve is linear in the elements: it solves on the shading mesh.
-        q.solve_elements = variant == 2 ? elements : std::min<size_t>(elements, 4000);
-        q.mesh_tolerance = 1e-4;
+        q.gi.solve_elements = variant == 2 ? elements : std::min<size_t>(elements, 4000);
+        q.gi.mesh.tolerance = 1e-4;
         RenderStats st;
         const auto [img, t] = run(q, &st);
         last = &img;

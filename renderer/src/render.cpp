@@ -83,10 +83,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const RayTracer tracer(scene.mesh);
   const PinholeCamera camera(scene.camera, width, height);
   std::unique_ptr<DirectIrradianceOracle> oracle;
-  std::unique_ptr<AspectIrradiance> aspect;
-  std::unique_ptr<GlobalIllumination> gi;
+  SceneLight light;
   std::unique_ptr<PathTracer> tracer_mc;
-  double seconds_graph = 0;
   const RenderMethod method = params.method;
   const bool needs_graph =
       method == RenderMethod::aspect || method == RenderMethod::exact || method == RenderMethod::radiosity;
@@ -99,27 +97,11 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const LightSplit split = split_lights(scene, needs_graph ? params.exact_lights : int(scene.lights.size()));
   std::unique_ptr<SampledLights> sampled;
   if (needs_graph) {
-    const auto t0 = std::chrono::steady_clock::now();
-    AspectIrradianceOptions ao;
-    ao.construction = params.construction;
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, split.exact_lights, ao);
-    seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!split.sampled.empty())
-      sampled = std::make_unique<SampledLights>(scene, tracer, split.sampled, params.sampled_light_samples);
-  }
-  if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {
-    GlobalIlluminationParams gp;
-    gp.mesh.max_elements = params.elements ? params.elements : method == RenderMethod::exact ? 4000 : 20000;
-    gp.solve_elements = params.solve_elements;
-    gp.mesh.tolerance = params.mesh_tolerance;
-    gp.uniform_mesh = params.uniform_mesh;
-    gp.solve.bounces = params.bounces;
-    gp.solve.visibility_samples = params.visibility_samples;
-    gp.solve.solver = params.solver;
-    gp.solve.link_tolerance = params.link_tolerance;
-    gp.point_gather_threshold = params.point_gather_threshold;
+    GlobalIlluminationParams gp = params.gi;
+    if (!gp.mesh.max_elements) gp.mesh.max_elements = method == RenderMethod::exact ? 4000 : 20000;
     gp.progress = params.progress;
-    if (sampled)
+    if (!split.sampled.empty()) {
+      sampled = std::make_unique<SampledLights>(scene, tracer, split.sampled, params.sampled_light_samples);
       gp.sampled_direct = [&](int face, Vec3 p, Vec3 n) {
         // Seeded by the node's position: the same node gets the same samples in every run.
         uint64_t bits[3];
@@ -127,10 +109,17 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
         Pcg32 rng(mix(bits[0] ^ mix(bits[1] ^ mix(bits[2] ^ params.seed))));
         return sampled->irradiance(p, n, face, rng).value;
       };
-    gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
+    }
+    const bool interreflection =
+        (method == RenderMethod::exact && gp.solve.bounces != 0) || method == RenderMethod::radiosity;
+    AspectIrradianceOptions ao;
+    ao.construction = params.construction;
+    light = light_scene(scene, tracer, split.exact_lights, ao, interreflection ? &gp : nullptr);
   }
+  const AspectIrradiance* aspect = light.direct.get();
+  const GlobalIllumination* gi = light.interreflection.get();
   PathParams path_params;
-  path_params.max_bounces = params.bounces;
+  path_params.max_bounces = params.gi.solve.bounces;
   path_params.light_samples = std::max(1, params.light_samples);
   if (method == RenderMethod::mc) tracer_mc = std::make_unique<PathTracer>(scene, tracer);
 
@@ -229,7 +218,7 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     stats->camera_rays = (long long)width * height * spp;
     stats->shading_points = shading_points;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
-    stats->seconds_graph = seconds_graph;
+    stats->seconds_graph = light.seconds_graph;
     path_stats.combine_each([&](const PathStats& ps) {
       stats->paths += ps.paths;
       stats->path_rays += ps.rays;

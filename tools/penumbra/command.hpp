@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 namespace penumbra::cli {
@@ -39,21 +40,11 @@ Scene load_scene(const std::string& path, bool quiet);
 /// The threads TBB runs parallel work on (what "N cores" in the statistics means).
 int cores();
 
-/// The interreflection options `render` and `bake` share.
-struct GiOptions {
-  int bounces = -1;
-  size_t elements = 0, solve_elements = 4000;
-  double mesh_tolerance = 0.005;
-  bool uniform_mesh = false;
-  int visibility_samples = 4;
-  std::string solver = "all-pairs";  ///< all-pairs or hierarchical
-  double link_tolerance = 1e-5;
-  double point_gather = 1e-2;
-};
-
-/// Registers --bounces, --elements, --solve-elements, --mesh-tolerance, --uniform-mesh,
-/// --visibility-samples, --solver, --link-tolerance and --point-gather on `cmd`, bound to `g`; `elements_help` says what --elements
+/// The interreflection options `render` and `bake` share: registers --bounces, --elements,
+/// --solve-elements, --mesh-tolerance, --uniform-mesh, --visibility-samples, --solver,
+/// --link-tolerance and --point-gather on `cmd`, bound to `g` (whose values are the
+/// defaults); `elements_help` says what --elements
 /// defaults to for this command.
-void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_help);
+void add_gi_options(CLI::App& cmd, GlobalIlluminationParams& g, const std::string& elements_help);
 
 }  // namespace penumbra::cli

@@ -39,6 +39,15 @@ struct GlobalIlluminationParams {
   std::function<Rgb(int face, Vec3 p, Vec3 n)> sampled_direct;
 };
 
+/// The parameters with this shading budget and refinement tolerance, the rest at their
+/// defaults (the command line's defaults are 0.005, tighter than MeshParams').
+inline GlobalIlluminationParams gi_params(size_t max_elements, double tolerance) {
+  GlobalIlluminationParams p;
+  p.mesh.max_elements = max_elements;
+  p.mesh.tolerance = tolerance;
+  return p;
+}
+
 struct GlobalIlluminationStats {
   double seconds_mesh = 0;        ///< both meshes
   MeshStats mesh;                 ///< the shading mesh
@@ -87,5 +96,29 @@ std::vector<SurfaceMaterial> surface_materials(const Scene& scene);
 /// Per element of `mesh`: the mean reflectance over it (the texture integrated, texture.hpp);
 /// empty when every face's reflectance is constant.
 std::vector<Rgb> element_reflectances(const Scene& scene, const DiscontinuityMesh& mesh);
+
+/// The scene's light as every shading path builds it (render, the viewer's lit mesh,
+/// `penumbra bake`): per light the σ-aspect graph and the traversal of its regions'
+/// structures (exact direct light), then, when interreflection is asked for, the meshes and
+/// the radiosity solve on them.
+struct SceneLight {
+  std::unique_ptr<AspectIrradiance> direct;
+  std::unique_ptr<GlobalIllumination> interreflection;  ///< null when not asked for or stopped
+  double seconds_graph = 0;   ///< the graphs and their traversals
+  double seconds_interreflection = 0;  ///< the meshes and the solve
+};
+
+/// Graph → traversal → mesh → solve, for `lights` (the ones kept exact; the rest reach the
+/// solve through gi->sampled_direct) with the graphs built by `direct`. `gi` null: the
+/// graphs only. `proceed`, when given, is asked once the graphs stand; false stops before
+/// the solve (a cancelled viewer).
+SceneLight light_scene(const Scene& scene, const RayTracer& tracer, const std::vector<AreaLight>& lights,
+                       const AspectIrradianceOptions& direct, const GlobalIlluminationParams* gi,
+                       const std::function<bool()>& proceed = {});
+/// The same for every light of the scene, graphs by the default construction.
+inline SceneLight light_scene(const Scene& scene, const RayTracer& tracer, const GlobalIlluminationParams* gi,
+                              const std::function<bool()>& proceed = {}) {
+  return light_scene(scene, tracer, scene.lights, AspectIrradianceOptions{}, gi, proceed);
+}
 
 }  // namespace penumbra
