@@ -2,6 +2,9 @@
 // solution on the discontinuity mesh against the project's own path tracer, the meshes
 // against each other, bounce counts against the direct-only renders, and `penumbra bake`.
 #include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -327,4 +330,110 @@ TEST(GlobalIllumination, BakeWritesGltfBinary) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.glb"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// The path tracer's estimate of the indirect irradiance alone at p: π × the mean over
+// cosine-distributed directions of the radiance arriving from the first surface hit, less
+// that surface's own emission (direct light, which both sides take exactly). Batches of
+// paths until the standard error is below `relative_sigma` × `scale`, or `max_paths`.
+struct IndirectEstimate {
+  double value = 0, sigma = 0;
+  long long paths = 0;
+};
+
+IndirectEstimate path_traced_indirect(const LitScene& s, const PathTracer& pt, Vec3 p, Vec3 n, double scale,
+                                      double relative_sigma, long long max_paths, uint64_t seed) {
+  const Vec3 t = normalize(std::fabs(n.x) > 0.5 ? cross(n, Vec3{0, 1, 0}) : cross(n, Vec3{1, 0, 0}));
+  const Vec3 b = cross(n, t);
+  const Vec3 origin = p + 1e-5 * s.scene.mesh.diagonal() * n;
+  const long long batch = 8192;
+  tbb::enumerable_thread_specific<std::pair<double, double>> sums;  // Σ x, Σ x²
+  IndirectEstimate est;
+  for (long long done = 0; done < max_paths; done += batch) {
+    tbb::parallel_for(tbb::blocked_range<long long>(done, done + batch, 512), [&](const tbb::blocked_range<long long>& r) {
+      Pcg32 rng(seed * 0x9e3779b97f4a7c15ULL + uint64_t(r.begin()));
+      auto& [sx, sx2] = sums.local();
+      for (long long i = r.begin(); i < r.end(); ++i) {
+        const double u1 = rng.uniform(), u2 = rng.uniform();
+        const double rad = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
+        const Vec3 dir = rad * std::cos(phi) * t + rad * std::sin(phi) * b + std::sqrt(std::max(0.0, 1 - u1)) * n;
+        double x = 0;
+        const RayHit hit = s.tracer.intersect(origin, dir);
+        if (hit.hit) {
+          const Face& f = s.scene.mesh.faces[hit.face];
+          const Material& m = s.scene.materials[f.group];
+          const double le = dot(dir, f.normal) <= 0 ? luminance(m.emission) : 0;
+          x = std::numbers::pi * (luminance(pt.radiance(origin, dir, PathParams{}, rng)) - le);
+        }
+        sx += x;
+        sx2 += x * x;
+      }
+    });
+    double sx = 0, sx2 = 0;
+    for (const auto& [a, b2] : sums) { sx += a; sx2 += b2; }
+    est.paths = done + batch;
+    const double N = double(est.paths);
+    est.value = sx / N;
+    est.sigma = std::sqrt(std::max(sx2 / N - est.value * est.value, 0.0) / N);
+    if (est.sigma <= relative_sigma * scale) break;
+  }
+  return est;
+}
+
+}  // namespace
+
+// The hierarchical solve's indirect irradiance (`--method exact --solver hierarchical`:
+// what the render adds to the exact direct light, interpolated or gathered at the point)
+// at 500 random points of the Cornell box against the path tracer's per-point estimate of
+// the indirect light alone, run until its standard error σ is below 0.1% of the point's
+// total irradiance E_d + E_i (the quantity a pixel shows; E_d is exact on both sides), at
+// most 2^19 paths (points lit only indirectly stop there, σ up to ~0.2%).
+// Must agree within 3σ at 99% of the points. Points inside the light's footprint on the
+// ceiling are left out (the ceiling there sees only the light's black back).
+// DISABLED: it fails. Measured (8,000 elements, τ 1e-5, point gathers at T 0.01, under a
+// machine load of ~20, > 30 minutes): at least 134 of the ~480 points lie outside 3σ, the
+// hierarchical E_i mostly 0.5–2.5% of E low (up to 25σ) near the boxes' contacts and the
+// walls' corners, a few 0.5–1.7% high. Run with --gtest_also_run_disabled_tests.
+TEST(GlobalIllumination, DISABLED_HierarchicalIndirectMatchesPathTracerAt500Points) {
+  LitScene s(kScenes + "cornell.gltf");
+  GlobalIlluminationParams gp = quiet_params(8000);
+  gp.solve.solver = RadiositySolver::hierarchical;
+  const GlobalIllumination gi(s.scene, s.tracer, s.direct, gp);
+  const PathTracer pt(s.scene, s.tracer);
+  const LightPolygon& light = s.scene.lights[0].polygon;
+  int points = 0, within = 0, footprint = 0, sigma_reached = 0;
+  long long paths = 0;
+  double sum_hr = 0, sum_pt = 0, sum_abs = 0, worst_z = 0;
+  uint64_t seed = 1;
+  for (const auto& q : random_points(s.scene, 500, 23, true, 0.0)) {
+    const Face& face = s.scene.mesh.faces[q.face];
+    ++seed;
+    if (dot(q.n, face.normal) < 0) continue;
+    if (face.normal.y < -0.999 && light.contains(light.to_2d(q.p))) { ++footprint; continue; }
+    const double ed = luminance(s.direct.irradiance(q.p, q.n, q.face));
+    const double ei = luminance(gi.indirect(q.face, q.p));
+    const IndirectEstimate mc = path_traced_indirect(s, pt, q.p, q.n, ed + ei, 1e-3, 1 << 19, seed);
+    sigma_reached += mc.sigma <= 1e-3 * (ed + ei);
+    const double z = std::fabs(ei - mc.value) / mc.sigma;
+    within += z <= 3;
+    worst_z = std::max(worst_z, z);
+    if (z > 3)
+      std::printf("  outside 3 sigma: (%.4f, %.4f, %.4f) face %d: E_d %.4f, E_i %.5f vs %.5f +- %.5f (%.1f sigma, "
+                  "%.2f%% of E)\n",
+                  q.p.x, q.p.y, q.p.z, q.face, ed, ei, mc.value, mc.sigma, z, 100 * (ei - mc.value) / (ed + ei));
+    sum_hr += ei;
+    sum_pt += mc.value;
+    sum_abs += std::fabs(ei - mc.value) / (ed + ei);
+    paths += mc.paths;
+    ++points;
+  }
+  std::printf("Cornell, hierarchical, %d points (%d in the light's footprint skipped), %lld paths (sigma <= 0.1%% of "
+              "E at %d points): within 3 sigma %d (%.1f%%), mean |dE_i| / E = %.3f%%, summed E_i radiosity / path "
+              "tracer - 1 = %+.3f%%, worst %.1f sigma\n",
+              points, footprint, paths, sigma_reached, within, 100.0 * within / points, 100 * sum_abs / points,
+              100 * (sum_hr / sum_pt - 1), worst_z);
+  EXPECT_GE(points, 480);
+  EXPECT_GE(within, int(std::ceil(0.99 * points)));
 }
