@@ -109,9 +109,9 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
               points, footprint, 100 * sum_abs / sum_e, within, 100 * indirect_bias);
   EXPECT_GT(points, 100);
   EXPECT_GE(within, int(0.95 * points));
-  // Measured −1.2% (146 of 146 points within 5σ + 3%, mean |difference| 1.1% of E) on the
-  // solve's mesh (D0 curves, even sizes); −2.8% when the solve mesh followed the direct
-  // light's refinement instead.
+  // Measured −0.84% (146 of 146 points within 5σ + 3%, mean |difference| 1.03% of E) on the
+  // solve's mesh (D0 curves, even sizes); −1.2% with the direct light's element means taken
+  // from the nodes; −2.8% when the solve mesh followed the direct light's refinement.
   EXPECT_LT(std::fabs(indirect_bias), 0.03);
 }
 
