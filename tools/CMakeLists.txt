@@ -12,3 +12,6 @@ target_link_libraries(bench_gi PRIVATE penumbra_renderer TBB::tbb)
 
 add_executable(bench_chords bench_chords.cpp)
 target_link_libraries(bench_chords PRIVATE penumbra_renderer TBB::tbb)
+
+add_executable(bench_adaptive bench_adaptive.cpp)
+target_link_libraries(bench_adaptive PRIVATE penumbra_renderer TBB::tbb)

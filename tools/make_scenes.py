@@ -646,6 +646,25 @@ def scene_two_lights():
     return s
 
 
+def scene_floor_box_bar():
+    """A 0.4 m box on a 4 x 4 m floor and a skew bar (1.2 x 0.05 x 0.05 m, yawed 35 degrees, one end lifted) above it under a 0.6 m square light: contact shadow, penumbrae crossing, EEE events; the adaptive-sampling benchmark's direct-light scene.
+
+    The bar is placed by a node TRS (yaw about Y, pitch about Z).  Every
+    pixel of the camera's view sees the floor, the box, the bar or the light.
+    """
+    s = Scene("floor_box_bar")
+    white = s.material("white", WHITE)
+    grey = s.material("grey", GREY)
+    s.obj("floor", floor_quad(2.0), white)
+    s.obj("box", box(-0.45, -0.05, 0.0, 0.4, -0.3, 0.1), grey)
+    q = quat_mul(quat_axis_angle(UP, 35.0), quat_axis_angle((0, 0, 1), 4.0))
+    s.obj("bar", centred_box(1.2, 0.05, 0.05), grey, translation=(0.15, 0.95, 0.1), rotation=q)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 0.6, 0.6, 2.2), light)
+    s.camera(eye=(1.3, 1.5, 2.3), target=(0.0, 0.2, 0.0))
+    return s
+
+
 def scene_edge_in_light_plane():
     """Occluder box beside the light whose top face lies exactly in the light's plane (y = 1.5) and whose top edge z = 0.25 is collinear with a light edge.
 
@@ -809,6 +828,7 @@ SCENES = [
     ("skew_bars.gltf", scene_skew_bars, "gltf"),
     ("boxes_on_floor.glb", scene_boxes_on_floor, "glb"),
     ("two_lights.gltf", scene_two_lights, "gltf+bin"),
+    ("floor_box_bar.gltf", scene_floor_box_bar, "gltf"),
     ("hard/edge_in_light_plane.gltf", scene_edge_in_light_plane, "gltf"),
     ("hard/vertex_on_ev_plane.gltf", scene_vertex_on_ev_plane, "gltf"),
     ("hard/parallel_edges.gltf", scene_parallel_edges, "gltf"),

@@ -19,4 +19,12 @@ Vec3 PinholeCamera::direction(double x, double y) const {
   return normalize(forward_ + sx * right_ + sy * up_);
 }
 
+void PinholeCamera::project(Vec3 p, double& x, double& y) const {
+  const Vec3 v = p - position_;
+  const double z = dot(v, forward_);
+  const double sx = dot(v, right_) / z, sy = dot(v, up_) / z;
+  x = 0.5 * width_ * (sx / (tan_half_ * aspect_) + 1);
+  y = 0.5 * height_ * (1 - sy / tan_half_);
+}
+
 }  // namespace penumbra

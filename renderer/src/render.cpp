@@ -10,6 +10,7 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
@@ -17,6 +18,7 @@
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/pixel_classifier.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
@@ -113,8 +115,31 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   if (method == RenderMethod::mc) tracer_mc = std::make_unique<PathTracer>(scene, tracer);
 
   const int spp = std::max(1, params.spp);
-  const int side = int(std::lround(std::sqrt(double(spp))));
-  const bool square = side * side == spp;
+  // Adaptive pixel sampling (adaptive_sampling.hpp) for the exact-shading methods.
+  const bool adaptive = params.min_spp < spp &&
+      (method == RenderMethod::exact || method == RenderMethod::aspect || method == RenderMethod::bruteforce);
+  if (adaptive && !is_square(params.min_spp))
+    throw std::invalid_argument("min_spp must be a square k*k (the k x k Gauss-Legendre rule), got " +
+                                std::to_string(params.min_spp));
+  std::vector<AspectGraph> curve_graphs;  // bruteforce: the graphs' curves only, for the classifier
+  PixelClassification classes;
+  if (adaptive) {
+    std::vector<const AspectGraph*> graphs;
+    if (aspect) {
+      for (size_t k = 0; k < aspect->light_count(); ++k) graphs.push_back(&aspect->graph(k));
+    } else {
+      AspectGraphOptions go;
+      go.brute_force_structures = false;
+      curve_graphs.reserve(scene.lights.size());
+      for (const AreaLight& light : scene.lights) curve_graphs.emplace_back(scene.mesh, light.polygon, go);
+      for (const AspectGraph& g : curve_graphs) graphs.push_back(&g);
+    }
+    const int k = int(std::lround(std::sqrt(double(params.min_spp))));
+    classes = classify_pixels(scene, tracer, camera, width, height, graphs, gauss_legendre_pixel(k));
+  }
+  const PixelSampler sampler(spp, params.min_spp, adaptive ? &classes : nullptr);
+  tbb::combinable<SamplingStats> sampling_stats;
+  std::vector<int> pixel_samples(stats ? size_t(width) * height : 0);
   std::atomic<long long> shading_points{0};
   tbb::combinable<BackprojectionStats> bp_stats;
   tbb::combinable<PathStats> path_stats;
@@ -125,6 +150,9 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& rows) {
     BackprojectionStats& local = bp_stats.local();
     PathStats& local_paths = path_stats.local();
+    SamplingStats& local_sampling = sampling_stats.local();
+    PixelPlan plan;
+    std::vector<Rgb> values;
     long long points = 0;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
@@ -133,21 +161,13 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
         const uint64_t pixel_seed = mix(params.seed * 0x100000001b3ULL + uint64_t(y) * width + x);
         Pcg32 rng(pixel_seed);
         Pcg32 light_rng(pixel_seed, 0x5851f42d4c957f2dULL);
-        // Latin-hypercube strata when spp is not a square: shuffle the y strata.
-        std::vector<int> perm(spp);
-        std::iota(perm.begin(), perm.end(), 0);
-        if (!square)
-          for (int i = spp - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % uint32_t(i + 1)]);
-        Rgb sum;
-        for (int s = 0; s < spp; ++s) {
-          double jx, jy;
-          if (square) {
-            jx = ((s % side) + rng.uniform()) / side;
-            jy = ((s / side) + rng.uniform()) / side;
-          } else {
-            jx = (s + rng.uniform()) / spp;
-            jy = (perm[s] + rng.uniform()) / spp;
-          }
+        // The pixel's sample positions (stratified, or a quadrature rule where smooth); each
+        // sample's value goes to its own slot, the sampler weighs them.
+        sampler.plan(x, y, rng, plan);
+        values.assign(plan.samples.size(), Rgb{});
+        for (size_t s = 0; s < plan.samples.size(); ++s) {
+          Rgb& sum = values[s];
+          const double jx = plan.samples[s].x, jy = plan.samples[s].y;
           const Vec3 dir = camera.direction(x + jx, y + jy);
           if (tracer_mc) {
             sum += tracer_mc->radiance(camera.position(), dir, path_params, light_rng, &local_paths);
@@ -183,7 +203,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
           }
           sum += (1.0 / std::numbers::pi) * (mat.reflectance * e);
         }
-        image.set(x, y, (1.0 / spp) * sum);
+        image.set(x, y, sampler.resolve(plan, values, local_sampling));
+        if (stats) pixel_samples[size_t(y) * width + x] = int(values.size());
       }
       progress.advance();
     }
@@ -192,7 +213,16 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   progress.finish();
   if (stats) {
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    stats->camera_rays = (long long)width * height * spp;
+    sampling_stats.combine_each([&](const SamplingStats& s) { stats->sampling.add(s); });
+    stats->sampling.adaptive = adaptive;
+    stats->sampling.seconds_classify = classes.seconds;
+    stats->sampling.classify_rays = classes.visibility_rays + classes.first_sample_rays;
+    stats->camera_rays = stats->sampling.samples;
+    stats->pixel_samples = std::move(pixel_samples);
+    stats->pixel_class.clear();
+    if (adaptive)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) stats->pixel_class.push_back(classes.at(x, y));
     stats->shading_points = shading_points;
     bp_stats.combine_each([&](const BackprojectionStats& s) { stats->backprojection.add(s); });
     stats->seconds_graph = seconds_graph;

@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/renderer/adaptive_sampling.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -29,7 +30,10 @@ bool parse_render_method(const std::string& s, RenderMethod& out);
 struct RenderParams {
   int width = 256;
   int height = 0;              ///< 0: from the camera's aspect ratio, else square
-  int spp = 4;                 ///< samples per pixel (stratified)
+  int spp = 4;                 ///< samples per pixel (stratified); adaptive: the maximum
+  /// Adaptive sampling (exact, aspect, bruteforce; adaptive_sampling.hpp) when below spp:
+  /// the samples of a smooth pixel, a square k² (the k × k Gauss–Legendre rule).
+  int min_spp = 4;
   RenderMethod method = RenderMethod::exact;
   int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
   int light_samples = 1;       ///< mc: light samples per light at every path vertex
@@ -59,6 +63,9 @@ struct RenderStats {
   double residual = 0;
   Rgb emitted_power, absorbed_power;
   long long paths = 0, path_rays = 0;          ///< mc
+  SamplingStats sampling;      ///< pixel classes, samples spent, the image's error estimate
+  std::vector<PixelClass> pixel_class;   ///< per pixel (row-major) when adaptive, else empty
+  std::vector<int> pixel_samples;        ///< per pixel: the camera samples it got
 };
 
 /// Renders the scene. Throws InputError if the scene has no light.

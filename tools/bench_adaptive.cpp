@@ -1,0 +1,182 @@
+// bench_adaptive: relMSE against time for uniform and adaptive pixel sampling.
+//
+// Per scene and image size: a converged reference — the same method with `--ref-spp`
+// uniform stratified samples per pixel (its own error is estimated from its strata and
+// printed: errors below it are not resolved) — then uniform renders at several spp and
+// adaptive renders (min-spp 4) at several maximum spp, each timed end to end (graph, mesh,
+// solve and render included, both cores). For direct light the path tracer (`mc`,
+// --bounces 0) is measured too, against the same reference, so the speed-up at equal error
+// can be read off. relMSE = Σ_pixels (L − L_ref)² / Σ_pixels L_ref² over the luminance L,
+// every pixel (edges included: the pixel integral is what is measured).
+//
+// Writes a CSV (tools/plot_adaptive.sh draws it) and prints a table.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "penumbra/renderer/gltf_loader.hpp"
+#include "penumbra/renderer/render.hpp"
+
+using namespace penumbra;
+
+namespace {
+
+const char* kUsage = R"(usage: bench_adaptive [options]
+
+relMSE against time of uniform and adaptive pixel sampling (and, for direct light, the
+path tracer) on committed scenes, against a uniform high-spp render of the same method.
+
+options:
+  --scenes LIST   comma-separated NAME:LIGHT with LIGHT direct or gi (default
+                  floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi), under --dir
+  --dir DIR       scene directory (default scenes)
+  --size WxH      image size (default 256x192)
+  --ref-spp N     uniform samples per pixel of the reference (default 1024)
+  --uniform LIST  uniform spp (default 4,16,64,256)
+  --adaptive LIST adaptive maximum spp at min-spp 4 (default 16,64,256,1024)
+  --min-spp N     smooth-pixel samples of the adaptive renders (default 4)
+  --mc LIST       path-tracer spp for direct-light scenes (default 16,64; empty: none)
+  --csv FILE      write the rows here (default adaptive.csv)
+)";
+
+double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+double relmse(const Image& a, const Image& ref) {
+  double se = 0, s2 = 0;
+  for (size_t i = 0; i < ref.rgb.size(); i += 3) {
+    const double lr = luminance(&ref.rgb[i]), d = luminance(&a.rgb[i]) - lr;
+    se += d * d;
+    s2 += lr * lr;
+  }
+  return s2 > 0 ? se / s2 : 0;
+}
+
+std::vector<int> int_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(std::atoi(item.c_str()));
+  return out;
+}
+
+[[noreturn]] void usage(const std::string& msg) {
+  std::fprintf(stderr, "bench_adaptive: %s\n\n%s", msg.c_str(), kUsage);
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene_list = "floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi", dir = "scenes";
+  std::string csv = "adaptive.csv";
+  int width = 256, height = 192, ref_spp = 1024, min_spp = 4;
+  std::vector<int> uniform = {4, 16, 64, 256}, adaptive = {16, 64, 256, 1024}, mc = {16, 64};
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(s + " needs a value");
+      return argv[++i];
+    };
+    if (s == "-h" || s == "--help") { std::fputs(kUsage, stdout); return 0; }
+    if (s == "--scenes") scene_list = value();
+    else if (s == "--dir") dir = value();
+    else if (s == "--size") {
+      if (std::sscanf(value().c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1)
+        usage("--size wants WxH");
+    } else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
+    else if (s == "--uniform") uniform = int_list(value());
+    else if (s == "--adaptive") adaptive = int_list(value());
+    else if (s == "--min-spp") min_spp = std::atoi(value().c_str());
+    else if (s == "--mc") mc = int_list(value());
+    else if (s == "--csv") csv = value();
+    else usage("unknown option " + s);
+  }
+  if (ref_spp < 1 || !is_square(min_spp)) usage("--ref-spp ≥ 1 and --min-spp a square");
+  std::ofstream out(csv);
+  if (!out) { std::fprintf(stderr, "bench_adaptive: cannot write %s\n", csv.c_str()); return 1; }
+  out << "scene,light,size,mode,spp,min_spp,seconds,samples,relmse,estimated_relmse,smooth,edge,curve,reference_noise\n";
+  std::printf("%-20s %-6s %-9s %-9s %5s %5s %8s %8s %10s %10s %6s %6s %6s\n", "scene", "light", "size", "mode", "spp",
+              "min", "seconds", "Msamples", "relMSE", "estimate", "smooth", "edge", "curve");
+
+  std::stringstream ss(scene_list);
+  std::string entry;
+  while (std::getline(ss, entry, ',')) {
+    const size_t colon = entry.find(':');
+    const std::string name = entry.substr(0, colon), light = colon == std::string::npos ? "direct" : entry.substr(colon + 1);
+    if (light != "direct" && light != "gi") usage("light must be direct or gi: " + entry);
+    Scene scene;
+    try {
+      scene = load_gltf(dir + "/" + name);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_adaptive: %s\n", e.what());
+      return 1;
+    }
+    RenderParams base;
+    base.width = width;
+    base.height = height;
+    base.progress = false;
+    base.method = light == "direct" ? RenderMethod::aspect : RenderMethod::exact;
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    auto run = [&](RenderParams p, RenderStats& st) {
+      const auto t0 = std::chrono::steady_clock::now();
+      Image img = render(scene, p, &st);
+      return std::pair<Image, double>(std::move(img),
+                                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    };
+    RenderParams rp = base;
+    rp.spp = rp.min_spp = ref_spp;  // uniform
+    RenderStats ref_st;
+    const auto [ref, t_ref] = run(rp, ref_st);
+    const double noise = ref_st.sampling.estimated_relmse();
+    auto row = [&](const char* mode, int spp, int min, double secs, const RenderStats& st, double err) {
+      const SamplingStats& s = st.sampling;
+      const double pixels = double(width) * height;
+      const double sm = s.adaptive ? s.pixels_smooth / pixels : 0, ed = s.adaptive ? s.pixels_edge / pixels : 0,
+                   cu = s.adaptive ? s.pixels_curve / pixels : 0;
+      std::printf("%-20s %-6s %-9s %-9s %5d %5d %8.3f %8.2f %10.2e %10.2e %6.3f %6.3f %6.3f\n", name.c_str(),
+                  light.c_str(), size.c_str(), mode, spp, min, secs, 1e-6 * double(st.camera_rays), err,
+                  s.estimated_relmse(), sm, ed, cu);
+      std::fflush(stdout);
+      out << name << "," << light << "," << size << "," << mode << "," << spp << "," << min << "," << secs << ","
+          << st.camera_rays << "," << err << "," << s.estimated_relmse() << "," << sm << "," << ed << "," << cu << ","
+          << noise << "\n";
+    };
+    row("reference", ref_spp, ref_spp, t_ref, ref_st, 0);
+    for (int spp : uniform) {
+      RenderParams p = base;
+      p.spp = p.min_spp = spp;
+      p.seed = 7;  // independent of the reference's samples
+      RenderStats st;
+      const auto [img, t] = run(p, st);
+      row("uniform", spp, spp, t, st, relmse(img, ref));
+    }
+    for (int spp : adaptive) {
+      RenderParams p = base;
+      p.spp = spp;
+      p.min_spp = min_spp;
+      p.seed = 7;
+      RenderStats st;
+      const auto [img, t] = run(p, st);
+      row("adaptive", spp, min_spp, t, st, relmse(img, ref));
+    }
+    if (light == "direct")
+      for (int spp : mc) {
+        RenderParams p = base;
+        p.method = RenderMethod::mc;
+        p.bounces = 0;
+        p.spp = p.min_spp = spp;
+        p.seed = 7;
+        RenderStats st;
+        const auto [img, t] = run(p, st);
+        row("mc", spp, spp, t, st, relmse(img, ref));
+      }
+  }
+  std::printf("wrote %s\n", csv.c_str());
+  return 0;
+}
