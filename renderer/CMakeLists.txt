@@ -15,6 +15,7 @@ add_library(penumbra_renderer
   src/random_boxes.cpp
   src/pixel_classifier.cpp
   src/adaptive_sampling.cpp
+  src/pixel_quadrature.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

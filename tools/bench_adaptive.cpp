@@ -100,9 +100,9 @@ int main(int argc, char** argv) {
   if (ref_spp < 1 || !is_square(min_spp)) usage("--ref-spp ≥ 1 and --min-spp a square");
   std::ofstream out(csv);
   if (!out) { std::fprintf(stderr, "bench_adaptive: cannot write %s\n", csv.c_str()); return 1; }
-  out << "scene,light,size,mode,spp,min_spp,seconds,samples,relmse,estimated_relmse,smooth,edge,curve,reference_noise\n";
-  std::printf("%-20s %-6s %-9s %-9s %5s %5s %8s %8s %10s %10s %6s %6s %6s\n", "scene", "light", "size", "mode", "spp",
-              "min", "seconds", "Msamples", "relMSE", "estimate", "smooth", "edge", "curve");
+  out << "scene,light,size,mode,spp,min_spp,seconds,samples,relmse,estimated_relmse,smooth,edge,curve,split,reference_noise\n";
+  std::printf("%-20s %-6s %-9s %-9s %5s %5s %8s %8s %10s %10s %6s %6s %6s %6s\n", "scene", "light", "size", "mode", "spp",
+              "min", "seconds", "Msamples", "relMSE", "estimate", "smooth", "edge", "curve", "split");
 
   std::stringstream ss(scene_list);
   std::string entry;
@@ -138,13 +138,13 @@ int main(int argc, char** argv) {
       const SamplingStats& s = st.sampling;
       const double pixels = double(width) * height;
       const double sm = s.adaptive ? s.pixels_smooth / pixels : 0, ed = s.adaptive ? s.pixels_edge / pixels : 0,
-                   cu = s.adaptive ? s.pixels_curve / pixels : 0;
-      std::printf("%-20s %-6s %-9s %-9s %5d %5d %8.3f %8.2f %10.2e %10.2e %6.3f %6.3f %6.3f\n", name.c_str(),
+                   cu = s.adaptive ? s.pixels_curve / pixels : 0, sp = s.adaptive ? s.pixels_split / pixels : 0;
+      std::printf("%-20s %-6s %-9s %-9s %5d %5d %8.3f %8.2f %10.2e %10.2e %6.3f %6.3f %6.3f %6.3f\n", name.c_str(),
                   light.c_str(), size.c_str(), mode, spp, min, secs, 1e-6 * double(st.camera_rays), err,
-                  s.estimated_relmse(), sm, ed, cu);
+                  s.estimated_relmse(), sm, ed, cu, sp);
       std::fflush(stdout);
       out << name << "," << light << "," << size << "," << mode << "," << spp << "," << min << "," << secs << ","
-          << st.camera_rays << "," << err << "," << s.estimated_relmse() << "," << sm << "," << ed << "," << cu << ","
+          << st.camera_rays << "," << err << "," << s.estimated_relmse() << "," << sm << "," << ed << "," << cu << "," << sp << ","
           << noise << "\n";
     };
     row("reference", ref_spp, ref_spp, t_ref, ref_st, 0);

@@ -23,7 +23,7 @@ for p in $panels; do
     awk -F, -v s="$scene" -v l="$light" -v z="$size" -v m="$m" \
       '$1 == s && $2 == l && $3 == z && $4 == m { print $7, ($9 > 1e-15 ? $9 : 1e-15), $5 }' "$tmp/all.csv" > "$tmp/$i.$m.dat"
   done
-  awk -F, -v s="$scene" -v l="$light" -v z="$size" '$1 == s && $2 == l && $3 == z && $4 == "reference" { print $14; exit }' \
+  awk -F, -v s="$scene" -v l="$light" -v z="$size" '$1 == s && $2 == l && $3 == z && $4 == "reference" { print $15; exit }' \
     "$tmp/all.csv" > "$tmp/$i.noise"
   echo "$scene ($light light, $size)" > "$tmp/$i.title"
   i=$((i + 1))

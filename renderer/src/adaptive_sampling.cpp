@@ -12,47 +12,6 @@ bool is_square(int n) {
   return k * k == n;
 }
 
-void gauss_legendre_01(int k, std::vector<double>& nodes, std::vector<double>& weights) {
-  nodes.assign(k, 0);
-  weights.assign(k, 0);
-  // Newton's iteration on the Legendre polynomial P_k from the Chebyshev guesses; P_k and
-  // its derivative by the three-term recurrence.
-  for (int i = 0; i < k; ++i) {
-    double x = std::cos(std::numbers::pi * (i + 0.75) / (k + 0.5)), dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = x;
-      for (int n = 2; n <= k; ++n) {
-        const double p2 = ((2 * n - 1) * x * p1 - (n - 1) * p0) / n;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = k * (x * p1 - p0) / (x * x - 1);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    // Recompute the derivative at the converged root for the weight 2 / ((1 − x²) P'²).
-    double p0 = 1, p1 = x;
-    for (int n = 2; n <= k; ++n) {
-      const double p2 = ((2 * n - 1) * x * p1 - (n - 1) * p0) / n;
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = k * (x * p1 - p0) / (x * x - 1);
-    nodes[i] = 0.5 * (1 - x);                          // ascending on [0, 1]
-    weights[i] = 0.5 * 2 / ((1 - x * x) * dp * dp);
-  }
-}
-
-std::vector<PixelSample> gauss_legendre_pixel(int k) {
-  std::vector<double> u, w;
-  gauss_legendre_01(k, u, w);
-  std::vector<PixelSample> out;
-  for (int j = 0; j < k; ++j)
-    for (int i = 0; i < k; ++i) out.push_back({u[i], u[j], w[i] * w[j]});
-  return out;
-}
-
 void stratified_pixel_samples(int spp, Pcg32& rng, std::vector<PixelSample>& out) {
   const int side = int(std::lround(std::sqrt(double(spp))));
   const bool square = side * side == spp;
@@ -80,6 +39,7 @@ void SamplingStats::add(const SamplingStats& o) {
   pixels_smooth += o.pixels_smooth;
   pixels_edge += o.pixels_edge;
   pixels_curve += o.pixels_curve;
+  pixels_split += o.pixels_split;
   samples += o.samples;
   spot_checks += o.spot_checks;
   spot_squared_difference += o.spot_squared_difference;
@@ -90,8 +50,9 @@ void SamplingStats::add(const SamplingStats& o) {
 double SamplingStats::estimated_relmse() const {
   if (!(sum_squared_luminance > 0)) return 0;
   // Spot-checked pixels carry the finer rule's value; the others the estimated error.
-  const double smooth_error =
-      spot_checks ? double(pixels_smooth - spot_checks) * spot_squared_difference / double(spot_checks) : 0;
+  const double smooth_error = spot_checks ? double(pixels_smooth + pixels_split - spot_checks) *
+                                                spot_squared_difference / double(spot_checks)
+                                          : 0;
   return (stratified_variance + smooth_error) / sum_squared_luminance;
 }
 
@@ -121,13 +82,21 @@ PixelSampler::PixelSampler(int spp, int min_spp, const PixelClassification* clas
 
 void PixelSampler::plan(int x, int y, Pcg32& rng, PixelPlan& out) const {
   out.cls = classes_ ? classes_->at(x, y) : PixelClass::edge;
-  if (!classes_ || out.cls != PixelClass::smooth) {
+  if (!classes_ || out.cls == PixelClass::edge || out.cls == PixelClass::curve) {
     out.stratified = true;
     stratified_pixel_samples(out.cls == PixelClass::curve ? curve_spp_ : spp_, rng, out.samples);
     out.primary = out.samples.size();
     return;
   }
   out.stratified = false;
+  if (out.cls == PixelClass::split) {
+    const std::vector<PixelLine>& line = classes_->lines[classes_->line_of[size_t(y) * classes_->width + x]];
+    out.samples.clear();
+    split_pixel(line, 0, out.samples);
+    out.primary = out.samples.size();
+    if (spot_check(x, y)) split_pixel(line, 1, out.samples);
+    return;
+  }
   out.samples = smooth_;
   out.primary = smooth_.size();
   if (spot_check(x, y)) out.samples.insert(out.samples.end(), check_.begin(), check_.end());
@@ -138,7 +107,8 @@ Rgb PixelSampler::resolve(const PixelPlan& plan, const std::vector<Rgb>& values,
   if (classes_) {
     if (plan.cls == PixelClass::smooth) ++stats.pixels_smooth;
     else if (plan.cls == PixelClass::edge) ++stats.pixels_edge;
-    else ++stats.pixels_curve;
+    else if (plan.cls == PixelClass::curve) ++stats.pixels_curve;
+    else ++stats.pixels_split;
   }
   Rgb value;
   if (plan.stratified) {

@@ -135,7 +135,9 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
       for (const AspectGraph& g : curve_graphs) graphs.push_back(&g);
     }
     const int k = int(std::lround(std::sqrt(double(params.min_spp))));
-    classes = classify_pixels(scene, tracer, camera, width, height, graphs, gauss_legendre_pixel(k));
+    PixelClassifierParams cp;
+    cp.split = params.split_pixels;
+    classes = classify_pixels(scene, tracer, camera, width, height, graphs, gauss_legendre_pixel(k), cp);
   }
   const PixelSampler sampler(spp, params.min_spp, adaptive ? &classes : nullptr);
   tbb::combinable<SamplingStats> sampling_stats;

@@ -17,35 +17,33 @@
 //    max(min_spp, spp / 4) stratified samples (a coarser stratification). Across a kink the stratified error falls as N^-5/4, so a quarter of the edge
 //    count leaves these pixels' share of the error far below the edges' (floor_box_bar
 //    at 64 spp: curve pixels 3.6e-8 of the relMSE, edge pixels 4.4e-5).
-//  - every 64th smooth pixel (a fixed hash of its index) is a spot check: it also gets the
-//    2k × 2k rule, keeps that value, and the squared difference of the two rules estimates
-//    the smooth pixels' quadrature error.
+//  - split pixels (one straight edge or curve crosses, each side smooth): split_pixel's
+//    rule, 6 points per triangle of each side's fan (18–24 points), its error that of a
+//    smooth integrand on each side.
+//  - every 64th smooth or split pixel (a fixed hash of its index) is a spot check: it also gets the
+//    2k × 2k rule (split pixels: every triangle split in four), keeps that value, and the
+//    squared difference of the two rules estimates the quadrature error of these pixels.
 //
 // Error estimate (SamplingStats::estimated_relmse), in the measure the benchmark reports,
 // relMSE = Σ_pixels (L − L_ref)² / Σ_pixels L_ref² over the luminance L: stratified pixels
 // add their variance, estimated from the differences of consecutive strata taken as pairs
-// (Σ_pairs (L_a − L_b)² / N², conservative: it counts pairs of strata as one); smooth pixels
-// add the spot checks' mean squared difference per pixel.
+// (Σ_pairs (L_a − L_b)² / N², conservative: it counts pairs of strata as one); smooth and
+// split pixels add the spot checks' mean squared difference per pixel.
 #pragma once
 #include <vector>
 #include "penumbra/aspect/vec3.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/pixel_classifier.hpp"
+#include "penumbra/renderer/pixel_quadrature.hpp"
 
 namespace penumbra {
-
-/// The k nodes and weights of the Gauss–Legendre rule on [0, 1] (k ≥ 1).
-void gauss_legendre_01(int k, std::vector<double>& nodes, std::vector<double>& weights);
-
-/// The k × k product rule on the pixel square, weights summing to 1.
-std::vector<PixelSample> gauss_legendre_pixel(int k);
 
 /// The uniform render's stratified positions for `spp` samples (draws from rng in the
 /// order the renderer always has: the Latin-hypercube shuffle, then two numbers per sample).
 void stratified_pixel_samples(int spp, Pcg32& rng, std::vector<PixelSample>& out);
 
 struct SamplingStats {
-  long long pixels_smooth = 0, pixels_edge = 0, pixels_curve = 0;
+  long long pixels_smooth = 0, pixels_edge = 0, pixels_curve = 0, pixels_split = 0;
   long long samples = 0;            ///< camera samples spent (spot checks included)
   long long spot_checks = 0;
   double spot_squared_difference = 0;   ///< Σ over spot checks of (L_k − L_2k)²

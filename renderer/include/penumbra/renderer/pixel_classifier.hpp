@@ -17,30 +17,35 @@
 //    seen from its front (the side the graph lights). The value is continuous there, its
 //    first (D1) or second (D2) derivative is not: either breaks the polynomial model the
 //    smooth rule is exact for.
-//  - smooth: neither.
+//  - split: an edge or curve pixel whose visible segments lie on at most `split_max_lines`
+//    straight lines (collinear segments count once), and whose split rule's points see one
+//    face from one side in each cell between the lines extended across the pixel (not the
+//    back of a double-sided face). Every jump and kink inside the footprint lies on one of
+//    the lines, so each cell is smooth and split_pixel's rule integrates it.
+//  - smooth: none of these.
 #pragma once
 #include <cstdint>
 #include <vector>
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/renderer/camera.hpp"
+#include "penumbra/renderer/pixel_quadrature.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 namespace penumbra {
 
-enum class PixelClass : uint8_t { smooth, edge, curve };
+enum class PixelClass : uint8_t { smooth, edge, curve, split };
 const char* to_string(PixelClass c);
-
-/// A sample position inside a pixel, [0, 1)², and its quadrature weight.
-struct PixelSample {
-  double x = 0.5, y = 0.5, weight = 1;
-};
 
 struct PixelClassifierParams {
   double margin = 1e-3;           ///< pixels: footprints are grown by this (projection rounding)
   double depth_tolerance = 1e-4;  ///< relative: a hit nearer than depth × (1 − this) hides a point
   /// Which curve orders make a pixel a curve pixel (bit 0: D0, bit 1: D1, bit 2: D2).
   unsigned curve_orders = 0b111;
+  /// Pixels crossed by at most `split_max_lines` straight lines with a smooth value in
+  /// every cell between them are integrated per cell (pixel_quadrature.hpp: split_pixel).
+  bool split = true;
+  int split_max_lines = 3;
 };
 
 /// Per-pixel flags (bits below) and the class they give.
@@ -50,15 +55,19 @@ struct PixelClassification {
   static constexpr uint8_t kJumpCurve = 4;      ///< a visible projected D0 curve
   static constexpr uint8_t kCurve = 8;          ///< a visible projected D1 or D2 curve
   static constexpr uint8_t kNoGraph = 16;       ///< the first samples see a face's back side
+  static constexpr uint8_t kSplit = 32;         ///< one straight line crosses: split in closed form
 
   int width = 0, height = 0;
   std::vector<uint8_t> flags;
+  std::vector<int> line_of;        ///< per pixel: its index into lines when split, else -1
+  std::vector<std::vector<PixelLine>> lines;  ///< the split pixels' lines, local to their pixel
   long long visibility_rays = 0;   ///< rays toward projected edges and curves
   long long first_sample_rays = 0; ///< camera rays of the first samples
   double seconds = 0;
 
   PixelClass at(int x, int y) const {
     const uint8_t f = flags[size_t(y) * width + x];
+    if (f & kSplit) return PixelClass::split;
     return (f & (kEdge | kSamplesDiffer | kJumpCurve | kNoGraph)) ? PixelClass::edge
            : (f & kCurve)                                         ? PixelClass::curve
                                                                   : PixelClass::smooth;

@@ -34,6 +34,9 @@ struct RenderParams {
   /// Adaptive sampling (exact, aspect, bruteforce; adaptive_sampling.hpp) when below spp:
   /// the samples of a smooth pixel, a square k² (the k × k Gauss–Legendre rule).
   int min_spp = 4;
+  /// Adaptive: pixels crossed by one straight edge or curve integrated per side in closed
+  /// form (pixel_quadrature.hpp) instead of spp stratified samples.
+  bool split_pixels = true;
   RenderMethod method = RenderMethod::exact;
   int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
   int light_samples = 1;       ///< mc: light samples per light at every path vertex
