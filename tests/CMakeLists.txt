@@ -27,6 +27,7 @@ penumbra_test(test_radiosity)
 penumbra_test(test_global_illumination)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
 penumbra_test(test_adaptive_sampling)
+add_dependencies(test_adaptive_sampling penumbra)  # its CLI test runs build/bin/penumbra
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -239,7 +242,7 @@ TEST(AdaptiveSampling, MatchesUniformHighSpp) {
     EXPECT_LT(err, err_uniform) << name;
     EXPECT_LT(st.camera_rays, su.camera_rays / 5) << name << ": adaptive saves samples";
     // Where the reference resolves the adaptive image's error (floor_box_bar: the uniform
-    // 256-spp error over (4096/256)^3/2 = 64 is 2e-7, below the 7e-7 measured; on the
+    // 256-spp error over (4096/256)^3/2 = 64 is 6e-8, below the 1.9e-7 measured; on the
     // Cornell box the light's bright edges keep the reference's own error at about the
     // 1.4e-6 measured — 1e-5 against 1024 spp, 3e-7 against 16384 in a direct-light run),
     // the error estimate is within a factor 10 of it.
@@ -268,7 +271,7 @@ TEST(AdaptiveSampling, MinSpp1And4DifferOnlyOnSmoothPixels) {
   p.min_spp = 4;
   const Image b = render(scene, p, &st4);
   // The 1-point rule's error against the 4-point one: relative luminance per smooth pixel
-  // (measured 7.4e-3 at most: pixels beside the box's contact shadow, where the irradiance
+  // (measured 5.3e-3 at most: pixels beside the box's contact shadow, where the irradiance
   // varies fastest) and over all smooth pixels together (relMSE).
   const double tolerance = 1e-2, tolerance_relmse = 1e-6;
   double se = 0, s2 = 0;
@@ -297,4 +300,23 @@ TEST(AdaptiveSampling, MinSpp1And4DifferOnlyOnSmoothPixels) {
   EXPECT_LT(classes_differ, (long long)st1.pixel_class.size() / 100);
   std::printf("smooth pixels %lld, max relative difference %.2e, relMSE of the difference %.2e, classes differ at %lld\n",
               smooth, max_smooth, se / s2, classes_differ);
+}
+
+// `penumbra render --min-spp` takes a square (the k × k rule) and reports the classes.
+TEST(AdaptiveSamplingCli, MinSppIsASquareAndTheStatsArePrinted) {
+  const std::string bin = std::string(PENUMBRA_BINARY_DIR) + "/bin/penumbra render " + kScenes +
+                          "single_occluder.gltf -o " + ::testing::TempDir() + "adaptive_cli.exr --width 32 ";
+  auto run = [](const std::string& cmd, std::string& err) {
+    const std::string log = ::testing::TempDir() + "adaptive_cli.log";
+    const int rc = std::system((cmd + " > /dev/null 2> " + log).c_str());
+    std::ifstream in(log);
+    err.assign(std::istreambuf_iterator<char>(in), {});
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  std::string err;
+  EXPECT_EQ(run(bin + "--min-spp 3", err), 2);
+  EXPECT_NE(err.find("--min-spp must be a square"), std::string::npos) << err;
+  EXPECT_EQ(run(bin + "--method aspect --spp 16 --min-spp 4", err), 0) << err;
+  EXPECT_NE(err.find("pixels smooth"), std::string::npos) << err;
+  EXPECT_NE(err.find("estimated relMSE"), std::string::npos) << err;
 }

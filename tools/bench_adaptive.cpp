@@ -1,15 +1,22 @@
 // bench_adaptive: relMSE against time for uniform and adaptive pixel sampling.
 //
 // Per scene and image size: a converged reference — the same method with `--ref-spp`
-// uniform stratified samples per pixel (its own error is estimated from its strata and
-// printed: errors below it are not resolved) — then uniform renders at several spp and
-// adaptive renders (min-spp 4) at several maximum spp, each timed end to end (graph, mesh,
-// solve and render included, both cores). For direct light the path tracer (`mc`,
+// stratified samples in every pixel the classifier does not call smooth (no split cells:
+// the reference does not rely on the rule being measured; curve pixels a quarter of that)
+// and the 8 × 8 Gauss–Legendre rule in smooth pixels (whose classification is tested
+// against a dense oracle in tests/test_adaptive_sampling.cpp) — checked against a uniform
+// `--check-spp` render (their relMSE is printed as the row "check": it is the uniform
+// render's own error, so it bounds what a uniform reference could resolve). Then uniform
+// renders at several spp and adaptive renders (min-spp 4) at several maximum spp, each
+// timed end to end (graph, mesh, solve and render included, both cores); CPU seconds are
+// printed too (on a loaded machine wall time overstates). For direct light the path tracer (`mc`,
 // --bounces 0) is measured too, against the same reference, so the speed-up at equal error
 // can be read off. relMSE = Σ_pixels (L − L_ref)² / Σ_pixels L_ref² over the luminance L,
 // every pixel (edges included: the pixel integral is what is measured).
 //
 // Writes a CSV (tools/plot_adaptive.sh draws it) and prints a table.
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,13 +43,21 @@ options:
                   floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi), under --dir
   --dir DIR       scene directory (default scenes)
   --size WxH      image size (default 256x192)
-  --ref-spp N     uniform samples per pixel of the reference (default 1024)
+  --ref-spp N     stratified samples per non-smooth pixel of the reference (default 16384)
+  --check-spp N   uniform samples per pixel of the reference's check (default 1024; 0: none)
   --uniform LIST  uniform spp (default 4,16,64,256)
   --adaptive LIST adaptive maximum spp at min-spp 4 (default 16,64,256,1024)
   --min-spp N     smooth-pixel samples of the adaptive renders (default 4)
+  --nosplit LIST  adaptive maximum spp without split cells (edges stratified; default 64,256)
   --mc LIST       path-tracer spp for direct-light scenes (default 16,64; empty: none)
   --csv FILE      write the rows here (default adaptive.csv)
 )";
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
 
@@ -75,8 +90,8 @@ std::vector<int> int_list(const std::string& s) {
 int main(int argc, char** argv) {
   std::string scene_list = "floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi", dir = "scenes";
   std::string csv = "adaptive.csv";
-  int width = 256, height = 192, ref_spp = 1024, min_spp = 4;
-  std::vector<int> uniform = {4, 16, 64, 256}, adaptive = {16, 64, 256, 1024}, mc = {16, 64};
+  int width = 256, height = 192, ref_spp = 16384, check_spp = 1024, min_spp = 4;
+  std::vector<int> uniform = {4, 16, 64, 256}, adaptive = {16, 64, 256, 1024}, mc = {16, 64}, no_split = {64, 256};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
     auto value = [&]() -> std::string {
@@ -90,19 +105,21 @@ int main(int argc, char** argv) {
       if (std::sscanf(value().c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1)
         usage("--size wants WxH");
     } else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
+    else if (s == "--check-spp") check_spp = std::atoi(value().c_str());
     else if (s == "--uniform") uniform = int_list(value());
     else if (s == "--adaptive") adaptive = int_list(value());
     else if (s == "--min-spp") min_spp = std::atoi(value().c_str());
     else if (s == "--mc") mc = int_list(value());
+    else if (s == "--nosplit") no_split = int_list(value());
     else if (s == "--csv") csv = value();
     else usage("unknown option " + s);
   }
   if (ref_spp < 1 || !is_square(min_spp)) usage("--ref-spp ≥ 1 and --min-spp a square");
   std::ofstream out(csv);
   if (!out) { std::fprintf(stderr, "bench_adaptive: cannot write %s\n", csv.c_str()); return 1; }
-  out << "scene,light,size,mode,spp,min_spp,seconds,samples,relmse,estimated_relmse,smooth,edge,curve,split,reference_noise\n";
-  std::printf("%-20s %-6s %-9s %-9s %5s %5s %8s %8s %10s %10s %6s %6s %6s %6s\n", "scene", "light", "size", "mode", "spp",
-              "min", "seconds", "Msamples", "relMSE", "estimate", "smooth", "edge", "curve", "split");
+  out << "scene,light,size,mode,spp,min_spp,seconds,cpu_seconds,samples,relmse,estimated_relmse,smooth,edge,curve,split,reference_noise\n";
+  std::printf("%-20s %-6s %-9s %-9s %5s %5s %8s %8s %8s %10s %10s %6s %6s %6s %6s\n", "scene", "light", "size", "mode",
+              "spp", "min", "seconds", "cpu s", "Msamples", "relMSE", "estimate", "smooth", "edge", "curve", "split");
 
   std::stringstream ss(scene_list);
   std::string entry;
@@ -123,14 +140,19 @@ int main(int argc, char** argv) {
     base.progress = false;
     base.method = light == "direct" ? RenderMethod::aspect : RenderMethod::exact;
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    double cpu = 0;  // CPU seconds of the last run
     auto run = [&](RenderParams p, RenderStats& st) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_seconds();
       Image img = render(scene, p, &st);
+      cpu = cpu_seconds() - c0;
       return std::pair<Image, double>(std::move(img),
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
     RenderParams rp = base;
-    rp.spp = rp.min_spp = ref_spp;  // uniform
+    rp.spp = ref_spp;
+    rp.min_spp = 64;
+    rp.split_pixels = false;
     RenderStats ref_st;
     const auto [ref, t_ref] = run(rp, ref_st);
     const double noise = ref_st.sampling.estimated_relmse();
@@ -139,15 +161,23 @@ int main(int argc, char** argv) {
       const double pixels = double(width) * height;
       const double sm = s.adaptive ? s.pixels_smooth / pixels : 0, ed = s.adaptive ? s.pixels_edge / pixels : 0,
                    cu = s.adaptive ? s.pixels_curve / pixels : 0, sp = s.adaptive ? s.pixels_split / pixels : 0;
-      std::printf("%-20s %-6s %-9s %-9s %5d %5d %8.3f %8.2f %10.2e %10.2e %6.3f %6.3f %6.3f %6.3f\n", name.c_str(),
-                  light.c_str(), size.c_str(), mode, spp, min, secs, 1e-6 * double(st.camera_rays), err,
+      std::printf("%-20s %-6s %-9s %-9s %5d %5d %8.3f %8.3f %8.2f %10.2e %10.2e %6.3f %6.3f %6.3f %6.3f\n",
+                  name.c_str(), light.c_str(), size.c_str(), mode, spp, min, secs, cpu, 1e-6 * double(st.camera_rays), err,
                   s.estimated_relmse(), sm, ed, cu, sp);
       std::fflush(stdout);
-      out << name << "," << light << "," << size << "," << mode << "," << spp << "," << min << "," << secs << ","
+      out << name << "," << light << "," << size << "," << mode << "," << spp << "," << min << "," << secs << "," << cpu << ","
           << st.camera_rays << "," << err << "," << s.estimated_relmse() << "," << sm << "," << ed << "," << cu << "," << sp << ","
           << noise << "\n";
     };
-    row("reference", ref_spp, ref_spp, t_ref, ref_st, 0);
+    row("reference", ref_spp, 64, t_ref, ref_st, 0);
+    if (check_spp > 0) {
+      RenderParams p = base;
+      p.spp = p.min_spp = check_spp;
+      p.seed = 3;
+      RenderStats st;
+      const auto [img, t] = run(p, st);
+      row("check", check_spp, check_spp, t, st, relmse(img, ref));
+    }
     for (int spp : uniform) {
       RenderParams p = base;
       p.spp = p.min_spp = spp;
@@ -164,6 +194,16 @@ int main(int argc, char** argv) {
       RenderStats st;
       const auto [img, t] = run(p, st);
       row("adaptive", spp, min_spp, t, st, relmse(img, ref));
+    }
+    for (int spp : no_split) {  // whether the split cells pay: edges stratified instead
+      RenderParams p = base;
+      p.spp = spp;
+      p.min_spp = min_spp;
+      p.split_pixels = false;
+      p.seed = 7;
+      RenderStats st;
+      const auto [img, t] = run(p, st);
+      row("nosplit", spp, min_spp, t, st, relmse(img, ref));
     }
     if (light == "direct")
       for (int spp : mc) {

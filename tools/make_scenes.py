@@ -647,10 +647,11 @@ def scene_two_lights():
 
 
 def scene_floor_box_bar():
-    """A 0.4 m box on a 4 x 4 m floor and a skew bar (1.2 x 0.05 x 0.05 m, yawed 35 degrees, one end lifted) above it under a 0.6 m square light: contact shadow, penumbrae crossing, EEE events; the adaptive-sampling benchmark's direct-light scene.
+    """A 0.4 m box on a 4 x 4 m floor and a skew bar (1.2 x 0.08 x 0.08 m, yawed 35 degrees, one end lifted) above it under a 0.6 m square light: contact shadows, the bar's penumbra crossing the box and the floor, EEE events; the adaptive-sampling benchmark's direct-light scene.
 
-    The bar is placed by a node TRS (yaw about Y, pitch about Z).  Every
-    pixel of the camera's view sees the floor, the box, the bar or the light.
+    The bar is placed by a node TRS (yaw about Y, pitch about Z).  The
+    camera looks down on the floor behind the box and the bar; the light is
+    out of view.
     """
     s = Scene("floor_box_bar")
     white = s.material("white", WHITE)
@@ -658,10 +659,10 @@ def scene_floor_box_bar():
     s.obj("floor", floor_quad(2.0), white)
     s.obj("box", box(-0.45, -0.05, 0.0, 0.4, -0.3, 0.1), grey)
     q = quat_mul(quat_axis_angle(UP, 35.0), quat_axis_angle((0, 0, 1), 4.0))
-    s.obj("bar", centred_box(1.2, 0.05, 0.05), grey, translation=(0.15, 0.95, 0.1), rotation=q)
+    s.obj("bar", centred_box(1.2, 0.08, 0.08), grey, translation=(0.15, 0.75, 0.1), rotation=q)
     light = s.light_material("light", (10.0, 10.0, 10.0))
     s.obj("light", ceiling_light(0.0, 0.0, 0.6, 0.6, 2.2), light)
-    s.camera(eye=(1.3, 1.5, 2.3), target=(0.0, 0.2, 0.0))
+    s.camera(eye=(0.9, 2.3, 1.7), target=(0.0, 0.0, -0.1))
     return s
 
 

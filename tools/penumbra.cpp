@@ -61,7 +61,14 @@ options:
   -o, --output OUT.exr    output image (required)
   --width W               image width in pixels (default 256)
   --height H              image height (default: from the camera's aspect ratio, else W)
-  --spp S                 stratified camera samples per pixel, box filter (default 4)
+  --spp S                 camera samples per pixel, box filter: exact, aspect and
+                          bruteforce sample adaptively and S is the maximum (default 64);
+                          mc and radiosity take S stratified samples everywhere (default 4)
+  --min-spp K             adaptive: samples of a pixel whose footprint holds no visible
+                          edge or discontinuity curve, a square k*k (the k x k
+                          Gauss-Legendre rule; default 4); K >= S samples uniformly
+  --no-split              adaptive: sample pixels crossed by a few straight edges or
+                          curves stratified instead of integrating each cell between them
   --method M              exact (default): direct light exact per sample from the σ-aspect
                             graph, indirect from the radiosity solution on the
                             discontinuity mesh
@@ -224,18 +231,32 @@ GiOptions gi_options(const Args& a, long long default_elements, const char* usag
   return g;
 }
 
+// Pixel classes, samples spent and the image's estimated error (adaptive_sampling.hpp).
+void print_sampling_stats(const RenderStats& st, int width, int height, const RenderParams& p) {
+  const SamplingStats& s = st.sampling;
+  const double pixels = double(width) * height;
+  if (s.adaptive)
+    std::fprintf(stderr,
+                 "  adaptive sampling (max %d, smooth %d): pixels smooth %.1f%%, split %.1f%%, edge %.1f%%, curve "
+                 "%.1f%%; classified in %.3f s (%lld rays)\n",
+                 p.spp, p.min_spp, 100 * s.pixels_smooth / pixels, 100 * s.pixels_split / pixels,
+                 100 * s.pixels_edge / pixels, 100 * s.pixels_curve / pixels, s.seconds_classify, s.classify_rays);
+  std::fprintf(stderr, "  camera samples %lld (%.2f per pixel); estimated relMSE of the pixel integrals %.2e\n",
+               s.samples, s.samples / pixels, s.estimated_relmse());
+}
+
 int cmd_render(int argc, char** argv) {
   const Args a = parse(argc, argv,
                        with_gi_options({{"--output", true}, {"--width", true}, {"--height", true}, {"--spp", true},
                                         {"--method", true}, {"--light-samples", true}, {"--seed", true},
-                                        {"--png", true}, {"--quiet", false}}),
+                                        {"--png", true}, {"--quiet", false}, {"--min-spp", true},
+                                        {"--no-split", false}}),
                        kRenderUsage);
   const std::string path = scene_arg(a, kRenderUsage);
   if (!a.options.count("--output")) usage_error("missing -o OUT.exr", kRenderUsage);
   RenderParams p;
   p.width = int(int_option(a, "--width", 256, 1, 16384, kRenderUsage));
   p.height = int(int_option(a, "--height", 0, 1, 16384, kRenderUsage));
-  p.spp = int(int_option(a, "--spp", 4, 1, 65536, kRenderUsage));
   p.light_samples = int(int_option(a, "--light-samples", 1, 1, 1 << 24, kRenderUsage));
   p.seed = uint64_t(int_option(a, "--seed", 1, 0, (1LL << 62), kRenderUsage));
   const GiOptions g = gi_options(a, 0, kRenderUsage);  // 0: the method's default budget
@@ -248,6 +269,13 @@ int cmd_render(int argc, char** argv) {
   if (a.options.count("--method") && !parse_render_method(a.options.at("--method"), p.method))
     usage_error("unknown --method '" + a.options.at("--method") + "' (exact, radiosity, mc, aspect or bruteforce)",
                 kRenderUsage);
+  const bool adaptive_method =
+      p.method == RenderMethod::exact || p.method == RenderMethod::aspect || p.method == RenderMethod::bruteforce;
+  p.spp = int(int_option(a, "--spp", adaptive_method ? 64 : 4, 1, 65536, kRenderUsage));
+  p.min_spp = int(int_option(a, "--min-spp", 4, 1, 65536, kRenderUsage));
+  if (!is_square(p.min_spp))
+    usage_error("--min-spp must be a square k*k (1, 4, 9, 16, ...), got " + std::to_string(p.min_spp), kRenderUsage);
+  p.split_pixels = !has_flag(a, "--no-split");
   const bool quiet = has_flag(a, "--quiet");
   p.progress = !quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -288,6 +316,7 @@ int cmd_render(int argc, char** argv) {
                      st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
       std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
     }
+    print_sampling_stats(st, img.width, img.height, p);
   }
   return 0;
 }

@@ -19,11 +19,11 @@ rows=$(( (n + 1) / 2 ))
 i=0
 for p in $panels; do
   IFS=, read -r scene light size <<<"$p"
-  for m in uniform adaptive mc; do
+  for m in uniform adaptive nosplit mc; do
     awk -F, -v s="$scene" -v l="$light" -v z="$size" -v m="$m" \
-      '$1 == s && $2 == l && $3 == z && $4 == m { print $7, ($9 > 1e-15 ? $9 : 1e-15), $5 }' "$tmp/all.csv" > "$tmp/$i.$m.dat"
+      '$1 == s && $2 == l && $3 == z && $4 == m { print $7, ($10 > 1e-15 ? $10 : 1e-15), $5 }' "$tmp/all.csv" > "$tmp/$i.$m.dat"
   done
-  awk -F, -v s="$scene" -v l="$light" -v z="$size" '$1 == s && $2 == l && $3 == z && $4 == "reference" { print $15; exit }' \
+  awk -F, -v s="$scene" -v l="$light" -v z="$size" '$1 == s && $2 == l && $3 == z && $4 == "reference" { print $11; exit }' \
     "$tmp/all.csv" > "$tmp/$i.noise"
   echo "$scene ($light light, $size)" > "$tmp/$i.title"
   i=$((i + 1))
@@ -38,11 +38,12 @@ done
     echo "set title '$(cat "$tmp/$k.title")'"
     plot="plot"
     sep=""
-    for m in uniform adaptive mc; do
+    for m in uniform adaptive nosplit mc; do
       f="$tmp/$k.$m.dat"
       [ -s "$f" ] || continue
       label=$m
       [ $m = mc ] && label="path tracer"
+      [ $m = nosplit ] && label="adaptive, no split cells"
       plot="$plot$sep '$f' using 1:2 with linespoints lw 2 title '$label', '$f' using 1:2:3 with labels offset 0,0.8 notitle"
       sep=","
     done
