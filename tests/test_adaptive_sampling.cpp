@@ -320,3 +320,28 @@ TEST(AdaptiveSamplingCli, MinSppIsASquareAndTheStatsArePrinted) {
   EXPECT_NE(err.find("pixels smooth"), std::string::npos) << err;
   EXPECT_NE(err.find("estimated relMSE"), std::string::npos) << err;
 }
+
+// bruteforce classifies from curve-only graphs, aspect from its own: the same pixels, the
+// same sample positions, so the two exact methods' adaptive images agree to the graph's
+// precision (1e-6 relative on every pixel, as the uniform renders do).
+TEST(AdaptiveSampling, BruteForceAndAspectClassifyAlike) {
+  const Scene scene = load_gltf(kScenes + "single_occluder.gltf");
+  RenderParams p;
+  p.width = 48;
+  p.height = 36;
+  p.spp = 16;
+  p.min_spp = 4;
+  p.progress = false;
+  p.method = RenderMethod::bruteforce;
+  RenderStats sb, sa;
+  const Image b = render(scene, p, &sb);
+  p.method = RenderMethod::aspect;
+  const Image a = render(scene, p, &sa);
+  ASSERT_EQ(sb.pixel_class, sa.pixel_class);
+  EXPECT_EQ(sb.camera_rays, sa.camera_rays);
+  long long smooth = 0;
+  for (PixelClass c : sa.pixel_class) smooth += c == PixelClass::smooth;
+  EXPECT_GT(smooth, (long long)sa.pixel_class.size() / 2);
+  for (size_t i = 0; i < a.rgb.size(); ++i)
+    EXPECT_NEAR(a.rgb[i], b.rgb[i], 1e-6 * std::max(1.0f, std::abs(b.rgb[i]))) << "value " << i;
+}
