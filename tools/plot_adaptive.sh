@@ -33,7 +33,7 @@ done
   echo "set output '$png'"
   echo "set multiplot layout $rows,2"
   echo "set logscale xy; set grid; set key top right; set format y '%.0e'"
-  echo "set xlabel 'seconds (end to end, 2 cores)'; set ylabel 'relMSE against uniform high spp'"
+  echo "set xlabel 'seconds (end to end, 2 cores)'; set ylabel 'relMSE against the converged reference'"
   for ((k = 0; k < i; k++)); do
     echo "set title '$(cat "$tmp/$k.title")'"
     plot="plot"
@@ -42,9 +42,10 @@ done
       f="$tmp/$k.$m.dat"
       [ -s "$f" ] || continue
       label=$m
+      case $m in uniform) colour='#7b2cbf' ;; adaptive) colour='#0077b6' ;; nosplit) colour='#f4a261' ;; mc) colour='#d62828' ;; esac
       [ $m = mc ] && label="path tracer"
       [ $m = nosplit ] && label="adaptive, no split cells"
-      plot="$plot$sep '$f' using 1:2 with linespoints lw 2 title '$label', '$f' using 1:2:3 with labels offset 0,0.8 notitle"
+      plot="$plot$sep '$f' using 1:2 with linespoints lw 2 lc rgb '$colour' title '$label', '$f' using 1:2:3 with labels offset 0,0.8 notitle"
       sep=","
     done
     if [ -s "$tmp/$k.noise" ] && awk '{ exit !($1 > 0) }' "$tmp/$k.noise"; then
