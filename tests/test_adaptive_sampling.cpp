@@ -315,7 +315,8 @@ TEST(AdaptiveSamplingCli, MinSppIsASquareAndTheStatsArePrinted) {
   };
   std::string err;
   EXPECT_EQ(run(bin + "--min-spp 3", err), 2);
-  EXPECT_NE(err.find("--min-spp must be a square"), std::string::npos) << err;
+  EXPECT_NE(err.find("--min-spp"), std::string::npos) << err;
+  EXPECT_NE(err.find("must be a square"), std::string::npos) << err;
   EXPECT_EQ(run(bin + "--method aspect --spp 16 --min-spp 4", err), 0) << err;
   EXPECT_NE(err.find("pixels smooth"), std::string::npos) << err;
   EXPECT_NE(err.find("estimated relMSE"), std::string::npos) << err;

@@ -26,32 +26,13 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/render.hpp"
 
 using namespace penumbra;
 
 namespace {
-
-const char* kUsage = R"(usage: bench_adaptive [options]
-
-relMSE against time of uniform and adaptive pixel sampling (and, for direct light, the
-path tracer) on committed scenes, against a uniform high-spp render of the same method.
-
-options:
-  --scenes LIST   comma-separated NAME:LIGHT with LIGHT direct or gi (default
-                  floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi), under --dir
-  --dir DIR       scene directory (default scenes)
-  --size WxH      image size (default 256x192)
-  --ref-spp N     stratified samples per non-smooth pixel of the reference (default 16384)
-  --check-spp N   uniform samples per pixel of the reference's check (default 1024; 0: none)
-  --uniform LIST  uniform spp (default 4,16,64,256)
-  --adaptive LIST adaptive maximum spp at min-spp 4 (default 16,64,256,1024)
-  --min-spp N     smooth-pixel samples of the adaptive renders (default 4)
-  --nosplit LIST  adaptive maximum spp without split cells (edges stratified; default 64,256)
-  --mc LIST       path-tracer spp for direct-light scenes (default 16,64; empty: none)
-  --csv FILE      write the rows here (default adaptive.csv)
-)";
 
 double cpu_seconds() {
   timespec ts;
@@ -71,50 +52,50 @@ double relmse(const Image& a, const Image& ref) {
   return s2 > 0 ? se / s2 : 0;
 }
 
-std::vector<int> int_list(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(std::atoi(item.c_str()));
-  return out;
-}
-
-[[noreturn]] void usage(const std::string& msg) {
-  std::fprintf(stderr, "bench_adaptive: %s\n\n%s", msg.c_str(), kUsage);
-  std::exit(2);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scene_list = "floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi", dir = "scenes";
-  std::string csv = "adaptive.csv";
+  std::string csv = "adaptive.csv", size_arg = "256x192";
   int width = 256, height = 192, ref_spp = 16384, check_spp = 1024, min_spp = 4;
   std::vector<int> uniform = {4, 16, 64, 256}, adaptive = {16, 64, 256, 1024}, mc = {16, 64}, no_split = {64, 256};
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(s + " needs a value");
-      return argv[++i];
-    };
-    if (s == "-h" || s == "--help") { std::fputs(kUsage, stdout); return 0; }
-    if (s == "--scenes") scene_list = value();
-    else if (s == "--dir") dir = value();
-    else if (s == "--size") {
-      if (std::sscanf(value().c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1)
-        usage("--size wants WxH");
-    } else if (s == "--ref-spp") ref_spp = std::atoi(value().c_str());
-    else if (s == "--check-spp") check_spp = std::atoi(value().c_str());
-    else if (s == "--uniform") uniform = int_list(value());
-    else if (s == "--adaptive") adaptive = int_list(value());
-    else if (s == "--min-spp") min_spp = std::atoi(value().c_str());
-    else if (s == "--mc") mc = int_list(value());
-    else if (s == "--nosplit") no_split = int_list(value());
-    else if (s == "--csv") csv = value();
-    else usage("unknown option " + s);
+  CLI::App app("relMSE against time of uniform and adaptive pixel sampling (and, for direct light, the\n"
+               "path tracer) on committed scenes, against a converged reference of the same method.",
+               "bench_adaptive");
+  app.add_option("--scenes", scene_list,
+                 "comma-separated NAME:LIGHT, LIGHT direct or gi, under --dir (default\n"
+                 "floor_box_bar.gltf:direct,skew_bars.gltf:direct,cornell.gltf:gi)")
+      ->type_name("LIST");
+  app.add_option("--dir", dir, "scene directory (default scenes)")->type_name("DIR");
+  app.add_option("--size", size_arg, "image size (default 256x192)")->type_name("WxH");
+  app.add_option("--ref-spp", ref_spp, "stratified samples per non-smooth pixel of the reference (default 16384)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1 << 20));
+  app.add_option("--check-spp", check_spp,
+                 "uniform samples per pixel of the reference's check (default 1024; 0: none)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1 << 20));
+  app.add_option("--uniform", uniform, "uniform spp (default 4,16,64,256)")->type_name("LIST")->delimiter(',');
+  app.add_option("--adaptive", adaptive, "adaptive maximum spp (default 16,64,256,1024)")
+      ->type_name("LIST")
+      ->delimiter(',');
+  app.add_option("--nosplit", no_split, "adaptive maximum spp without split cells (edges stratified; default 64,256)")
+      ->type_name("LIST")
+      ->delimiter(',');
+  app.add_option("--mc", mc, "path-tracer spp for direct-light scenes (default 16,64)")->type_name("LIST")->delimiter(',');
+  app.add_option("--min-spp", min_spp, "smooth-pixel samples of the adaptive renders, a square (default 4)")
+      ->type_name("K")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--csv", csv, "write the rows here (default adaptive.csv)")->type_name("FILE");
+  if (const auto code = parse_command_line(app, argc, argv)) return *code;
+  if (std::sscanf(size_arg.c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1) {
+    std::fprintf(stderr, "bench_adaptive: --size wants WxH, got %s\n", size_arg.c_str());
+    return 2;
   }
-  if (ref_spp < 1 || !is_square(min_spp)) usage("--ref-spp ≥ 1 and --min-spp a square");
+  if (!is_square(min_spp)) {
+    std::fprintf(stderr, "bench_adaptive: --min-spp must be a square, got %d\n", min_spp);
+    return 2;
+  }
   std::ofstream out(csv);
   if (!out) { std::fprintf(stderr, "bench_adaptive: cannot write %s\n", csv.c_str()); return 1; }
   out << "scene,light,size,mode,spp,min_spp,seconds,cpu_seconds,samples,relmse,estimated_relmse,smooth,edge,curve,split,reference_noise\n";
@@ -126,7 +107,10 @@ int main(int argc, char** argv) {
   while (std::getline(ss, entry, ',')) {
     const size_t colon = entry.find(':');
     const std::string name = entry.substr(0, colon), light = colon == std::string::npos ? "direct" : entry.substr(colon + 1);
-    if (light != "direct" && light != "gi") usage("light must be direct or gi: " + entry);
+    if (light != "direct" && light != "gi") {
+      std::fprintf(stderr, "bench_adaptive: light must be direct or gi: %s\n", entry.c_str());
+      return 2;
+    }
     Scene scene;
     try {
       scene = load_gltf(dir + "/" + name);
