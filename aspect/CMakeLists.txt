@@ -1,6 +1,7 @@
 # aspect: computational geometry on plain data (no files, images or materials).
 add_library(penumbra_aspect
   src/polyhedra.cpp
+  src/planar_patches.cpp
   src/light_polygon.cpp
   src/front_pieces.cpp
   src/backprojection.cpp
@@ -10,6 +11,8 @@ add_library(penumbra_aspect
   src/face_crossings.cpp
   src/snap_rounding.cpp
   src/aspect_graph.cpp
+  src/sweep_enumerate.cpp
+  src/sweep_cast.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
 target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL TBB::tbb)

@@ -2,6 +2,9 @@
 add_library(penumbra_renderer
   src/gltf_loader.cpp
   src/scene.cpp
+  src/texture.cpp
+  src/scene_report.cpp
+  src/light_split.cpp
   src/ray_tracer.cpp
   src/monte_carlo.cpp
   src/camera.cpp
@@ -12,10 +15,12 @@ add_library(penumbra_renderer
   src/path_tracer.cpp
   src/global_illumination.cpp
   src/lit_ply.cpp
+  src/lit_gltf.cpp
   src/random_boxes.cpp
   src/pixel_classifier.cpp
   src/adaptive_sampling.cpp
   src/pixel_quadrature.cpp
+  src/box_stack.cpp
   src/point_csv.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)

@@ -14,21 +14,26 @@ endfunction()
 penumbra_test(test_lambert)
 penumbra_test(test_polyhedra)
 penumbra_test(test_loader)
+penumbra_test(test_gltf_scenes)
+target_link_libraries(test_gltf_scenes PRIVATE OpenImageIO::OpenImageIO)  # writes its test PNGs
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
 penumbra_test(test_structure)
 penumbra_test(test_snap_rounding)
 penumbra_test(test_aspect_graph)
 penumbra_test(test_eee)
+penumbra_test(test_sweep)
 penumbra_test(test_traversal)
 penumbra_test(test_discontinuity_mesh)
 penumbra_test(test_mesh_invariance)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity)
+penumbra_test(test_hierarchical_radiosity)
 penumbra_test(test_global_illumination)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
 penumbra_test(test_adaptive_sampling)
 add_dependencies(test_adaptive_sampling penumbra)  # its CLI test runs build/bin/penumbra
+target_link_libraries(test_global_illumination PRIVATE TinyGLTF::TinyGLTF)  # reads the .glb bake back
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the
 # committed 64×64 reference is matched to 1e-4 absolute (pixel values 0.001–17): only

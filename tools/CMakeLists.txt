@@ -24,3 +24,5 @@ target_link_libraries(bench_chords PRIVATE penumbra_renderer CLI11::CLI11 TBB::t
 
 add_executable(bench_adaptive bench_adaptive.cpp)
 target_link_libraries(bench_adaptive PRIVATE penumbra_renderer CLI11::CLI11 TBB::tbb)
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE penumbra_renderer CLI11::CLI11 TBB::tbb)

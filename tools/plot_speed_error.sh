@@ -12,7 +12,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scenes=$(tail -n +2 "$csv" | cut -d, -f1 | awk '!seen[$0]++')
 n=$(echo "$scenes" | wc -l)
-methods="exact radiosity radiosity-uniform mc"
+methods="exact exact-hier radiosity radiosity-uniform radiosity-hier mc"
 # One data file per scene, light and method, in the order of the settings (the references
 # left out; an error of 0 drawn
 # at 1e-15, the floor of the plot).
@@ -46,6 +46,8 @@ done
       if [ -s "$tmp/$s.$light.noise" ]; then
         plot="$plot$sep $(cat "$tmp/$s.$light.noise") with lines dt 2 lc rgb 'gray' title 'reference noise'"
       fi
+      # A light with no rows (bench_gi --gi-only or --direct-only): an empty panel.
+      [ "$plot" = "plot" ] && plot="plot [1:10] [1e-3:1] NaN notitle"
       echo "$plot"
     done
   done

@@ -1,4 +1,5 @@
 #include "penumbra/renderer/pixel_classifier.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
@@ -207,7 +208,7 @@ PixelClassification classify_pixels(const Scene& scene, const RayTracer& tracer,
         if (split) split_pixel(candidate[idx], 0, points);
         const std::vector<PixelSample>& probe = split ? points : first_samples;
         int face0[256];
-        bool front0[256], agree = true, back = false;
+        bool front0[256], agree = true, back = false, textured = false;
         std::fill(face0, face0 + 256, -2);
         for (const PixelSample& s : probe) {
           const Vec3 dir = camera.direction(x + s.x, y + s.y);
@@ -219,11 +220,13 @@ PixelClassification classify_pixels(const Scene& scene, const RayTracer& tracer,
           if (face0[part] == -2) { face0[part] = face; front0[part] = front; }
           if (face != face0[part] || front != front0[part]) { agree = false; break; }
           if (!front && scene.material(face).double_sided) back = true;
+          if (face >= 0 && reflectance_varies(scene, face)) textured = true;
         }
         // Disagreement inside a part is something the projection missed: an edge pixel.
         if (!agree) out.flags[idx] |= PixelClassification::kSamplesDiffer;
         if (back) out.flags[idx] |= PixelClassification::kNoGraph;
-        if (split && agree && !back) splits.local().push_back(idx);
+        if (textured) out.flags[idx] |= PixelClassification::kTexture;
+        if (split && agree && !back && !textured) splits.local().push_back(idx);
       }
   });
   splits.combine_each([&](const std::vector<size_t>& v) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -17,11 +18,14 @@
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/light_split.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/pixel_classifier.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/scene_report.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
 
@@ -93,10 +97,17 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     // brute force.
     oracle = std::make_unique<DirectIrradianceOracle>(scene.mesh, scene.lights);
   }
+  // The most powerful lights exact through their graphs, the rest sampled (light_split.hpp).
+  const LightSplit split = split_lights(scene, needs_graph ? params.exact_lights : int(scene.lights.size()));
+  std::unique_ptr<SampledLights> sampled;
   if (needs_graph) {
     const auto t0 = std::chrono::steady_clock::now();
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    AspectIrradianceOptions ao;
+    ao.construction = params.construction;
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, split.exact_lights, ao);
     seconds_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!split.sampled.empty())
+      sampled = std::make_unique<SampledLights>(scene, tracer, split.sampled, params.sampled_light_samples);
   }
   if ((method == RenderMethod::exact && params.bounces != 0) || method == RenderMethod::radiosity) {
     GlobalIlluminationParams gp;
@@ -106,7 +117,18 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
     gp.uniform_mesh = params.uniform_mesh;
     gp.solve.bounces = params.bounces;
     gp.solve.visibility_samples = params.visibility_samples;
+    gp.solve.solver = params.solver;
+    gp.solve.link_tolerance = params.link_tolerance;
+    gp.point_gather_threshold = params.point_gather_threshold;
     gp.progress = params.progress;
+    if (sampled)
+      gp.sampled_direct = [&](int face, Vec3 p, Vec3 n) {
+        // Seeded by the node's position: the same node gets the same samples in every run.
+        uint64_t bits[3];
+        std::memcpy(bits, &p, sizeof bits);
+        Pcg32 rng(mix(bits[0] ^ mix(bits[1] ^ mix(bits[2] ^ params.seed))));
+        return sampled->irradiance(p, n, face, rng).value;
+      };
     gi = std::make_unique<GlobalIllumination>(scene, tracer, *aspect, gp);
   }
   PathParams path_params;
@@ -116,7 +138,8 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
 
   const int spp = std::max(1, params.spp);
   // Adaptive pixel sampling (adaptive_sampling.hpp) for the exact-shading methods.
-  const bool adaptive = params.min_spp < spp &&
+  // Not with sampled lights: their next-event estimate is noise in every pixel.
+  const bool adaptive = params.min_spp < spp && !sampled &&
       (method == RenderMethod::exact || method == RenderMethod::aspect || method == RenderMethod::bruteforce);
   if (adaptive && !is_square(params.min_spp))
     throw std::invalid_argument("min_spp must be a square k*k (the k x k Gauss-Legendre rule), got " +
@@ -142,8 +165,11 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
   const PixelSampler sampler(spp, params.min_spp, adaptive ? &classes : nullptr);
   tbb::combinable<SamplingStats> sampling_stats;
   std::vector<int> pixel_samples(stats ? size_t(width) * height : 0);
+  // The angle one camera sample stands for (at the image centre): a texture's filter width.
+  const double sample_spread = 2 * std::tan(0.5 * scene.camera.yfov) / height / std::sqrt(double(spp));
   std::atomic<long long> shading_points{0};
   tbb::combinable<BackprojectionStats> bp_stats;
+  tbb::combinable<double> sampled_variance;  // Σ over pixels of the sampled lights' variance (luminance)
   tbb::combinable<PathStats> path_stats;
   Progress progress("render " + std::to_string(width) + "x" + std::to_string(height) + " " +
                         to_string(method),
@@ -193,17 +219,26 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
             sum += (1.0 / std::numbers::pi) * gi->radiosity(hit.face, p);
             continue;
           }
-          if (front && mat.emissive()) sum += mat.emission;
+          if (front && mat.emissive()) sum += scene.emitted_radiance(hit.face);
           Rgb e;
+          const Rgb rho = reflectance_varies(scene, hit.face)
+                              ? reflectance_at(scene, hit.face, hit.triangle, p, dir, hit.t, sample_spread)
+                              : mat.reflectance;
           if (aspect && front) {
             e = aspect->irradiance(p, n, hit.face);
+            if (sampled) {
+              const RgbEstimate est = sampled->irradiance(p, n, hit.face, light_rng);
+              e += est.value;
+              const double sigma = luminance((1.0 / std::numbers::pi) * (rho * est.sigma)) / spp;
+              sampled_variance.local() += sigma * sigma;
+            }
             if (gi) e += gi->indirect(hit.face, p);
           } else {
             // Brute force; also the back of a double-sided face, which the graph and the mesh
             // do not cover (direct light only there).
             e = oracle->irradiance(p, n, hit.face, &local);
           }
-          sum += (1.0 / std::numbers::pi) * (mat.reflectance * e);
+          sum += (1.0 / std::numbers::pi) * (rho * e);
         }
         image.set(x, y, sampler.resolve(plan, values, local_sampling));
         if (stats) pixel_samples[size_t(y) * width + x] = int(values.size());
@@ -245,6 +280,21 @@ Image render(const Scene& scene, const RenderParams& params, RenderStats* stats)
       stats->residual = g.solve.residual;
       stats->emitted_power = g.solve.emitted_power;
       stats->absorbed_power = g.solve.absorbed_power;
+      stats->point_gather_elements = g.point_gather_elements;
+      stats->links = g.solve.pairs_kept;
+    }
+    stats->lights_exact = int(split.exact.size());
+    stats->lights_sampled = sampled ? int(split.sampled.size()) : 0;
+    stats->exact_power_fraction = sampled ? split.exact_power_fraction : 1.0;
+    stats->sampled_light_samples = sampled ? sampled->samples() : 0;
+    if (sampled) {
+      double variance = 0, energy = 0;
+      sampled_variance.combine_each([&](double v) { variance += v; });
+      for (size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+        const double y = luminance({image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]});
+        energy += y * y;
+      }
+      stats->sampled_error = energy > 0 ? std::sqrt(variance / energy) : 0;
     }
     if (aspect)
       for (size_t k = 0; k < aspect->light_count(); ++k) {

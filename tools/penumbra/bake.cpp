@@ -1,5 +1,5 @@
-// `penumbra bake SCENE -o LIT.ply`: the radiosity solution on the discontinuity mesh as a
-// PLY with vertex colours.
+// `penumbra bake SCENE -o LIT.ply|LIT.glb`: the radiosity solution on the discontinuity mesh
+// as a PLY with vertex colours, or as glTF binary for engines.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/lit_gltf.hpp"
 #include "penumbra/renderer/lit_ply.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 
@@ -30,6 +31,9 @@ int run(const BakeOptions& o) {
   gp.mesh.tolerance = o.gi.mesh_tolerance;
   gp.uniform_mesh = o.gi.uniform_mesh;
   gp.solve.visibility_samples = o.gi.visibility_samples;
+  parse_radiosity_solver(o.gi.solver, gp.solve.solver);  // IsMember checked the name
+  gp.solve.link_tolerance = o.gi.link_tolerance;
+  gp.point_gather_threshold = o.gi.point_gather;
   gp.progress = !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
   const Scene scene = load_scene(o.scene, o.quiet);
@@ -53,7 +57,10 @@ int run(const BakeOptions& o) {
     lit.face.push_back(f);
   }
   for (const MeshElement& e : dm.elements) lit.triangles.push_back(e.nodes);
-  write_lit_ply(o.output, lit);
+  if (o.output.size() >= 4 && o.output.compare(o.output.size() - 4, 4, ".glb") == 0)
+    write_lit_glb(o.output, lit);  // glTF binary for engines
+  else
+    write_lit_ply(o.output, lit);
   if (!o.quiet) {
     const GlobalIlluminationStats& st = gi.stats();
     std::fprintf(stderr,
@@ -79,16 +86,19 @@ Command add_bake(CLI::App& app) {
   o->gi.elements = 20000;
   CLI::App* cmd = app.add_subcommand(
       "bake", "the radiosity solution on the discontinuity mesh, as a PLY\nwith vertex colours (any viewer; "
-              "'penumbra view --lit')");
+              "'penumbra view --lit') or glTF\nbinary (.glb: engines; COLOR_0 linear, KHR_materials_unlit)");
   cmd->footer(
       "Computes the σ-aspect graph of every light, the discontinuity mesh of every face, the exact\n"
       "direct light at its nodes and the diffuse interreflection (radiosity/README.md), and writes\n"
       "the lit mesh as ASCII PLY: per vertex its position, normal, sRGB colour (clamped, no tone\n"
       "mapping), linear radiance and face; per element three vertex indices. Vertices are\n"
       "duplicated across contact (D0) curves so shadows stay sharp with per-vertex colours.\n"
-      "'penumbra view SCENE --lit LIT.ply' shows the file without recomputing.");
+      "With a .glb name it writes glTF 2.0 binary instead (renderer/lit_gltf.hpp): the same mesh\n"
+      "as triangles, COLOR_0 the linear radiance clamped to [0, 1], KHR_materials_unlit, the\n"
+      "unclamped radiance and the face in _RADIANCE and _FACE.\n"
+      "'penumbra view SCENE --lit LIT.ply' (or LIT.glb) shows the file without recomputing.");
   add_scene_argument(*cmd, o->scene);
-  cmd->add_option("-o,--output", o->output, "output file (required)")->required()->type_name("LIT.ply");
+  cmd->add_option("-o,--output", o->output, "output file (required)")->required()->type_name("LIT.ply|LIT.glb");
   add_gi_options(*cmd, o->gi, "20000;\nthe baked mesh gets one final gather from the solve)");
   cmd->add_flag("--quiet", o->quiet, "no progress bar or statistics");
   return {cmd, [o] { return run(*o); }};

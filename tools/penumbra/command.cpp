@@ -44,6 +44,22 @@ void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_hel
                  "shadow rays per node-element pair in the form factors: 1, 4, 16\n(default 4)")
       ->type_name("N")
       ->check(CLI::IsMember({1, 4, 16}));
+  cmd.add_option("--solver", g.solver,
+                 "interreflection: all-pairs (every node against every element,\ndefault) or hierarchical (links "
+                 "refined by an error bound)")
+      ->type_name("S")
+      ->check(CLI::IsMember({"all-pairs", "hierarchical"}));
+  cmd.add_option("--link-tolerance", g.link_tolerance,
+                 "hierarchical: the power a link may mis-transport, relative to\nthe scene's reflected power "
+                 "(default 1e-5)")
+      ->type_name("T")
+      ->check(CLI::Range(1e-9, 1.0));
+  cmd.add_option("--point-gather", g.point_gather,
+                 "hierarchical, one pass: elements whose interpolated indirect light\nmisses a gather at their "
+                 "centroid by more than T of the total\nirradiance are shaded by a gather per point (default "
+                 "0.01;\n0: everywhere, -1: nowhere)")
+      ->type_name("T")
+      ->check(CLI::Range(-1.0, 1.0));
 }
 
 }  // namespace penumbra::cli

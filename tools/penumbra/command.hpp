@@ -46,10 +46,13 @@ struct GiOptions {
   double mesh_tolerance = 0.005;
   bool uniform_mesh = false;
   int visibility_samples = 4;
+  std::string solver = "all-pairs";  ///< all-pairs or hierarchical
+  double link_tolerance = 1e-5;
+  double point_gather = 1e-2;
 };
 
-/// Registers --bounces, --elements, --solve-elements, --mesh-tolerance, --uniform-mesh and
-/// --visibility-samples on `cmd`, bound to `g`; `elements_help` says what --elements
+/// Registers --bounces, --elements, --solve-elements, --mesh-tolerance, --uniform-mesh,
+/// --visibility-samples, --solver, --link-tolerance and --point-gather on `cmd`, bound to `g`; `elements_help` says what --elements
 /// defaults to for this command.
 void add_gi_options(CLI::App& cmd, GiOptions& g, const std::string& elements_help);
 

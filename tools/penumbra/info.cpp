@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "penumbra/renderer/scene_report.hpp"
 
 namespace penumbra::cli {
 namespace {
@@ -41,6 +42,7 @@ int run(const std::string& path) {
                 k, L.polygon.face, L.polygon.loops[0].size(), L.polygon.area, L.radiance.r, L.radiance.g,
                 L.radiance.b, L.polygon.normal.x, L.polygon.normal.y, L.polygon.normal.z);
   }
+  print_scene_report(scene, stdout);
   std::printf("bounds       (%.6g, %.6g, %.6g) – (%.6g, %.6g, %.6g)\n", m.bounds.lo.x, m.bounds.lo.y, m.bounds.lo.z,
               m.bounds.hi.x, m.bounds.hi.y, m.bounds.hi.z);
   const Camera& c = scene.camera;
@@ -58,7 +60,10 @@ Command add_info(CLI::App& app) {
   cmd->footer(
       "Prints the scene after welding split vertices and merging coplanar adjacent triangles of\n"
       "one material into polygonal faces: counts of input triangles, vertices, faces, edges, and\n"
-      "each light's area, radiance and polygon, the bounding box and the camera.");
+      "each light's area, radiance and polygon; the faces made planar within export precision\n"
+      "(docs/planarity.md: largest deviation and vertex correction), the textures and their\n"
+      "sizes, the largest deviation of an emissive texture from its light's mean, the lights\n"
+      "ranked by emitted power π·A·L; the bounding box and the camera.");
   add_scene_argument(*cmd, *path);
   return {cmd, [path] { return run(*path); }};
 }

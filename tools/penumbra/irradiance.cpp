@@ -25,6 +25,7 @@ namespace {
 
 struct IrradianceOptions {
   std::string scene, points, output, method = "bruteforce";
+  std::string construction = "reference";
   int light_samples = 4096;
   unsigned long long seed = 1;
   bool quiet = false;
@@ -44,7 +45,9 @@ int run(const IrradianceOptions& o) {
   std::unique_ptr<DirectIrradianceOracle> oracle;
   std::unique_ptr<AspectIrradiance> aspect;
   if (method == DirectMethod::aspect) {
-    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights);
+    AspectIrradianceOptions ao;
+    ao.construction = o.construction == "sweep" ? Construction::sweep : Construction::reference;
+    aspect = std::make_unique<AspectIrradiance>(scene.mesh, scene.lights, ao);
   } else if (method == DirectMethod::mc) {
     tracer = std::make_unique<RayTracer>(scene.mesh);
     mc = std::make_unique<MonteCarloDirect>(scene, *tracer);
@@ -107,6 +110,8 @@ Command add_irradiance(CLI::App& app) {
   add_scene_argument(*cmd, o->scene);
   cmd->add_option("--points", o->points, "query points (required)")->required()->type_name("IN.csv");
   cmd->add_option("-o,--output", o->output, "output (default: standard output)")->type_name("OUT.csv");
+  cmd->add_option("--construction", o->construction, "how the σ-aspect graph finds its curves: reference (default; every candidate surface cast) or sweep (only the surfaces that backprojections at vertices and along edges name, aspect/sweep.hpp)")
+      ->check(CLI::IsMember({"reference", "sweep"}));
   cmd->add_option("--method", o->method, "bruteforce (default, exact), aspect (σ-aspect graph) or mc")
       ->type_name("M")
       ->check(CLI::IsMember({"bruteforce", "aspect", "mc"}));

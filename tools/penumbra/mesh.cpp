@@ -24,6 +24,7 @@ struct MeshOptions {
   std::string scene, output, obj;
   int light = -1;  ///< -1: every light
   bool stats = false, quiet = false;
+  std::string construction = "reference";
 };
 
 void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<const AspectGraph*>& graphs,
@@ -48,6 +49,24 @@ void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<con
     std::fprintf(stderr,
                  "    EEE critical parameters (where a surface's landing may change, each stretch sampled): %lld\n",
                  st.cast.critical_parameters);
+    if (st.construction == Construction::sweep) {
+      const SweepStats& sw = st.sweep;
+      long long cast = 0, exist = 0;
+      for (int kind = 0; kind < kSurfaceKinds; ++kind) { cast += st.cast.candidates[kind]; exist += st.cast.surfaces[kind]; }
+      const long long bps = sw.vertex_events + sw.edge_events + sw.refinements;
+      std::fprintf(stderr,
+                   "    sweep: surfaces cast %lld, exist %lld (%.2f cast per surface; candidates above count every "
+                   "surface the sweep named, and the reference-enumerated families)\n"
+                   "    sweep events: %lld vertex, %lld edge (+%lld refinements, %lld unresolved) over %lld edge walks, "
+                   "%lld rounds, %lld cuts from cast surfaces; %lld event equations solved\n"
+                   "    sweep backprojections: %lld, %.1f vertices mean, %lld max; shaft %.1f edges per walk; "
+                   "enumeration %.3f s (vertices %.3f, edges %.3f)\n",
+                   cast, exist, exist ? double(cast) / exist : 0.0, sw.vertex_events, sw.edge_events, sw.refinements,
+                   sw.unresolved, sw.edge_walks, sw.rounds, sw.forced_events, sw.roots, bps,
+                   bps ? double(sw.backprojection_vertices) / bps : 0.0, sw.backprojection_max,
+                   sw.edge_walks ? double(sw.shaft_edges) / sw.edge_walks : 0.0, sw.seconds_vertices + sw.seconds_edges,
+                   sw.seconds_vertices, sw.seconds_edges);
+    }
     std::fprintf(stderr, "    time: cast %.3f s, arrangements %.3f s, region structures %.3f s\n", st.seconds_cast,
                  st.seconds_arrange, st.seconds_structures);
     const TraversalStats& ts = traversal_stats[i];
@@ -96,6 +115,7 @@ int run(const MeshOptions& o) {
     // connected part of a face and at fallbacks), as `render --method aspect` has them.
     AspectGraphOptions go;
     go.brute_force_structures = false;
+    go.construction = o.construction == "sweep" ? Construction::sweep : Construction::reference;
     owned.push_back(std::make_unique<AspectGraph>(scene.mesh, scene.lights[k].polygon, go, progress));
     if (bar) bar->finish();
     AspectGraph& graph = *owned.back();
@@ -149,6 +169,8 @@ Command add_mesh(CLI::App& app) {
       ->type_name("K")
       ->check(CLI::Range(0, 1 << 30));
   cmd->add_flag("--stats", o->stats, "counts and time per stage on stderr");
+  cmd->add_option("--construction", o->construction, "how the σ-aspect graph finds its curves: reference (default; every candidate surface cast) or sweep (only the surfaces that backprojections at vertices and along edges name, aspect/sweep.hpp)")
+      ->check(CLI::IsMember({"reference", "sweep"}));
   cmd->add_flag("--quiet", o->quiet, "no warnings");
   return {cmd, [o] { return run(*o); }};
 }

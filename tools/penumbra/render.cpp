@@ -12,8 +12,10 @@ namespace {
 
 struct RenderOptions {
   std::string scene, output, png, method = "exact";
+  std::string construction = "reference";
   int width = 256, height = 0, spp = 0, light_samples = 1;  // spp 0: the method's default
   int min_spp = 4;
+  int exact_lights = -1, sampled_light_samples = 16;
   unsigned long long seed = 1;
   bool quiet = false, no_split = false;
   GiOptions gi;
@@ -41,6 +43,14 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
   } else {
     std::fprintf(stderr, "; σ-aspect graph %.3f s (%zu curves, %zu regions)\n", st.seconds_graph, st.curves,
                  st.regions);
+    if (st.lights_sampled)
+      std::fprintf(stderr,
+                   "  lights: %d exact (%.4g%% of the emitted power), %d sampled (%d samples each per shading "
+                   "point); sampled part's standard error %.3g%% of the image (RMS, luminance)\n",
+                   st.lights_exact, 100 * st.exact_power_fraction, st.lights_sampled, st.sampled_light_samples,
+                   100 * st.sampled_error);
+    else
+      std::fprintf(stderr, "  lights: all %d exact\n", st.lights_exact);
     if (st.elements)
       std::fprintf(stderr,
                    "  %s mesh %.3f s (%zu elements, %zu nodes%s); radiosity %.3f s (%d sweeps, residual %.1e); "
@@ -49,6 +59,10 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
                    st.solve_elements ? (", solved on " + std::to_string(st.solve_elements) + " + final gather").c_str()
                                      : "",
                    st.seconds_solve, st.iterations, st.residual, st.emitted_power.g, st.absorbed_power.g);
+    if (st.elements && p.solver == RadiositySolver::hierarchical)
+      std::fprintf(stderr, "  hierarchical: %lld links (%.1f per element), %zu elements gathered per shading point\n",
+                   st.links, double(st.links) / double(st.solve_elements ? st.solve_elements : st.elements),
+                   st.point_gather_elements);
     std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
   }
   // Pixel classes, samples spent and the image's estimated error (adaptive_sampling.hpp).
@@ -69,18 +83,24 @@ int run(const RenderOptions& o) {
   p.height = o.height;
   p.light_samples = o.light_samples;
   p.seed = o.seed;
+  p.exact_lights = o.exact_lights;
+  p.sampled_light_samples = o.sampled_light_samples;
   p.bounces = o.gi.bounces;
   p.elements = o.gi.elements;
   p.solve_elements = o.gi.solve_elements;
   p.visibility_samples = o.gi.visibility_samples;
   p.mesh_tolerance = o.gi.mesh_tolerance;
   p.uniform_mesh = o.gi.uniform_mesh;
+  parse_radiosity_solver(o.gi.solver, p.solver);  // IsMember checked the name
+  p.link_tolerance = o.gi.link_tolerance;
+  p.point_gather_threshold = o.gi.point_gather;
   parse_render_method(o.method, p.method);  // IsMember checked the name
   const bool adaptive_method =
       p.method == RenderMethod::exact || p.method == RenderMethod::aspect || p.method == RenderMethod::bruteforce;
   p.spp = o.spp ? o.spp : adaptive_method ? 64 : 4;
   p.min_spp = o.min_spp;
   p.split_pixels = !o.no_split;
+  p.construction = o.construction == "sweep" ? Construction::sweep : Construction::reference;
   p.progress = !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
   const Scene scene = load_scene(o.scene, o.quiet);
@@ -131,6 +151,8 @@ Command add_render(CLI::App& app) {
   cmd->add_flag("--no-split", o->no_split,
                 "adaptive: sample pixels crossed by a few straight edges or\n"
                 "curves stratified instead of integrating each cell between them");
+  cmd->add_option("--construction", o->construction, "how the σ-aspect graph finds its curves: reference (default; every candidate surface cast) or sweep (only the surfaces that backprojections at vertices and along edges name, aspect/sweep.hpp)")
+      ->check(CLI::IsMember({"reference", "sweep"}));
   cmd->add_option("--method", o->method,
                   "exact (default): direct light exact per sample from the σ-aspect\n"
                   "  graph, indirect from the radiosity solution on the\n"
@@ -148,6 +170,19 @@ Command add_render(CLI::App& app) {
   cmd->add_option("--light-samples", o->light_samples, "mc: light samples per light at every path vertex (default 1)")
       ->type_name("N")
       ->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--exact-lights", o->exact_lights,
+                  "exact, radiosity, aspect: the N most powerful lights exact through\n"
+                  "their σ-aspect graphs, the others sampled with Embree shadow rays\n"
+                  "(next-event estimation; the statistics give the fraction of the\n"
+                  "emitted power handled exactly and the sampled part's standard\n"
+                  "error); default: all lights exact up to 64, else the 64 most\n"
+                  "powerful (see 'penumbra info' for the ranking)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1 << 24));
+  cmd->add_option("--sampled-light-samples", o->sampled_light_samples,
+                  "stratified samples per sampled light per shading point (default 16)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1 << 16));
   cmd->add_option("--seed", o->seed, "random seed (default 1)")->type_name("N")->check(CLI::Range(0ULL, 1ULL << 62));
   cmd->add_option("--png", o->png, "also write an sRGB 8-bit preview (clamped, no tone mapping)")
       ->type_name("PREVIEW.png");

@@ -18,6 +18,7 @@
 // their front side only.
 #pragma once
 #include <functional>
+#include <string>
 #include <vector>
 #include "penumbra/aspect/polyhedra.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
@@ -39,7 +40,14 @@ struct SurfaceMaterial {
   Rgb emission;
 };
 
+/// How the gather is carried: every node against every element (this file), or links
+/// between nodes of a hierarchy refined by an error bound (hierarchical_solver.hpp).
+enum class RadiositySolver { all_pairs, hierarchical };
+const char* to_string(RadiositySolver s);
+bool parse_radiosity_solver(const std::string& s, RadiositySolver& out);
+
 struct RadiosityParams {
+  RadiositySolver solver = RadiositySolver::all_pairs;
   int bounces = -1;             ///< -1: to convergence; 0: direct light only; N: N indirect bounces
   double tolerance = 1e-4;      ///< converged when no node's R changes by more than this × max R
   int max_iterations = 500;
@@ -47,6 +55,17 @@ struct RadiosityParams {
   /// Pairs whose unoccluded form factor is below this get a single ray (at the element's
   /// centroid) instead of visibility_samples; 0 gives every pair the full count.
   double far_form_factor = 1e-3;
+  /// hierarchical: a link may mis-transport at most this fraction of the scene's reflected
+  /// power (link_refinement.hpp); refinement rounds against the exitance (1: against ρ·E_d
+  /// only).
+  double link_tolerance = 1e-5;
+  int refinement_rounds = 2;
+  /// Points per element (1, 4, 16 or 64, stratified) at which the exact direct light is
+  /// averaged for the element's mean exitance — the power it sends into the gather and the
+  /// power it absorbs. 0: the mean of its three nodes (the linear interpolant's mean, which
+  /// misses the direct light's curvature: −1.4% of the first bounce in a closed room of
+  /// 1,664 elements).
+  int direct_quadrature = 16;
   /// Called with the number of nodes just finished (form factors, or a final gather), from
   /// any thread; may be empty.
   std::function<void(long long nodes)> progress;
@@ -55,7 +74,8 @@ struct RadiosityParams {
 struct RadiosityStats {
   size_t nodes = 0, elements = 0;
   long long pairs_examined = 0, pairs_kept = 0, shadow_rays = 0;
-  size_t matrix_bytes = 0;
+  size_t matrix_bytes = 0;      ///< the gather matrix, or the links and the hierarchy
+  size_t hierarchy_nodes = 0;   ///< hierarchical: nodes of the hierarchy (pairs_kept: its links)
   int iterations = 0;
   double residual = 0;          ///< the last sweep's max change over max R
   double seconds_direct = 0, seconds_form_factors = 0, seconds_solve = 0;
@@ -68,6 +88,7 @@ struct RadiositySolution {
   std::vector<Rgb> direct;      ///< per node: direct irradiance E_d
   std::vector<Rgb> indirect;    ///< per node: indirect irradiance E_i
   std::vector<Rgb> radiosity;   ///< per node: exitance B = π·Le + ρ·(E_d + E_i)
+  std::vector<Rgb> element_exitance;  ///< per element: mean reflected exitance R̄ (what it sends)
   RadiosityStats stats;
 
   /// A per-node quantity interpolated linearly at barycentric coordinates in an element.
@@ -75,6 +96,13 @@ struct RadiositySolution {
     return b[0] * values[e.nodes[0]] + b[1] * values[e.nodes[1]] + b[2] * values[e.nodes[2]];
   }
 };
+
+/// Per element, the mean of the exact direct irradiance over `points` stratified points
+/// (the centroids of its 4^k midpoint subdivisions, `points` = 4^k), in parallel; `points`
+/// 0 gives the mean of the values at its three nodes (`node_direct`).
+std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
+                                      const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct, int points,
+                                      const std::vector<Rgb>& node_direct);
 
 /// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
 /// the way) towards the centroid of one of its elements. On a face's boundary the limit
@@ -90,11 +118,17 @@ double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const 
                            int element, const Visibility& visibility, int visibility_samples);
 
 /// Solves the interreflection. `direct(face, p, n)` is the exact direct irradiance (called
-/// in parallel, once per node, at node_evaluation_points).
+/// in parallel, once per node, at node_evaluation_points). `element_reflectance`, when not
+/// empty, is each element's mean reflectance (a textured face's varies over it): a node then
+/// reflects with the area-weighted mean of its elements'.
 RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,
                                   const DiscontinuityMesh& mesh,
                                   const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct,
-                                  const Visibility& visibility, const RadiosityParams& params);
+                                  const Visibility& visibility, const RadiosityParams& params,
+                                  const std::vector<Rgb>& element_reflectance = {});
+
+/// Per node: the area-weighted mean of its elements' reflectances.
+std::vector<Rgb> node_reflectance(const DiscontinuityMesh& mesh, const std::vector<Rgb>& element_reflectance);
 
 /// A final gather (two-pass radiosity): the indirect irradiance at every node of `target`
 /// from the converged reflected exitance that `solution` holds on `source` — so that a fine

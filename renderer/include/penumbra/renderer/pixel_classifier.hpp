@@ -11,7 +11,8 @@
 //    where the irradiance jumps), tested the same way. Or the pixel's first samples' camera
 //    rays (the smooth rule's points) disagree — different faces, front and back, or hit and
 //    miss — which catches what the projection could miss; or they see the back of a
-//    double-sided face, which the graph does not cover (its shadows are not known).
+//    double-sided face, which the graph does not cover (its shadows are not known), or a
+//    face whose reflectance varies (a texture: its edges are not geometry).
 //  - curve: a D1 or D2 curve (AspectGraph::curves(), a segment on one face) crosses the
 //    visible part of the footprint: projected and tested the same way, and the face must be
 //    seen from its front (the side the graph lights). The value is continuous there, its
@@ -55,7 +56,8 @@ struct PixelClassification {
   static constexpr uint8_t kJumpCurve = 4;      ///< a visible projected D0 curve
   static constexpr uint8_t kCurve = 8;          ///< a visible projected D1 or D2 curve
   static constexpr uint8_t kNoGraph = 16;       ///< the first samples see a face's back side
-  static constexpr uint8_t kSplit = 32;         ///< one straight line crosses: split in closed form
+  static constexpr uint8_t kSplit = 32;         ///< a few straight lines cross: split cells
+  static constexpr uint8_t kTexture = 64;       ///< the first samples see a textured face
 
   int width = 0, height = 0;
   std::vector<uint8_t> flags;
@@ -68,7 +70,7 @@ struct PixelClassification {
   PixelClass at(int x, int y) const {
     const uint8_t f = flags[size_t(y) * width + x];
     if (f & kSplit) return PixelClass::split;
-    return (f & (kEdge | kSamplesDiffer | kJumpCurve | kNoGraph)) ? PixelClass::edge
+    return (f & (kEdge | kSamplesDiffer | kJumpCurve | kNoGraph | kTexture)) ? PixelClass::edge
            : (f & kCurve)                                         ? PixelClass::curve
                                                                   : PixelClass::smooth;
   }

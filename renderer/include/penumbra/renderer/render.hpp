@@ -5,6 +5,8 @@
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/renderer/adaptive_sampling.hpp"
+#include "penumbra/aspect/sweep.hpp"
+#include "penumbra/radiosity/radiosity_solver.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -38,6 +40,7 @@ struct RenderParams {
   /// form (pixel_quadrature.hpp) instead of spp stratified samples.
   bool split_pixels = true;
   RenderMethod method = RenderMethod::exact;
+  Construction construction = Construction::reference;  ///< of the σ-aspect graphs (aspect/sweep.hpp)
   int bounces = -1;            ///< indirect bounces: -1 to convergence, 0 direct only
   int light_samples = 1;       ///< mc: light samples per light at every path vertex
   /// exact/radiosity: element budget of the shading mesh; 0: 4000 for exact (the mesh only
@@ -47,8 +50,15 @@ struct RenderParams {
   double mesh_tolerance = 0.005;///< exact/radiosity: refinement tolerance (relative light error)
   bool uniform_mesh = false;   ///< exact/radiosity: a uniform mesh instead (for comparison)
   int visibility_samples = 4;  ///< exact/radiosity: shadow rays per node–element pair
+  RadiositySolver solver = RadiositySolver::all_pairs;  ///< exact/radiosity: how the gather is carried
+  double link_tolerance = 1e-5;  ///< hierarchical: RadiosityParams::link_tolerance
+  double point_gather_threshold = 1e-2;  ///< hierarchical: GlobalIlluminationParams::point_gather_threshold
   uint64_t seed = 1;
   bool progress = true;
+  /// exact/radiosity/aspect: the N most powerful lights exact through their graphs, the rest
+  /// sampled (light_split.hpp); -1: all up to kDefaultExactLights
+  int exact_lights = -1;
+  int sampled_light_samples = 16; ///< stratified samples per sampled light per shading point
 };
 
 struct RenderStats {
@@ -64,7 +74,14 @@ struct RenderStats {
   size_t solve_elements = 0;   ///< two passes: the elements solved on (0: one pass)
   int iterations = 0;
   double residual = 0;
+  int lights_exact = 0, lights_sampled = 0;   ///< through graphs / by next-event estimation
+  double exact_power_fraction = 1;            ///< of the emitted power handled exactly
+  int sampled_light_samples = 0;
+  /// The sampled lights' standard error over the image: √(Σ pixel variance / Σ pixel²), luminance.
+  double sampled_error = 0;
   Rgb emitted_power, absorbed_power;
+  size_t point_gather_elements = 0;            ///< hierarchical: elements shaded by a gather per point
+  long long links = 0;                         ///< hierarchical: links (all-pairs: matrix entries)
   long long paths = 0, path_rays = 0;          ///< mc
   SamplingStats sampling;      ///< pixel classes, samples spent, the image's error estimate
   std::vector<PixelClass> pixel_class;   ///< per pixel (row-major) when adaptive, else empty
