@@ -17,6 +17,9 @@ add_library(penumbra_renderer
   src/lit_ply.cpp
   src/lit_gltf.cpp
   src/random_boxes.cpp
+  src/pixel_classifier.cpp
+  src/adaptive_sampling.cpp
+  src/pixel_quadrature.cpp
   src/box_stack.cpp
   src/point_csv.cpp
 )

@@ -67,6 +67,8 @@ penumbra_test(test_global_illumination SLOW
               GlobalIllumination.ZeroBouncesIsDirectLight=60
               GlobalIllumination.DiscontinuityMeshResolvesShadowsBetterThanUniform=60)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
+penumbra_test(test_adaptive_sampling)
+add_dependencies(test_adaptive_sampling penumbra)  # its CLI test runs build/bin/penumbra
 target_link_libraries(test_global_illumination PRIVATE TinyGLTF::TinyGLTF)  # reads the .glb bake back
 
 # Image regressions (idiff). The brute-force render is deterministic (fixed seeds), so the

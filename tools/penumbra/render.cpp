@@ -13,10 +13,11 @@ namespace {
 struct RenderOptions {
   std::string scene, output, png, method = "exact";
   std::string construction = "reference";
-  int width = 256, height = 0, spp = 4, light_samples = 1;
+  int width = 256, height = 0, spp = 0, light_samples = 1;  // spp 0: the method's default
+  int min_spp = 4;
   int exact_lights = -1, sampled_light_samples = 16;
   unsigned long long seed = 1;
-  bool quiet = false;
+  bool quiet = false, no_split = false;
   RenderParams params;  ///< its interreflection options bound to the command line
 };
 
@@ -64,18 +65,32 @@ void print_stats(const RenderOptions& o, const RenderParams& p, const Scene& sce
                    st.point_gather_elements);
     std::fprintf(stderr, "  (graph, mesh and radiosity are included in the render time)\n");
   }
+  // Pixel classes, samples spent and the image's estimated error (adaptive_sampling.hpp).
+  const SamplingStats& s = st.sampling;
+  if (s.adaptive)
+    std::fprintf(stderr,
+                 "  adaptive sampling (max %d, smooth %d): pixels smooth %.1f%%, split %.1f%%, edge %.1f%%, curve "
+                 "%.1f%%; classified in %.3f s (%lld rays)\n",
+                 p.spp, p.min_spp, 100 * s.pixels_smooth / pixels, 100 * s.pixels_split / pixels,
+                 100 * s.pixels_edge / pixels, 100 * s.pixels_curve / pixels, s.seconds_classify, s.classify_rays);
+  std::fprintf(stderr, "  camera samples %lld (%.2f per pixel); estimated relMSE of the pixel integrals %.2e\n",
+               s.samples, s.samples / pixels, s.estimated_relmse());
 }
 
 int run(const RenderOptions& o) {
   RenderParams p = o.params;
   p.width = o.width;
   p.height = o.height;
-  p.spp = o.spp;
   p.light_samples = o.light_samples;
   p.seed = o.seed;
   p.exact_lights = o.exact_lights;
   p.sampled_light_samples = o.sampled_light_samples;
   parse_render_method(o.method, p.method);  // IsMember checked the name
+  const bool adaptive_method =
+      p.method == RenderMethod::exact || p.method == RenderMethod::aspect || p.method == RenderMethod::bruteforce;
+  p.spp = o.spp ? o.spp : adaptive_method ? 64 : 4;
+  p.min_spp = o.min_spp;
+  p.split_pixels = !o.no_split;
   p.construction = o.construction == "sweep" ? Construction::sweep : Construction::reference;
   p.progress = !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -104,9 +119,29 @@ Command add_render(CLI::App& app) {
   cmd->add_option("--height", o->height, "image height (default: from the camera's aspect ratio, else W)")
       ->type_name("H")
       ->check(CLI::Range(1, 16384));
-  cmd->add_option("--spp", o->spp, "stratified camera samples per pixel, box filter (default 4)")
+  cmd->add_option("--spp", o->spp,
+                  "camera samples per pixel, box filter: exact, aspect and\n"
+                  "bruteforce sample adaptively and S is the maximum (default 64);\n"
+                  "mc and radiosity take S stratified samples everywhere (default 4)")
       ->type_name("S")
       ->check(CLI::Range(1, 65536));
+  cmd->add_option("--min-spp", o->min_spp,
+                  "adaptive: samples of a pixel whose footprint holds no visible\n"
+                  "edge or discontinuity curve, a square k*k (the k x k\n"
+                  "Gauss-Legendre rule; default 4); K >= S samples uniformly")
+      ->type_name("K")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            try {
+              if (is_square(std::stoi(v))) return "";
+            } catch (const std::exception&) {
+            }
+            return "must be a square k*k (1, 4, 9, 16, ...), got " + v;
+          },
+          "SQUARE"));
+  cmd->add_flag("--no-split", o->no_split,
+                "adaptive: sample pixels crossed by a few straight edges or\n"
+                "curves stratified instead of integrating each cell between them");
   cmd->add_option("--construction", o->construction, "how the σ-aspect graph finds its curves: reference (default; every candidate surface cast) or sweep (only the surfaces that backprojections at vertices and along edges name, aspect/sweep.hpp)")
       ->check(CLI::IsMember({"reference", "sweep"}));
   cmd->add_option("--method", o->method,

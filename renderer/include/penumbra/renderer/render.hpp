@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/renderer/adaptive_sampling.hpp"
 #include "penumbra/aspect/sweep.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/image_io.hpp"
@@ -31,7 +32,13 @@ bool parse_render_method(const std::string& s, RenderMethod& out);
 struct RenderParams {
   int width = 256;
   int height = 0;              ///< 0: from the camera's aspect ratio, else square
-  int spp = 4;                 ///< samples per pixel (stratified)
+  int spp = 4;                 ///< samples per pixel (stratified); adaptive: the maximum
+  /// Adaptive sampling (exact, aspect, bruteforce; adaptive_sampling.hpp) when below spp:
+  /// the samples of a smooth pixel, a square k² (the k × k Gauss–Legendre rule).
+  int min_spp = 4;
+  /// Adaptive: pixels crossed by one straight edge or curve integrated per side in closed
+  /// form (pixel_quadrature.hpp) instead of spp stratified samples.
+  bool split_pixels = true;
   RenderMethod method = RenderMethod::exact;
   Construction construction = Construction::reference;  ///< of the σ-aspect graphs (aspect/sweep.hpp)
   /// exact, radiosity: the interreflection. gi.solve.bounces is every method's indirect
@@ -71,6 +78,9 @@ struct RenderStats {
   size_t point_gather_elements = 0;            ///< hierarchical: elements shaded by a gather per point
   long long links = 0;                         ///< hierarchical: links (all-pairs: matrix entries)
   long long paths = 0, path_rays = 0;          ///< mc
+  SamplingStats sampling;      ///< pixel classes, samples spent, the image's error estimate
+  std::vector<PixelClass> pixel_class;   ///< per pixel (row-major) when adaptive, else empty
+  std::vector<int> pixel_samples;        ///< per pixel: the camera samples it got
 };
 
 /// Renders the scene. Throws InputError if the scene has no light.
