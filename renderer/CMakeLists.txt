@@ -13,6 +13,8 @@ add_library(penumbra_renderer
   src/global_illumination.cpp
   src/lit_ply.cpp
   src/random_boxes.cpp
+  src/random_crowd.cpp
+  src/irradiance_check.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)
 target_link_libraries(penumbra_renderer

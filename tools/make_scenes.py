@@ -802,6 +802,78 @@ def scene_t_junctions():
     return s
 
 
+def scene_tilted_light():
+    """A triangular light tilted so that its plane (normal (0, -0.78, 0.62)) cuts the floor at z ~ -1.26: the floor beyond that line (z < -1.26) is dark, the rest sees the light whole or past one box.
+
+    Tests: a receiver crossed by the light's plane (the visible part of the
+    light is bounded by the floor's horizon for every floor point, and the
+    floor's part behind the plane is unlit).  The light is a triangle in its
+    local XZ plane facing -Y, placed by a node matrix (rotation about X by
+    -38.48 degrees, then translation to (0, 1, 0)); a 0.3 m box stands on the
+    floor under it.
+    """
+    s = Scene("tilted_light")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    s.obj("box", box(-0.15, 0.15, 0.0, 0.3, -0.45, -0.15), white)
+    light = s.light_material("light", (8.0, 8.0, 8.0))
+    tri = [face([(-0.3, 0.0, -0.25), (0.3, 0.0, -0.25), (0.0, 0.0, 0.3)], DOWN)]
+    a = -math.atan2(0.62, 0.78)         # turns the -Y normal to (0, -0.78, 0.62)
+    c, sn = math.cos(a), math.sin(a)
+    rows = [[1.0, 0.0, 0.0, 0.0],
+            [0.0, c, -sn, 1.0],
+            [0.0, sn, c, 0.0],
+            [0.0, 0.0, 0.0, 1.0]]
+    s.obj("light", tri, light, matrix=matrix_column_major(rows))
+    return s
+
+
+def scene_flap_on_light():
+    """A triangular flap hanging from one edge of a triangular light (they share the edge exactly) over a floor: an occluder touching the light along a whole edge.
+
+    Light: triangle (-0.375, 2, -0.25), (0.375, 2, -0.25), (0, 2, 0.375)
+    facing down.  Flap: triangle on the light edge z = -0.25 down to
+    (0, 1.5, 0.125) (under the light), facing away from the light; a second
+    flap hangs outward from another light edge as a closed thin tetrahedron
+    whose top edge is that light edge.  All coordinates dyadic.
+    """
+    s = Scene("flap_on_light")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    a, b, c = (-0.375, 2.0, -0.25), (0.375, 2.0, -0.25), (0.0, 2.0, 0.375)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", [face([a, b, c], DOWN)], light)
+    s.obj("flap", [face([a, b, (0.0, 1.5, 0.125)], (0.0, -0.25, -1.0))], white)
+    s.obj("outer_flap", tetrahedron(b, c, (0.5, 1.625, 0.125), (0.375, 1.5, 0.0)), white)
+    return s
+
+
+def scene_shared_edge_boxes():
+    """Boxes resting on the floor, two of which share exactly one vertical edge (each box's corner is the other's: a non-manifold edge between two solids), plus one sharing part of a face and one a single corner, lit by two lights.
+
+    Tests: shared-edge and shared-corner contacts between solids (the notch
+    beside the shared edge sees the lights only through a wedge).  Box A:
+    x, z in [-0.5, 0], y in [0, 0.5]; box B: x, z in [0, 0.375], y in
+    [0, 0.5] (shares A's edge x = z = 0); box C: x in [-0.75, -0.5], z in
+    [-0.5, -0.25], y in [0, 0.25] (part of a face shared with A); box D:
+    x in [0.375, 0.625], z in [-0.25, 0], y in [0.5, 0.75] (its corner on
+    B's top corner).  Lights: 0.5 m square at (-0.5, 2, 0.5) and 0.375 m
+    square at (0.75, 1.75, -0.75).  All coordinates dyadic.
+    """
+    s = Scene("shared_edge_boxes")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(2.0), white)
+    s.obj("box_a", box(-0.5, 0.0, 0.0, 0.5, -0.5, 0.0), white)
+    s.obj("box_b", box(0.0, 0.375, 0.0, 0.5, 0.0, 0.375), white)
+    s.obj("box_c", box(-0.75, -0.5, 0.0, 0.25, -0.5, -0.25), white)
+    s.obj("box_d", box(0.375, 0.625, 0.5, 0.75, -0.25, 0.0), white)
+    warm = s.light_material("warm_light", (10.0, 9.0, 8.0))
+    s.obj("warm_light", ceiling_light(-0.5, 0.5, 0.5, 0.5, 2.0), warm)
+    cool = s.light_material("cool_light", (6.0, 7.0, 10.0))
+    s.obj("cool_light", ceiling_light(0.75, -0.75, 0.375, 0.375, 1.75), cool)
+    return s
+
+
 # (relative path, builder, format); format is "gltf", "gltf+bin" or "glb".
 SCENES = [
     ("cornell.gltf", scene_cornell, "gltf"),
@@ -817,6 +889,9 @@ SCENES = [
     ("hard/offset_1e4.gltf", scene_offset_1e4, "gltf"),
     ("hard/receiver_coplanar_with_light.gltf", scene_receiver_coplanar_with_light, "gltf"),
     ("hard/t_junctions.gltf", scene_t_junctions, "gltf"),
+    ("hard/tilted_light.gltf", scene_tilted_light, "gltf"),
+    ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
+    ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]
 
 
@@ -835,7 +910,13 @@ def write_readme(out_dir):
         "materials with `KHR_materials_emissive_strength` (radiance =",
         "`emissiveFactor * emissiveStrength`).  Scenes under `hard/` are",
         "degenerate configurations and have no camera (the renderer's default",
-        "camera is used).",
+        "camera is used).  Scenes under `open/` are degenerate configurations too",
+        "(no camera) where the σ-aspect graph's direct light equals the brute",
+        "force at random points (`penumbra irradiance SCENE --check --random N`)",
+        "but the traversal still labels some regions' structures differently",
+        "from the brute force (collinear generators of two solids, an occluder",
+        "edge on a light edge), so the tests that iterate `scenes/` and",
+        "`scenes/hard/` leave them out; tests/test_exact_classes.cpp checks them.",
         "",
     ]
     for rel, builder, _ in SCENES:
@@ -1156,7 +1237,7 @@ def main(argv=None):
     for rel, builder, fmt in SCENES:
         path = out / rel
         try:
-            info = check_file(path, expect_camera=not rel.startswith("hard/"))
+            info = check_file(path, expect_camera=not rel.startswith(("hard/", "open/")))
             status = "ok"
         except (CheckError, OSError, KeyError, ValueError, struct.error) as e:
             info, status = None, "FAIL: %s" % e

@@ -164,6 +164,8 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   curves_.insert(curves_.end(), eee.begin(), eee.end());
   const auto crossings = cast_face_crossings(mesh, light, &stats_.cast);
   curves_.insert(curves_.end(), crossings.begin(), crossings.end());
+  const auto cuts = cast_light_plane_cuts(mesh, light, &stats_.cast);
+  curves_.insert(curves_.end(), cuts.begin(), cuts.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
   report("cast", 1, 1);

@@ -134,6 +134,7 @@ struct Fan {
   std::vector<std::pair<Vec2, Vec2>> chords;  // σ ∩ Π, for breakpoints (scene_point_pair)
   std::vector<Vec2> polygon;                  // the grazed face (light_point_face), CCW
   std::vector<int> excluded_faces;
+  int vertex = -1;    // the scene vertex every line passes through (the pivot), or -1
   Curve prototype;
 };
 
@@ -152,6 +153,8 @@ class Caster {
       vertex_edges_[mesh.edges[e].v1].push_back(e);
     }
     edge_convex_ = convex_edges(mesh);
+    vertex_cones_.resize(mesh.vertices.size());
+    for (int v = 0; v < int(mesh.vertices.size()); ++v) vertex_cones_[v] = solid_cones(v);
     int k = 0;
     for (const auto& loop : L_.loops) {
       for (size_t i = 0; i < loop.size(); ++i) {
@@ -226,6 +229,63 @@ class Caster {
     return s1 * s2 <= 0;
   }
 
+  // The solids meeting at vertex v whose corner there is convex, each as the outward normals
+  // of its faces at v: a line through v whose direction (either way) points strictly into
+  // one of these cones passes through that solid's interior at v — not a critical line.
+  // The faces at v are grouped into solids by the manifold edges at v (two faces each); a
+  // group is kept only when closed around v (each face on two of its edges) and convex at
+  // every one of them. Without this test such a line is dropped only when it lands on the
+  // solid's far side from behind, and where that far side lies on the receiver (a block's
+  // bottom on the floor) the tie between the two faces went by rounding: at 1e3 scale the
+  // Cornell box's floor got a spurious stretch of a block vertex's EV curve, 15 of 30000
+  // random points 36% off.
+  std::vector<std::vector<Vec3>> solid_cones(int v) const {
+    const std::vector<int>& faces = vertex_faces_[v];
+    const int n = int(faces.size());
+    std::vector<int> group(n), links(n, 0);
+    for (int i = 0; i < n; ++i) group[i] = i;
+    auto find = [&](int i) { while (group[i] != i) i = group[i] = group[group[i]]; return i; };
+    auto slot = [&](int f) { return int(std::find(faces.begin(), faces.end(), f) - faces.begin()); };
+    std::vector<char> ambiguous(n, 0), reflex(n, 0);
+    for (int e : vertex_edges_[v]) {
+      const Edge& E = mesh_.edges[e];
+      if (E.faces.size() != 2) {
+        for (int f : E.faces) if (slot(f) < n) ambiguous[slot(f)] = 1;
+        continue;
+      }
+      const int a = slot(E.faces[0]), b = slot(E.faces[1]);
+      if (a >= n || b >= n || a == b) continue;
+      ++links[a];
+      ++links[b];
+      if (!E.flat && !edge_convex_[e]) reflex[a] = reflex[b] = 1;
+      group[find(a)] = find(b);
+    }
+    std::vector<std::vector<Vec3>> cones;
+    std::vector<char> bad(n, 0);
+    for (int i = 0; i < n; ++i)
+      if (ambiguous[i] || reflex[i] || links[i] != 2) bad[find(i)] = 1;
+    for (int r = 0; r < n; ++r) {
+      if (find(r) != r || bad[r]) continue;
+      std::vector<Vec3> cone;
+      for (int i = 0; i < n; ++i)
+        if (find(i) == r) cone.push_back(mesh_.faces[faces[i]].normal);
+      if (cone.size() >= 3) cones.push_back(std::move(cone));
+    }
+    return cones;
+  }
+
+  // Whether the line through vertex v with direction d passes through a solid's interior
+  // there (see solid_cones). Directions and normals are unit vectors: the margin is relative.
+  bool enters_solid_at(int v, Vec3 d) const {
+    for (const auto& cone : vertex_cones_[v])
+      for (double sense : {1.0, -1.0}) {
+        bool inside = true;
+        for (const Vec3& n : cone) inside &= sense * dot(n, d) < -1e-12;
+        if (inside) return true;
+      }
+    return false;
+  }
+
   bool parallel(Vec3 a, Vec3 b) const { return length(cross(a, b)) <= 1e-9 * length(a) * length(b); }
 
   void light_vertex_edge(int s, int e, std::vector<Curve>& out, CastStats& st) {
@@ -274,6 +334,7 @@ class Caster {
     // Beyond-directions: from points of g through v, i.e. the arc of −(g − v).
     std::tie(fan.phi0, fan.phi1) = arc_of({-fan.ga.x, -fan.ga.y}, {-fan.gb.x, -fan.gb.y});
     fan.excluded_faces = vertex_faces_[v];
+    fan.vertex = v;
     fan.prototype.kind = SurfaceKind::ev_light_edge;
     fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
     bool d1 = false;
@@ -339,6 +400,7 @@ class Caster {
       fan.edge = e;
       fan.excluded_faces = E.faces;
       fan.excluded_faces.insert(fan.excluded_faces.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+      fan.vertex = v;
       fan.prototype.kind = SurfaceKind::ev_scene;
       fan.prototype.generators = {Feature{Feature::Type::scene_edge, e}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
       fan.prototype.order = d1 ? Order::d1 : Order::d2;
@@ -608,6 +670,7 @@ class Caster {
     fan.mode = Mode::vertex_only;
     fan.frame = frame;
     fan.excluded_faces = vertex_faces_[v];
+    fan.vertex = v;
     fan.prototype.kind = SurfaceKind::ev_scene;
     fan.prototype.generators = {Feature{Feature::Type::scene_face, f}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
     fan.prototype.order = Order::d2;
@@ -724,6 +787,7 @@ class Caster {
     }
     if (fan.source_at_pivot) t_src = t_gen = 0;
     else if (!std::isfinite(t_src) || !std::isfinite(t_gen) || !(t_src < t_gen)) return ev;
+    if (fan.vertex >= 0 && enters_solid_at(fan.vertex, d3)) return ev;
     auto excluded = [&](int face) {
       return std::find(fan.excluded_faces.begin(), fan.excluded_faces.end(), face) != fan.excluded_faces.end();
     };
@@ -858,6 +922,7 @@ class Caster {
   std::vector<FacePiece> pieces_;
   std::vector<std::vector<int>> vertex_faces_, vertex_edges_;
   std::vector<char> edge_convex_;
+  std::vector<std::vector<std::vector<Vec3>>> vertex_cones_;  // solid_cones per vertex
   std::vector<Vec3> light_vertices_;
   std::vector<std::pair<Vec3, Vec3>> light_edges_;
   std::vector<int> light_prev_;   // the σ edge ending at each σ vertex

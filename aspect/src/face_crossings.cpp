@@ -91,4 +91,50 @@ std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon
   return out;
 }
 
+std::vector<Curve> cast_light_plane_cuts(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats) {
+  std::vector<Curve> out;
+  const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
+  CastStats st;
+  for (int f = 0; f < int(mesh.faces.size()); ++f) {
+    if (f == light.face) continue;
+    const Face& face = mesh.faces[f];
+    bool front = false, behind = false;
+    for (const auto& loop : face.loops)
+      for (int v : loop) {
+        const double h = light.height(mesh.vertices[v]);
+        front |= h > eps;
+        behind |= h < -eps;
+      }
+    if (!front || !behind) continue;
+    ++st.candidates[int(SurfaceKind::face_crossing)];
+    bool any = false;
+    for (const auto& t : face.triangles) {
+      // The points of the triangle's edges at height 0 (a vertex on the plane counts once:
+      // the half-open test below takes it from the edge that starts there).
+      std::vector<Vec3> at;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 a = mesh.vertices[t[k]], b = mesh.vertices[t[(k + 1) % 3]];
+        const double ha = light.height(a), hb = light.height(b);
+        if (ha == 0) at.push_back(a);
+        else if ((ha < 0) != (hb < 0) && hb != 0) at.push_back(a + (ha / (ha - hb)) * (b - a));
+      }
+      if (at.size() != 2 || length(at[1] - at[0]) <= eps) continue;
+      Curve c;
+      c.face = f;
+      c.a = at[0];
+      c.b = at[1];
+      c.kind = SurfaceKind::face_crossing;
+      c.order = Order::d1;
+      c.generators = {Feature{Feature::Type::scene_face, light.face}, Feature{}, Feature{}};
+      c.generator_count = 1;
+      out.push_back(c);
+      ++st.curves[int(SurfaceKind::face_crossing)];
+      any = true;
+    }
+    if (any) ++st.surfaces[int(SurfaceKind::face_crossing)];
+  }
+  if (stats) stats->add(st);
+  return out;
+}
+
 }  // namespace penumbra

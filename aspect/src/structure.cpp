@@ -140,11 +140,22 @@ Line2 generator_line(const Generator& g, const LightPolygon& L, const Polyhedra&
 std::vector<Ring> instantiate(const Structure& s, const LightPolygon& L, const Polyhedra& mesh, Vec3 q, Vec3 n) {
   std::vector<Ring> rings;
   for (const auto& cycle : s) {
-    const size_t m = cycle.size();
-    if (m < 3) continue;
+    if (cycle.size() < 3) continue;
+    std::vector<Line2> all;
+    for (const Generator& g : cycle) all.push_back(generator_line(g, L, mesh, q, n));
+    // Consecutive generators on one line (an occluder's edge lying on σ's edge: the flap
+    // hanging from a light edge) meet nowhere: one of them stands for both. Their meet
+    // was 0/0, a NaN vertex and a NaN irradiance.
+    auto parallel = [](const Line2& a, const Line2& b) {
+      return std::fabs(a.a * b.b - a.b * b.a) <= 1e-12 * std::hypot(a.a, a.b) * std::hypot(b.a, b.b);
+    };
     std::vector<Line2> lines;
-    for (const Generator& g : cycle) lines.push_back(generator_line(g, L, mesh, q, n));
+    for (size_t i = 0; i < all.size(); ++i)
+      if (lines.empty() || !parallel(lines.back(), all[i])) lines.push_back(all[i]);
+    while (lines.size() > 1 && parallel(lines.back(), lines.front())) lines.pop_back();
+    if (lines.size() < 3) continue;
     Ring ring;
+    const size_t m = lines.size();
     for (size_t i = 0; i < m; ++i) {
       // Vertex i+1 is where edge i's line meets edge i+1's (homogeneous cross product).
       const Line2 &l0 = lines[i], &l1 = lines[(i + 1) % m];

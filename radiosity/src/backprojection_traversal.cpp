@@ -1544,7 +1544,11 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         int accepted = 0;
         int winner_source = -1;
         Structure winner;
-        if (!unknown) {
+        if (L.height(R.sample) <= 0) {
+          // On or behind σ's plane (the part of a receiver that σ's plane cuts off, across a
+          // light-plane cut): nothing of σ is seen, whatever the neighbours see.
+          accepted = 1;
+        } else if (!unknown) {
           Validator V(C, memo, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
           cands.clear();
           for (const auto& [nb, k] : sources)

@@ -20,4 +20,12 @@ namespace penumbra {
 /// with generator g. σ's own face is neither receiver nor crossing face.
 std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats = nullptr);
 
+/// Where σ's own plane cuts a face (a tilted light over a floor, a light hung a hair under
+/// a ceiling above a wall): the face's part behind the plane sees nothing of σ, the part in
+/// front sees σ ∩ the face's horizon, so the line between is a region boundary of every
+/// face that σ lights. One `face_crossing` curve (generator: σ's face, order D1 — the
+/// irradiance falls to 0 continuously there) per triangle of the face that the plane
+/// crosses.
+std::vector<Curve> cast_light_plane_cuts(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats = nullptr);
+
 }  // namespace penumbra

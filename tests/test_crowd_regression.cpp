@@ -1,0 +1,71 @@
+// The randomized regression of issue 11: random crowds of boxes (renderer/random_crowd.hpp:
+// random rotations about arbitrary axes, touching and interpenetrating each other and the
+// floor, pairs sharing an edge, a face or a corner exactly). At 1000 area-uniform points per
+// scene on every face but the light, the σ-aspect graph's direct light (traversal structures,
+// as the renders use) equals the brute force within 1e-9 of the unoccluded form factor
+// outside the chord band; the points inside the band are counted and printed.
+//
+// Registered with the ctest label `slow`. The mix of sizes and seeds is set by
+//   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default in tests/CMakeLists.txt)
+//   PENUMBRA_CROWD_SEEDS  (seeds 1..N per size)
+// e.g. the full set: PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "penumbra/renderer/irradiance_check.hpp"
+#include "penumbra/renderer/random_crowd.hpp"
+#include "surface_points.hpp"
+
+using namespace penumbra;
+
+namespace {
+
+std::vector<int> sizes_from_env() {
+  const char* s = std::getenv("PENUMBRA_CROWD_SIZES");
+  std::stringstream in(s ? s : "40,80,160");
+  std::vector<int> out;
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stoi(item));
+  return out;
+}
+
+int seeds_from_env() {
+  const char* s = std::getenv("PENUMBRA_CROWD_SEEDS");
+  return s ? std::stoi(s) : 20;
+}
+
+}  // namespace
+
+TEST(RandomCrowd, GraphEqualsBruteForceOutsideTheChordBand) {
+  size_t judged = 0, in_band = 0, scenes = 0;
+  double worst = 0;
+  for (int n : sizes_from_env())
+    for (int seed = 1; seed <= seeds_from_env(); ++seed) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Scene scene = random_crowd(n, uint64_t(seed));
+      const AspectIrradiance graph(scene.mesh, scene.lights);
+      const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::vector<CheckPoint> points;
+      for (const auto& sp : penumbra::testing::random_points(scene, 1000, uint64_t(seed) * 7919 + n, true, 0.0))
+        points.push_back({sp.p, sp.face});
+      const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, points, 1e-9);
+      const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("crowd %3d seed %2d: %zu faces, %zu regions, %zu points, %zu in band, worst %.3g, graph %.1f s, total %.1f s\n",
+                  n, seed, scene.mesh.faces.size(), graph.graph(0).regions().size(), c.points, c.in_band, c.worst,
+                  graph_s, total_s);
+      std::fflush(stdout);
+      EXPECT_EQ(c.over, 0u) << "crowd " << n << " seed " << seed << ": worst " << c.worst << " at point "
+                            << c.worst_point << " (" << points[c.worst_point].p.x << ", " << points[c.worst_point].p.y
+                            << ", " << points[c.worst_point].p.z << ") face " << points[c.worst_point].face
+                            << ": graph " << c.worst_graph << ", brute force " << c.worst_bruteforce;
+      judged += c.points - c.in_band;
+      in_band += c.in_band;
+      worst = std::max(worst, c.worst);
+      ++scenes;
+    }
+  std::printf("%zu scenes: %zu points judged, %zu in the chord band, worst error %.3g\n", scenes, judged, in_band, worst);
+}
