@@ -17,6 +17,7 @@
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/snap_rounding.hpp"
 #include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/renderer/irradiance_check.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/aspect_export.hpp"
@@ -104,6 +105,13 @@ options:
   --light-samples N       samples per light per point for mc (default 4096)
   --seed N                random seed (default 1)
   --quiet                 no progress or statistics on stderr
+  --check                 compare the σ-aspect graph with the brute force at the points
+                          instead: per point and light F_graph and F_bruteforce to OUT.csv,
+                          the worst error |F_graph - F_bruteforce| / F_unoccluded on stderr;
+                          exits 1 if it exceeds --tolerance (points within the graph's chord
+                          band of an EEE curve are counted, not judged)
+  --random N              with --check: N random points on the scene's faces instead of --points
+  --tolerance T           with --check: allowed relative error (default 1e-9)
 )";
 
 const char* kInfoUsage = R"(usage: penumbra info SCENE
@@ -295,10 +303,13 @@ int cmd_render(int argc, char** argv) {
 int cmd_irradiance(int argc, char** argv) {
   const Args a = parse(argc, argv,
                        {{"--points", true}, {"--output", true}, {"--method", true},
-                        {"--light-samples", true}, {"--seed", true}, {"--quiet", false}},
+                        {"--light-samples", true}, {"--seed", true}, {"--quiet", false}, {"--check", false},
+                        {"--random", true}, {"--tolerance", true}},
                        kIrradianceUsage);
   const std::string path = scene_arg(a, kIrradianceUsage);
-  if (!a.options.count("--points")) usage_error("missing --points IN.csv", kIrradianceUsage);
+  const bool check = has_flag(a, "--check");
+  if (!a.options.count("--points") && !(check && a.options.count("--random")))
+    usage_error("missing --points IN.csv", kIrradianceUsage);
   DirectMethod method = DirectMethod::bruteforce;
   if (a.options.count("--method") && !parse_direct_method(a.options.at("--method"), method))
     usage_error("unknown --method '" + a.options.at("--method") + "' (bruteforce, aspect or mc)", kIrradianceUsage);
@@ -307,42 +318,62 @@ int cmd_irradiance(int argc, char** argv) {
   const bool quiet = has_flag(a, "--quiet");
   const Scene scene = load_scene(path, quiet);
   if (scene.lights.empty()) throw InputError(path + ": the scene has no emissive material, so nothing is lit");
+  std::vector<CheckPoint> check_points;
+  if (check && !a.options.count("--points"))
+    check_points = random_check_points(scene, int(int_option(a, "--random", 1000, 1, 1 << 24, kIrradianceUsage)), seed);
 
   // Read the points.
-  const std::string in_path = a.options.at("--points");
-  std::ifstream in(in_path);
-  if (!in) throw InputError(in_path + ": cannot open");
+  const std::string in_path = a.options.count("--points") ? a.options.at("--points") : "";
   struct Query { Vec3 p; int face; };
   std::vector<Query> queries;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    double v[3];
-    char* s = line.data();
-    bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k) {
+  if (!in_path.empty()) {
+    std::ifstream in(in_path);
+    if (!in) throw InputError(in_path + ": cannot open");
+    std::string line;
+    int line_no = 0;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      double v[3];
+      char* s = line.data();
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) {
+        char* end = nullptr;
+        v[k] = std::strtod(s, &end);
+        ok = end != s;
+        s = end;
+        while (*s == ' ' || *s == '\t') ++s;
+        if (k < 2) { ok = ok && *s == ','; ++s; }
+      }
+      ok = ok && (*s == 0 || *s == ',');
+      if (!ok) {
+        if (queries.empty() && line_no == 1) continue;  // a header line
+        throw InputError(in_path + ":" + std::to_string(line_no) + ": expected 'x,y,z', got '" + line + "'");
+      }
+      const Vec3 p{v[0], v[1], v[2]};
+      if (!is_finite(p)) throw InputError(in_path + ":" + std::to_string(line_no) + ": coordinate is not finite");
+      const int face = locate_face(scene, p);
+      if (face < 0)
+        throw InputError(in_path + ":" + std::to_string(line_no) + ": point (" + std::to_string(v[0]) + ", " +
+                         std::to_string(v[1]) + ", " + std::to_string(v[2]) + ") lies on no face of " + path);
+      queries.push_back({p, face});
+    }
+  }
+  if (check) {
+    for (const Query& q : queries) check_points.push_back({q.p, q.face});
+    double tolerance = 1e-9;
+    if (a.options.count("--tolerance")) {
       char* end = nullptr;
-      v[k] = std::strtod(s, &end);
-      ok = end != s;
-      s = end;
-      while (*s == ' ' || *s == '\t') ++s;
-      if (k < 2) { ok = ok && *s == ','; ++s; }
+      tolerance = std::strtod(a.options.at("--tolerance").c_str(), &end);
+      if (*end || !(tolerance >= 0)) usage_error("--tolerance must be a number >= 0", kIrradianceUsage);
     }
-    ok = ok && (*s == 0 || *s == ',');
-    if (!ok) {
-      if (queries.empty() && line_no == 1) continue;  // a header line
-      throw InputError(in_path + ":" + std::to_string(line_no) + ": expected 'x,y,z', got '" + line + "'");
+    std::ofstream file;
+    if (a.options.count("--output")) {
+      file.open(a.options.at("--output"));
+      if (!file) throw InputError(a.options.at("--output") + ": cannot write");
     }
-    const Vec3 p{v[0], v[1], v[2]};
-    if (!is_finite(p)) throw InputError(in_path + ":" + std::to_string(line_no) + ": coordinate is not finite");
-    const int face = locate_face(scene, p);
-    if (face < 0)
-      throw InputError(in_path + ":" + std::to_string(line_no) + ": point (" + std::to_string(v[0]) + ", " +
-                       std::to_string(v[1]) + ", " + std::to_string(v[2]) + ") lies on no face of " + path);
-    queries.push_back({p, face});
+    return run_irradiance_check(scene, check_points, tolerance, file.is_open() ? &file : nullptr, std::cerr);
   }
 
   std::vector<Rgb> e(queries.size()), sigma(queries.size());
