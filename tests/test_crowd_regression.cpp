@@ -5,9 +5,10 @@
 // as the renders use) equals the brute force within 1e-9 of the unoccluded form factor
 // outside the chord band; the points inside the band are counted and printed.
 //
-// Registered with the ctest label `slow`. The mix of sizes and seeds is set by
-//   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default in tests/CMakeLists.txt)
-//   PENUMBRA_CROWD_SEEDS  (seeds 1..N per size)
+// Not registered with ctest yet (crowds are not exact yet, see aspect/README.md). The mix of
+// sizes and seeds is set by
+//   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default 40,80,160)
+//   PENUMBRA_CROWD_SEEDS  (seeds 1..N per size, default 20)
 // e.g. the full set: PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 #include <gtest/gtest.h>
 
