@@ -8,6 +8,7 @@
 #include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/renderer/progress.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
+#include "penumbra/renderer/texture.hpp"
 
 namespace penumbra {
 
@@ -17,6 +18,22 @@ std::vector<SurfaceMaterial> surface_materials(const Scene& scene) {
   for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
     m.push_back({scene.material(f).reflectance, scene.material(f).emission});
   return m;
+}
+
+std::vector<Rgb> element_reflectances(const Scene& scene, const DiscontinuityMesh& mesh) {
+  bool varies = false;
+  for (int f = 0; f < int(scene.mesh.faces.size()) && !varies; ++f) varies = reflectance_varies(scene, f);
+  if (!varies) return {};
+  std::vector<Rgb> rho(mesh.elements.size());
+  tbb::parallel_for(size_t(0), mesh.elements.size(), [&](size_t e) {
+    const MeshElement& el = mesh.elements[e];
+    rho[e] = reflectance_varies(scene, el.face)
+                 ? mean_reflectance(scene, el.face,
+                                    {mesh.nodes[el.nodes[0]].position, mesh.nodes[el.nodes[1]].position,
+                                     mesh.nodes[el.nodes[2]].position})
+                 : scene.material(el.face).reflectance;
+  });
+  return rho;
 }
 
 GlobalIllumination::~GlobalIllumination() = default;
@@ -69,20 +86,36 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
 
   RadiosityParams solve = params.solve;
   const std::vector<SurfaceMaterial> materials = surface_materials(scene);
+  // A textured (or vertex-coloured) face reflects with each element's mean reflectance.
+  const std::vector<Rgb> solve_rho = element_reflectances(scene, solve_mesh_);
   const RayVisibility visibility(tracer);
-  auto direct_at = [&](int face, Vec3 p, Vec3 n) { return direct.irradiance(p, n, face); };
+  auto direct_at = [&](int face, Vec3 p, Vec3 n) {
+    Rgb e = direct.irradiance(p, n, face);
+    if (params.sampled_direct) e += params.sampled_direct(face, p, n);
+    return e;
+  };
   {
     Progress progress("radiosity form factors", (long long)solve_mesh_.nodes.size(),
                       params.progress && solve.bounces != 0);
     solve.progress = [&](long long nodes) { progress.advance(nodes); };
-    solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve);
+    if (solve.solver == RadiositySolver::hierarchical) {
+      hierarchical_ = std::make_unique<HierarchicalState>();
+      solution_ = solve_hierarchical(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve,
+                                     hierarchical_.get(), solve_rho);
+    } else {
+      solution_ = solve_radiosity(scene.mesh, materials, solve_mesh_, direct_at, visibility, solve, solve_rho);
+    }
     progress.finish();
   }
   stats_.solve = solution_.stats;
   if (!two_pass) {
     mesh_ = std::move(solve_mesh_);
     solve_mesh_ = {};
+    element_reflectance_ = solve_rho;
   } else {
+    element_reflectance_ = element_reflectances(scene, mesh_);
+    const std::vector<Rgb> fine_rho =
+        element_reflectance_.empty() ? std::vector<Rgb>{} : node_reflectance(mesh_, element_reflectance_);
     // The shading mesh: exact direct light at its nodes, indirect by one gather from the
     // solution, then B = π·Le + ρ·(E_d + E_i).
     t0 = std::chrono::steady_clock::now();
@@ -96,7 +129,19 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     if (solve.bounces != 0) {
       Progress progress("radiosity final gather", (long long)mesh_.nodes.size(), params.progress);
       solve.progress = [&](long long nodes) { progress.advance(nodes); };
-      fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
+      if (hierarchical_) {
+        // Each shading node gathers through the links of the solve mesh's element it lies in.
+        const MeshLocator solve_locator(scene.mesh, solve_mesh_);
+        fine.indirect.assign(mesh_.nodes.size(), Rgb{});
+        tbb::parallel_for(size_t(0), mesh_.nodes.size(), [&](size_t v) {
+          const int f = mesh_.nodes[v].face;
+          std::array<double, 3> b;
+          const int e = solve_locator.locate(f, points[v], b);
+          if (e >= 0) fine.indirect[v] = gather_at(*hierarchical_, solve_mesh_, e, points[v], scene.mesh.faces[f].normal);
+        });
+      } else {
+        fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);
+      }
       progress.finish();
     } else {
       fine.indirect.assign(mesh_.nodes.size(), Rgb{});
@@ -104,7 +149,8 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     fine.radiosity.resize(mesh_.nodes.size());
     for (size_t v = 0; v < mesh_.nodes.size(); ++v) {
       const SurfaceMaterial& m = materials[mesh_.nodes[v].face];
-      fine.radiosity[v] = M_PI * m.emission + m.reflectance * (fine.direct[v] + fine.indirect[v]);
+      const Rgb rho = fine_rho.empty() ? m.reflectance : fine_rho[v];
+      fine.radiosity[v] = M_PI * m.emission + rho * (fine.direct[v] + fine.indirect[v]);
     }
     fine.stats = solution_.stats;
     solution_ = std::move(fine);
@@ -112,6 +158,28 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   }
   stats_.mesh = mesh_.stats;
   locator_ = std::make_unique<MeshLocator>(scene.mesh, mesh_);
+  polyhedra_ = &scene.mesh;
+  if (hierarchical_ && !two_pass && params.point_gather_threshold >= 0 && solve.bounces != 0) {
+    // Where linear interpolation of the indirect light is worst (contacts, concave corners:
+    // it varies fastest there), shade by a final gather per point. The test: the gather at
+    // the element's centroid against the interpolant there, relative to the total
+    // irradiance (what the pixel shows).
+    t0 = std::chrono::steady_clock::now();
+    point_gather_.assign(mesh_.elements.size(), 0);
+    auto lum = [](Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; };
+    tbb::parallel_for(size_t(0), mesh_.elements.size(), [&](size_t e) {
+      const MeshElement& el = mesh_.elements[e];
+      const Vec3 c = (1.0 / 3) * (mesh_.nodes[el.nodes[0]].position + mesh_.nodes[el.nodes[1]].position +
+                                  mesh_.nodes[el.nodes[2]].position);
+      const std::array<double, 3> third{1.0 / 3, 1.0 / 3, 1.0 / 3};
+      const double interpolated = lum(RadiositySolution::interpolate(solution_.indirect, el, third));
+      const double gathered = lum(gather_at(*hierarchical_, mesh_, int(e), c, scene.mesh.faces[el.face].normal));
+      const double total = lum(RadiositySolution::interpolate(solution_.direct, el, third)) + gathered;
+      point_gather_[e] = std::fabs(interpolated - gathered) > params.point_gather_threshold * total;
+    });
+    for (char f : point_gather_) stats_.point_gather_elements += f;
+    stats_.seconds_point_gather_test = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 }
 
 Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Vec3 p) const {
@@ -121,7 +189,14 @@ Rgb GlobalIllumination::interpolate(const std::vector<Rgb>& values, int face, Ve
   return RadiositySolution::interpolate(values, mesh_.elements[e], b);
 }
 
-Rgb GlobalIllumination::indirect(int face, Vec3 p) const { return interpolate(solution_.indirect, face, p); }
+Rgb GlobalIllumination::indirect(int face, Vec3 p) const {
+  std::array<double, 3> b;
+  const int e = locator_->locate(face, p, b);
+  if (e < 0) return {};
+  if (!point_gather_.empty() && point_gather_[e])
+    return gather_at(*hierarchical_, mesh_, e, p, polyhedra_->faces[face].normal);
+  return RadiositySolution::interpolate(solution_.indirect, mesh_.elements[e], b);
+}
 Rgb GlobalIllumination::radiosity(int face, Vec3 p) const { return interpolate(solution_.radiosity, face, p); }
 
 }  // namespace penumbra
