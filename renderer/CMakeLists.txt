@@ -20,6 +20,8 @@ add_library(penumbra_renderer
   src/pixel_classifier.cpp
   src/adaptive_sampling.cpp
   src/pixel_quadrature.cpp
+  src/random_crowd.cpp
+  src/irradiance_check.cpp
   src/box_stack.cpp
   src/point_csv.cpp
 )

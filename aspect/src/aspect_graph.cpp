@@ -169,6 +169,10 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     const auto crossings = cast_face_crossings(mesh, light, &stats_.cast);
     curves_.insert(curves_.end(), crossings.begin(), crossings.end());
   }
+  // Where σ's plane cuts a receiver (both constructions: a property of the faces, not a
+  // visual event surface).
+  const auto cuts = cast_light_plane_cuts(mesh, light, &stats_.cast);
+  curves_.insert(curves_.end(), cuts.begin(), cuts.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
   report("cast", 1, 1);

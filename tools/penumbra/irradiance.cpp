@@ -14,6 +14,7 @@
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/irradiance_check.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/point_csv.hpp"
 #include "penumbra/renderer/progress.hpp"
@@ -29,13 +30,32 @@ struct IrradianceOptions {
   int light_samples = 4096;
   unsigned long long seed = 1;
   bool quiet = false;
+  bool check = false;   // --check: graph against brute force (renderer/irradiance_check.hpp)
+  int random = 0;       // --random N: with --check, N random points instead of --points
+  double tolerance = 1e-9;
 };
+
+int run_check(const IrradianceOptions& o, const Scene& scene) {
+  std::vector<CheckPoint> points;
+  if (o.points.empty()) {
+    points = random_check_points(scene, o.random, o.seed);
+  } else {
+    for (const SurfacePoint& q : read_points_csv(o.points, scene)) points.push_back({q.p, q.face});
+  }
+  std::ofstream file;
+  if (!o.output.empty()) {
+    file.open(o.output);
+    if (!file) throw InputError(o.output + ": cannot write");
+  }
+  return run_irradiance_check(scene, points, o.tolerance, file.is_open() ? &file : nullptr, std::cerr);
+}
 
 int run(const IrradianceOptions& o) {
   DirectMethod method = DirectMethod::bruteforce;
   parse_direct_method(o.method, method);  // IsMember checked the name
   const Scene scene = load_scene(o.scene, o.quiet);
   if (scene.lights.empty()) throw InputError(o.scene + ": the scene has no emissive material, so nothing is lit");
+  if (o.check) return run_check(o, scene);
   const std::vector<SurfacePoint> queries = read_points_csv(o.points, scene);
 
   std::vector<Rgb> e(queries.size()), sigma(queries.size());
@@ -108,7 +128,19 @@ Command add_irradiance(CLI::App& app) {
       "irradiance in W/m² per unit radiance, full double precision); with --method mc three more\n"
       "columns give each channel's standard error (sigma_r,sigma_g,sigma_b).");
   add_scene_argument(*cmd, o->scene);
-  cmd->add_option("--points", o->points, "query points (required)")->required()->type_name("IN.csv");
+  auto* points = cmd->add_option("--points", o->points, "query points (required unless --check --random)")->type_name("IN.csv");
+  auto* check = cmd->add_flag("--check", o->check,
+                              "compare the σ-aspect graph with the brute force at the points instead: per point and "
+                              "light F_graph, F_bruteforce to OUT.csv, the worst |F_graph - F_bruteforce| / F_unoccluded "
+                              "on stderr; exit 1 beyond --tolerance (points in the chord band of an EEE curve are "
+                              "counted, not judged)");
+  auto* random = cmd->add_option("--random", o->random, "with --check: N random points on the scene's faces")
+                     ->type_name("N")->check(CLI::Range(1, 1 << 24))->needs(check)->excludes(points);
+  cmd->add_option("--tolerance", o->tolerance, "with --check: allowed relative error (default 1e-9)")
+      ->type_name("T")->check(CLI::NonNegativeNumber)->needs(check);
+  cmd->callback([points, random] {
+    if (points->count() == 0 && random->count() == 0) throw CLI::RequiredError("--points");
+  });
   cmd->add_option("-o,--output", o->output, "output (default: standard output)")->type_name("OUT.csv");
   cmd->add_option("--construction", o->construction, "how the σ-aspect graph finds its curves: reference (default; every candidate surface cast) or sweep (only the surfaces that backprojections at vertices and along edges name, aspect/sweep.hpp)")
       ->check(CLI::IsMember({"reference", "sweep"}));
