@@ -278,7 +278,8 @@ TEST(DiscontinuityMesh, CurvesAreCoveredByElementEdges) {
 }
 
 // (4) Nodes are duplicated exactly along D0 curves: on boxes_on_floor and the Cornell box,
-// the floor nodes on the contact outline come in pairs (one per side), and nodes on D1/D2
+// the floor nodes on the contact outline come one per side that has elements there (two,
+// unless one side's elements at the node were dropped as slivers), and nodes on D1/D2
 // curves (away from D0 curves and face boundaries) are single.
 TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
   for (const char* name : {"boxes_on_floor.glb", "cornell.gltf"}) {
@@ -289,6 +290,13 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
     const double diag = mesh.diagonal(), tol = 1e-9 * diag;
     std::map<std::tuple<int, double, double, double>, int> count;
     for (const MeshNode& n : dm.nodes) ++count[{n.face, n.position.x, n.position.y, n.position.z}];
+    // The elements around each position (all copies of a node together).
+    std::map<std::tuple<int, double, double, double>, std::vector<int>> around;
+    for (size_t e = 0; e < dm.elements.size(); ++e)
+      for (int v : dm.elements[e].nodes) {
+        const MeshNode& n = dm.nodes[v];
+        around[{n.face, n.position.x, n.position.y, n.position.z}].push_back(int(e));
+      }
     std::vector<std::vector<const Curve*>> d0(mesh.faces.size());
     int d0_curves = 0;
     for (const Curve& c : l.curves)
@@ -305,24 +313,40 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
     // crossing at one point in theory cross pairwise a few roundings apart, and of those
     // vertices only the ones on the D0 line itself are on it) a node has exactly two copies, one per side; on
     // D1/D2 curves at least 1e-6 × diagonal from every D0 curve, exactly one.
-    int pairs = 0, not_pairs = 0, singles = 0, not_singles = 0, junctions = 0;
+    int pairs = 0, not_pairs = 0, one_sided = 0, singles = 0, not_singles = 0, junctions = 0;
     const double away = 1e-6 * diag;
     for (const MeshNode& n : dm.nodes) {
       if (boundary_distance(mesh, n.face, n.position) < away) continue;
       const int k = count[{n.face, n.position.x, n.position.y, n.position.z}];
       bool inside_line = false, near_end = false, near_d0 = false;
+      const Curve* line = nullptr;
       for (const Curve* c : d0[n.face]) {
         const double d = point_segment_distance(n.position, c->a, c->b);
         near_d0 |= d < away;
         near_end |= length(n.position - c->a) < away || length(n.position - c->b) < away;
-        inside_line |= d < tol;
+        if (d < tol) {
+          inside_line = true;
+          line = c;
+        }
       }
       for (const MeshNode& m : dm.nodes)
         near_end |= m.face == n.face && !(m.position == n.position) && length(m.position - n.position) < away;
       if (near_end) { ++junctions; continue; }
       if (inside_line) {
+        // One copy per side of the line that has elements at the node: where the elements
+        // on one side were dropped as slivers (or the node hangs on that side's edge) a
+        // single copy is right.
+        const Vec3 normal = mesh.faces[n.face].normal;
+        bool left = false, right = false;
+        for (int e : around[{n.face, n.position.x, n.position.y, n.position.z}]) {
+          const auto& en = dm.elements[e].nodes;
+          const Vec3 g = (1.0 / 3) * (dm.nodes[en[0]].position + dm.nodes[en[1]].position + dm.nodes[en[2]].position);
+          (dot(cross(line->b - line->a, g - line->a), normal) > 0 ? left : right) = true;
+        }
+        const int sides = int(left) + int(right);
         ++pairs;
-        not_pairs += k != 2;
+        one_sided += sides == 1;
+        not_pairs += k != sides;
         if (k != 2 && std::getenv("MESH_DEBUG"))
           std::printf("node face %d (%.9g %.9g %.9g) on a D0 line: %d copies\n", n.face, n.position.x, n.position.y, n.position.z, k);
         continue;
@@ -339,8 +363,9 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
       }
     }
     std::printf("%s: %d nodes at D0 end points/junctions not checked\n", name, junctions);
-    std::printf("%s: %d nodes inside one D0 line (%d with the wrong count of copies), %d on D1/D2 curves (%d duplicated); "
-                "d0_duplicated_nodes %zu\n", name, pairs, not_pairs, singles, not_singles, dm.stats.d0_duplicated_nodes);
+    std::printf("%s: %d nodes inside one D0 line (%d with elements on one side only; %d with the wrong count of "
+                "copies), %d on D1/D2 curves (%d duplicated); d0_duplicated_nodes %zu\n",
+                name, pairs, one_sided, not_pairs, singles, not_singles, dm.stats.d0_duplicated_nodes);
     EXPECT_GT(pairs, 0) << name;
     EXPECT_EQ(not_pairs, 0) << name;
     EXPECT_GT(singles, 0) << name;
