@@ -4,6 +4,7 @@ add_library(penumbra_radiosity
   src/direct_irradiance.cpp
   src/aspect_irradiance.cpp
   src/backprojection_traversal.cpp
+  src/structure_store.cpp
   src/discontinuity_mesh.cpp
   src/radiosity_solver.cpp
   src/contact_curves.cpp

@@ -13,8 +13,8 @@
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
-#include "penumbra/radiosity/interval_tree.hpp"
-#include "penumbra/radiosity/packed_bits.hpp"
+#include "interval_tree.hpp"  // radiosity/src: the traversal's private storage
+#include "packed_bits.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"

@@ -191,4 +191,25 @@ std::string to_string(const Structure& s) {
   return out;
 }
 
+void merge_repeats(std::vector<Generator>& c) {
+  size_t n = 0;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (n == 0 || c[n - 1] != c[i]) c[n++] = c[i];
+  while (n > 1 && c[0] == c[n - 1]) --n;
+  c.resize(n);
+}
+
+Structure canonical(Structure s) {
+  Structure out;
+  for (const auto& c : s) {
+    std::vector<Generator> m(c.begin(), c.end());  // exactly its length: the materialized bytes as they were
+    merge_repeats(m);
+    if (m.empty()) continue;
+    min_rotation(m);
+    out.push_back(std::move(m));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return compare(a, b) < 0; });
+  return out;
+}
+
 }  // namespace penumbra

@@ -35,6 +35,30 @@ inline void min_rotation(std::vector<Generator>& c) {
   std::rotate(c.begin(), c.begin() + best, c.end());
 }
 
+// The order of Generator's defaulted <=> (kind, then id) and the lexicographic order it
+// induces on cycles, written out: std::vector's operators go
+// through a synthesized three-way comparison per element that the compiler does not
+// inline, and these comparisons were the walk's hottest code.
+inline int compare(Generator x, Generator y) {
+  if (x.kind != y.kind) return x.kind < y.kind ? -1 : 1;
+  return x.id < y.id ? -1 : x.id > y.id ? 1 : 0;
+}
+inline int compare(const std::vector<Generator>& a, const std::vector<Generator>& b) {
+  const size_t n = std::min(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i)
+    if (const int c = compare(a[i], b[i])) return c;
+  return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
+}
+
+/// Merges consecutive repeats of a generator in a cycle, cyclically (a vertex where an edge
+/// of one generator is split), in place.
+void merge_repeats(std::vector<Generator>& c);
+
+/// A structure in canonical form, whatever point the oracle's rings started at: repeats
+/// merged, each cycle rotated to its smallest rotation, cycles sorted. Compare retrieved
+/// and brute-force structures in this form.
+Structure canonical(Structure s);
+
 /// The visible rings at q (receiver normal n) for a structure taken at another point of
 /// the same region. `mesh` supplies the scene edges' endpoints.
 std::vector<Ring> instantiate(const Structure& s, const LightPolygon& light, const Polyhedra& mesh, Vec3 q, Vec3 n);

@@ -12,29 +12,25 @@
 // σ inside exactly where a ray finds them visible; several fitting candidates are told
 // apart by rays where they differ (aspect/README.md, "Backprojections by traversal").
 //
-// Storage: the regions are numbered in the preorder of a minimum spanning forest (weight:
-// the number of features that differ) over the region adjacency and over regions alike in
-// structure; every feature of a structure (a dart g → next, and for a generator occurring
-// twice its predecessor too) lives over a few preorder intervals, and a region's structure
-// is the stabbing query at its index, O(log r + size). Intervals, nodes, the feature table
-// and the index are bit-packed (packed_bits.hpp): ~17 bytes per region on 40 random boxes
-// against ~150 for the structures themselves. The materialized structures can be kept as a
-// cache.
+// Storage: a compressed store of every region's structure, answered by a stabbing query
+// in an interval tree over the regions' preorder (radiosity/src/structure_store.hpp;
+// `bench_aspect --traversal` prints its bytes per region against the structures'
+// own). The materialized structures can be kept as a cache.
+//
+// The parts, each in its own private file of radiosity/src: traversal_context.hpp (the
+// scene seen from σ), candidate_catalogue.hpp (the candidates one crossing away),
+// candidate_validator.hpp (validity at a sample, arbitration), structure_store.cpp (the
+// compressed store); this class's .cpp is the walk.
 #pragma once
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 #include "penumbra/aspect/aspect_graph.hpp"
-#include "penumbra/radiosity/interval_tree.hpp"
-#include "penumbra/radiosity/packed_bits.hpp"
 
 namespace penumbra {
 
-/// structure_of's form made independent of where the oracle's rings start: consecutive
-/// repeats merged cyclically, each cycle rotated to its lexicographically smallest
-/// rotation, cycles sorted. Compare retrieved and brute-force structures in this form.
-Structure canonical(Structure s);
+class StructureStore;
 
 struct TraversalOptions {
   /// Also compute every region's brute-force structure at its sample and count mismatches.
@@ -79,10 +75,13 @@ class BackprojectionTraversal {
   /// Retrieves the structure of every region of `graph` (built with or without its own
   /// brute-force structures; they are not read). The graph must outlive the traversal.
   explicit BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options = {});
+  ~BackprojectionTraversal();
+  BackprojectionTraversal(BackprojectionTraversal&&) noexcept;
 
   const AspectGraph& graph() const { return *graph_; }
 
-  /// Region `id`'s structure (canonical form) by a stabbing query in the interval tree.
+  /// Region `id`'s structure (canonical form, structure.hpp) by a stabbing query in the
+  /// interval tree.
   Structure structure(int id) const;
   /// The materialized structure (only while keep_materialized).
   const Structure& materialized(int id) const { return materialized_[id]; }
@@ -95,34 +94,17 @@ class BackprojectionTraversal {
   std::vector<Ring> visible_part(int face, Vec3 p, Vec3 n) const;
 
   /// The region's index in the walk (the preorder of the spanning tree).
-  uint32_t walk_index(int id) const { return uint32_t(preorder_[id]); }
+  uint32_t walk_index(int id) const;
   /// The neighbour whose structure the walk changed into `id`'s, -1 for roots and fallbacks.
   int derived_from(int id) const { return derived_from_[id]; }
   const TraversalStats& stats() const { return stats_; }
 
  private:
-  struct Feature {
-    uint32_t a, b, c, k;  ///< packed generators (c = none for a dart a → b), occurrence k
-  };
-  // The feature table, bit-packed: per feature the indices of a, b and c among the distinct
-  // generators (c = their count for none) and k, at the widths the largest need (a few
-  // hundred generators: 4 bytes a feature instead of 16).
   const AspectGraph* graph_;
-  std::vector<uint32_t> generators_;  ///< packed generators, sorted
-  BitVector features_;
-  unsigned generator_bits_ = 1, occurrence_bits_ = 1;
-  PackedInts preorder_;               ///< region id → index in the walk, log2(r) bits each
   std::vector<int> derived_from_;     ///< diagnostics only (not part of the storage)
-  IntervalTree tree_;
-  std::unordered_map<int, Structure> exceptions_;  ///< regions the features cannot rebuild
+  std::unique_ptr<StructureStore> store_;
   std::vector<Structure> materialized_;
   TraversalStats stats_;
-
-  Feature feature(uint32_t f) const;
-  /// The structure the tree's features rebuild for region `id` (exceptions not consulted);
-  /// false if they do not rebuild it unambiguously.
-  bool from_tree(int id, Structure& out) const;
-  static bool rebuild(const std::vector<Feature>& fs, Structure& out);
 };
 
 /// Bytes of a structure held in a std::vector (headers and element storage, no allocator

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "penumbra/radiosity/packed_bits.hpp"
+#include "packed_bits.hpp"
 
 namespace penumbra {
 

@@ -1,5 +1,5 @@
 // Unsigned integers packed end to end at a fixed bit width in 64-bit words: the traversal's
-// storage (backprojection_traversal.hpp, interval_tree.hpp) pays per bit a value needs, not
+// storage (structure_store.hpp, interval_tree.hpp) pays per bit a value needs, not
 // per machine word — positions, feature ids and generator indices take 10–15 bits each.
 #pragma once
 #include <algorithm>

@@ -1,0 +1,189 @@
+// The scene seen from σ, precomputed once per traversal: what validating a candidate
+// structure at a region's sample needs (edges per vertex and face, which faces can occlude
+// or cross σ's plane, σ's edges and probe points in its plane frame, the generators a curve
+// involves). Private to radiosity/src.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/aspect/light_polygon.hpp"
+#include "traversal_cycles.hpp"
+
+namespace penumbra::traversal {
+
+struct Context {
+  const Polyhedra& mesh;
+  const LightPolygon& L;
+  double scale = 1;   // σ's size
+  double diag = 1;    // the scene's
+  std::vector<std::vector<int>> vertex_edges, face_edges;
+  std::vector<std::vector<std::pair<int, Vec3>>> edge_inward;  // (face, direction into it)
+  std::vector<char> face_occludes, face_crosses;               // some part in front of σ; cut by σ's plane
+  std::vector<std::array<int, 2>> light_vertex_edges;          // flattened σ vertex → its two edges
+  std::vector<std::array<Vec2, 2>> light_edges;                // flattened σ edge → its end points
+  std::vector<Vec2> probes;                                    // points of σ for the global check
+
+  Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
+    scale = std::sqrt(std::max(L.area, 1e-300));
+    diag = std::max(mesh.diagonal(), 1e-300);
+    const double eps = 1e-9 * diag;
+    vertex_edges.resize(mesh.vertices.size());
+    std::unordered_map<uint64_t, int> edge_of;
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Edge& E = mesh.edges[e];
+      vertex_edges[E.v0].push_back(e);
+      vertex_edges[E.v1].push_back(e);
+      edge_of[(uint64_t(std::min(E.v0, E.v1)) << 32) | uint64_t(std::max(E.v0, E.v1))] = e;
+    }
+    face_edges.resize(mesh.faces.size());
+    face_occludes.assign(mesh.faces.size(), 0);
+    face_crosses.assign(mesh.faces.size(), 0);
+    edge_inward.resize(mesh.edges.size());
+    for (int f = 0; f < int(mesh.faces.size()); ++f) {
+      const Face& F = mesh.faces[f];
+      bool above = false, below = false;
+      for (const auto& loop : F.loops)
+        for (int v : loop) {
+          const double h = L.height(mesh.vertices[v]);
+          above |= h > eps;
+          below |= h < -eps;
+        }
+      face_occludes[f] = f != L.face && above;
+      face_crosses[f] = f != L.face && above && below;
+      for (const auto& loop : F.loops)
+        for (size_t i = 0; i < loop.size(); ++i) {
+          const int a = loop[i], b = loop[(i + 1) % loop.size()];
+          auto it = edge_of.find((uint64_t(std::min(a, b)) << 32) | uint64_t(std::max(a, b)));
+          if (it == edge_of.end()) continue;
+          face_edges[f].push_back(it->second);
+          if (face_occludes[f])
+            edge_inward[it->second].push_back({f, cross(F.normal, mesh.vertices[b] - mesh.vertices[a])});
+        }
+    }
+    int base = 0;
+    for (const auto& loop : L.loops_2d) {
+      const int m = int(loop.size());
+      for (int i = 0; i < m; ++i) {
+        light_vertex_edges.push_back({base + (i + m - 1) % m, base + i});
+        light_edges.push_back({loop[i], loop[(i + 1) % m]});
+      }
+      base += m;
+    }
+    Vec2 c{0, 0};
+    double w = 0;
+    for (const auto& t : L.triangles) {
+      const Vec2 a = L.to_2d(t[0]), b = L.to_2d(t[1]), d = L.to_2d(t[2]);
+      const Vec2 g{(a.x + b.x + d.x) / 3, (a.y + b.y + d.y) / 3};
+      const double area = std::fabs((b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y));
+      c.x += area * g.x; c.y += area * g.y; w += area;
+      if (probes.size() < 4) probes.push_back(g);
+    }
+    // Just inside each of σ's corners (where a corner newly seen or hidden shows first).
+    for (const auto& loop : L.loops_2d)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec2 p = loop[(i + loop.size() - 1) % loop.size()], v = loop[i], n = loop[(i + 1) % loop.size()];
+        const double lp = std::hypot(p.x - v.x, p.y - v.y), ln = std::hypot(n.x - v.x, n.y - v.y);
+        if (!(lp > 0) || !(ln > 0)) continue;
+        const Vec2 d{(p.x - v.x) / lp + (n.x - v.x) / ln, (p.y - v.y) / lp + (n.y - v.y) / ln};
+        const double ld = std::hypot(d.x, d.y);
+        if (!(ld > 0)) continue;
+        const Vec2 x{v.x + 1e-7 * scale * d.x / ld, v.y + 1e-7 * scale * d.y / ld};
+        if (L.contains(x)) probes.push_back(x);
+      }
+    if (w > 0) {
+      c = {c.x / w, c.y / w};
+      if (L.contains(c)) probes.push_back(c);
+      for (const Vec2& h : L.hull_2d) {
+        const Vec2 p{0.5 * (c.x + h.x), 0.5 * (c.y + h.y)};
+        if (L.contains(p)) probes.push_back(p);
+      }
+    }
+  }
+
+  /// The generators a curve's features can bring into or take out of a structure.
+  void generators_of(const Curve& c, std::vector<Generator>& out) const {
+    auto faces_of_edge = [&](int e) {
+      for (int f : mesh.edges[e].faces)
+        if (face_crosses[f]) out.push_back({Kind::face_in_light_plane, f});
+    };
+    for (int i = 0; i < c.generator_count; ++i) {
+      const Feature& ft = c.generators[i];
+      switch (ft.type) {
+        case Feature::Type::light_vertex:
+          if (ft.id >= 0 && ft.id < int(light_vertex_edges.size()))
+            for (int k : light_vertex_edges[ft.id]) out.push_back({Kind::light_edge, k});
+          break;
+        case Feature::Type::light_edge: out.push_back({Kind::light_edge, ft.id}); break;
+        case Feature::Type::scene_vertex:
+          for (int e : vertex_edges[ft.id]) {
+            out.push_back({Kind::scene_edge, e});
+            faces_of_edge(e);
+          }
+          break;
+        case Feature::Type::scene_edge:
+          out.push_back({Kind::scene_edge, ft.id});
+          faces_of_edge(ft.id);
+          break;
+        case Feature::Type::scene_face:
+          if (face_crosses[ft.id]) out.push_back({Kind::face_in_light_plane, ft.id});
+          for (int e : face_edges[ft.id]) out.push_back({Kind::scene_edge, e});
+          break;
+      }
+    }
+  }
+
+  /// Whether the open segment q → x (x on σ's plane) passes through face f's interior,
+  /// more than a margin from its boundary.
+  bool blocks(int f, Vec3 q, Vec3 x) const { return block_state(f, q, x, true) > 0; }
+  /// 1: through the interior; 0: within the margin of its boundary; -1: misses it. With
+  /// `only_interior`, -1 also for a point outside within the margin: then a point outside
+  /// (winding 0) is told without measuring its distance to every edge (a hypot each).
+  int block_state(int f, Vec3 q, Vec3 x, bool only_interior = false) const {
+    const Face& F = mesh.faces[f];
+    const double hq = dot(F.normal, q) - F.offset, hx = dot(F.normal, x) - F.offset;
+    const double tiny = 1e-12 * diag;
+    if (!((hq > tiny && hx < -tiny) || (hq < -tiny && hx > tiny))) return -1;
+    const Vec3 p = q + (hq / (hq - hx)) * (x - q);
+    if (p.x < F.bounds.lo.x - tiny || p.x > F.bounds.hi.x + tiny || p.y < F.bounds.lo.y - tiny ||
+        p.y > F.bounds.hi.y + tiny || p.z < F.bounds.lo.z - tiny || p.z > F.bounds.hi.z + tiny)
+      return -1;
+    // Drop the normal's dominant axis.
+    const Vec3 an{std::fabs(F.normal.x), std::fabs(F.normal.y), std::fabs(F.normal.z)};
+    const int axis = an.x >= an.y && an.x >= an.z ? 0 : an.y >= an.z ? 1 : 2;
+    auto to2 = [axis](Vec3 v) { return axis == 0 ? Vec2{v.y, v.z} : axis == 1 ? Vec2{v.z, v.x} : Vec2{v.x, v.y}; };
+    const Vec2 P = to2(p);
+    if (only_interior) {
+      int w = 0;
+      for (const auto& loop : F.loops)
+        for (size_t i = 0; i < loop.size(); ++i) {
+          const Vec2 a = to2(mesh.vertices[loop[i]]), b = to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
+          const double side = (b.x - a.x) * (P.y - a.y) - (P.x - a.x) * (b.y - a.y);
+          if (a.y <= P.y) { if (b.y > P.y && side > 0) ++w; }
+          else if (b.y <= P.y && side < 0) --w;
+        }
+      if (w == 0) return -1;
+    }
+    const double margin = 1e-9 * diag;
+    int winding = 0;
+    for (const auto& loop : F.loops)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Vec2 a = to2(mesh.vertices[loop[i]]), b = to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
+        const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+        double t = l2 > 0 ? ((P.x - a.x) * dx + (P.y - a.y) * dy) / l2 : 0;
+        t = std::clamp(t, 0.0, 1.0);
+        const double ex = P.x - a.x - t * dx, ey = P.y - a.y - t * dy;  // (no hypot: hot)
+        if (ex * ex + ey * ey <= margin * margin) return 0;
+        const double side = dx * (P.y - a.y) - (P.x - a.x) * dy;
+        if (a.y <= P.y) { if (b.y > P.y && side > 0) ++winding; }
+        else if (b.y <= P.y && side < 0) --winding;
+      }
+    return winding != 0 ? 1 : -1;
+  }
+};
+
+}  // namespace penumbra::traversal
