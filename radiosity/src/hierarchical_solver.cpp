@@ -186,19 +186,7 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
     const Rgb rho_v = per_element ? node_rho[v] : m.reflectance;
     sol.radiosity[v] = std::numbers::pi * m.emission + rho_v * (sol.direct[v] + sol.indirect[v]);
   }
-  sol.element_exitance.assign(M, Rgb{});
-  for (size_t k = 0; k < M; ++k) {
-    const MeshElement& e = mesh.elements[k];
-    const SurfaceMaterial& m = materials[e.face];
-    const Rgb rho_e = element_rho(k);
-    Rgb total = direct_mean[k];
-    for (int v : e.nodes) total += (1.0 / 3) * sol.indirect[v];
-    const Rgb refl = rho_e * total;
-    sol.element_exitance[k] = refl;
-    st.emitted_power += (std::numbers::pi * e.area) * m.emission;
-    st.absorbed_power += e.area * (Rgb{1 - rho_e.r, 1 - rho_e.g, 1 - rho_e.b} * total);
-    st.reflected_power += e.area * refl;
-  }
+  finish_element_means(materials, mesh, direct_mean, element_reflectance, sol);
   return sol;
 }
 

@@ -305,27 +305,29 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   sol.radiosity.resize(N);
   for (size_t v = 0; v < N; ++v)
     sol.radiosity[v] = std::numbers::pi * materials[mesh.nodes[v].face].emission + R[v];
-  sol.element_exitance.resize(M);
-  for (size_t e = 0; e < M; ++e) {
-    const auto& nd = mesh.elements[e].nodes;
-    const Rgb ei = (1.0 / 3) * (sol.indirect[nd[0]] + sol.indirect[nd[1]] + sol.indirect[nd[2]]);
-    sol.element_exitance[e] = element_rho(e) * (direct_mean[e] + ei);
-  }
+  finish_element_means(materials, mesh, direct_mean, element_reflectance, sol);
+  return sol;
+}
 
+void finish_element_means(const std::vector<SurfaceMaterial>& materials, const DiscontinuityMesh& mesh,
+                          const std::vector<Rgb>& direct_mean, const std::vector<Rgb>& element_reflectance,
+                          RadiositySolution& sol) {
   // Power balance over the elements' means: the direct light's by quadrature, the indirect
   // light's of the nodes (the linear interpolant's).
-  for (size_t k = 0; k < M; ++k) {
+  RadiosityStats& st = sol.stats;
+  sol.element_exitance.assign(mesh.elements.size(), Rgb{});
+  for (size_t k = 0; k < mesh.elements.size(); ++k) {
     const MeshElement& e = mesh.elements[k];
     const SurfaceMaterial& m = materials[e.face];
-    const Rgb rho_e = element_rho(k);
+    const Rgb rho_e = element_reflectance.empty() ? m.reflectance : element_reflectance[k];
     Rgb total = direct_mean[k];
     for (int v : e.nodes) total += (1.0 / 3) * sol.indirect[v];
     const Rgb refl = rho_e * total;
+    sol.element_exitance[k] = refl;
     st.emitted_power += (std::numbers::pi * e.area) * m.emission;
     st.absorbed_power += e.area * (Rgb{1 - rho_e.r, 1 - rho_e.g, 1 - rho_e.b} * total);
     st.reflected_power += e.area * refl;
   }
-  return sol;
 }
 
 std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<SurfaceMaterial>& materials,

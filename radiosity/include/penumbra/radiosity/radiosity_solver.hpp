@@ -104,6 +104,14 @@ std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const Disconti
                                       const std::function<Rgb(int face, Vec3 p, Vec3 n)>& direct, int points,
                                       const std::vector<Rgb>& node_direct);
 
+/// Fills sol.element_exitance (each element's reflected exitance: its reflectance × the
+/// mean of the direct light, `direct_mean`, plus the mean of its nodes' sol.indirect) and
+/// the power balance in sol.stats (emitted, absorbed, reflected) over those means.
+/// `element_reflectance` empty: each face's material reflectance. Both solvers end so.
+void finish_element_means(const std::vector<SurfaceMaterial>& materials, const DiscontinuityMesh& mesh,
+                          const std::vector<Rgb>& direct_mean, const std::vector<Rgb>& element_reflectance,
+                          RadiositySolution& sol);
+
 /// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
 /// the way) towards the centroid of one of its elements. On a face's boundary the limit
 /// from inside differs from the value on the boundary line (a point on the line where a
