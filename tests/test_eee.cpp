@@ -78,7 +78,7 @@ TEST(Eee, PolylineVerticesLieOnTheRuledQuadric) {
     const Face& face = fx.mesh.faces[c.face];
     for (const Vec3 q : {c.a, c.b}) {
       EXPECT_NEAR(dot(face.normal, q), face.offset, 1e-9);
-      // The unique line through q meeting the lines of e_b and e_c (MATH.md) must meet g's line.
+      // The unique line through q meeting the lines of e_b and e_c (docs/maths.md, "EEE surfaces") must meet g's line.
       const Vec3 d = cross(cross(b0 - q, b1 - b0), cross(c0 - q, c1 - c0));
       ASSERT_GT(length(d), 0);
       EXPECT_NEAR(side(q, d, g0, g1 - g0), 0.0, 1e-9) << "curve vertex off the quadric";

@@ -67,7 +67,7 @@ Ring facing(Vec3 p, Ring r) {
 }  // namespace
 
 TEST(Lambert, MatchesAnalyticParallelRectangleAtCorner) {
-  // MATH.md: a × b rectangle at height c, the receiver normal through one corner.
+  // docs/maths.md, "Lambert": a × b rectangle at height c, the receiver normal through one corner.
   for (auto [a, b, c] : {std::tuple{1.0, 1.0, 1.0}, {2.0, 0.5, 0.3}, {0.01, 3.0, 2.0}, {5.0, 5.0, 0.01}}) {
     const double exact = corner_rectangle_form_factor(a, b, c);
     const double f = form_factor({0, 0, 0}, {0, 1, 0}, ceiling_rect(0, a, 0, b, c));

@@ -521,7 +521,7 @@ TEST(ViewerCli, HelpListsEveryKeyAndOption) {
   for (const std::string word : {"--screenshot", "--frames", "--size", "--overlay", "--exposure", "--shading",
                                  "--max-edge", "--tolerance", "--no-curves", "--cache", "wireframe", "outlines", "curves", "lights",
                                  "D0", "D1", "D2", "magenta", "orange", "green", "EV", "EEE", "dashed", "reflectance", "flat",
-                                 "orbit", "pan", "zoom", "pick", "direct", "same as lit"})
+                                 "orbit", "pan", "zoom", "pick", "direct", "without its indirect"})
     EXPECT_NE(r.out.find(word), std::string::npos) << word << " missing from the help";
 }
 

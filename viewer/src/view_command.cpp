@@ -65,8 +65,8 @@ keys:
     s += line;
   }
   s += R"(  1                       shading: lit (the lit mesh's radiance)
-  2                       shading: direct light only; the same as lit for now (no indirect
-                          light until the radiosity solver lands)
+  2                       shading: direct light only (the lit mesh without its indirect
+                          light)
   3                       shading: reflectance (the materials' diffuse colour, unlit)
   4                       shading: flat, one colour per face id
   +, -                    exposure up / down by half a stop ('=' and the keypad work too)

@@ -1,7 +1,7 @@
 // EEE discontinuity curves with a light edge: ⟨g, e_b, e_c⟩ for σ's edges g and pairs of
 // scene edges. The critical lines form a ruled quadric: through each point x(t) of g runs
 // the one line meeting the lines of e_b and e_c, with direction
-//   d(t) = n_b(x(t)) × n_c(x(t)),  n(x) = (a − x) × (b − a)   (MATH.md),
+//   d(t) = n_b(x(t)) × n_c(x(t)),  n(x) = (a − x) × (b − a)   (docs/maths.md, "EEE surfaces"),
 // valid where it meets the segments themselves, is tangent at both edges, reaches past the
 // generator unobstructed, and first lands on a face seen from the front. Where it lands
 // traces a conic arc on that face. Those conditions change only at critical parameters

@@ -1,7 +1,7 @@
 // The structure of a backprojection: which lines bound the visible part of σ, in which
 // cyclic order. It is constant inside a region of the σ-aspect graph, and from it the
-// visible polygons at any point q of the region follow in closed form (MATH.md,
-// "Instantiating a backprojection at a point"): every vertex is the meet of two
+// visible polygons at any point q of the region follow in closed form (docs/maths.md,
+// "Backprojections and their vertices"): every vertex is the meet of two
 // consecutive generators' lines in σ's plane, each an O(1) construction at q.
 #pragma once
 #include <algorithm>

@@ -1,6 +1,6 @@
 // Lambert's closed form for the irradiance from a uniformly emitting polygon:
 //   E(p) = L/2 · Σᵢ Θᵢ · n·cᵢ/|cᵢ|,  rᵢ = vᵢ − p,  cᵢ = rᵢ × rᵢ₊₁,  Θᵢ = atan2(|cᵢ|, rᵢ·rᵢ₊₁)
-// (MATH.md), for vertices counter-clockwise about the receiver normal n. Penumbra's rings
+// (docs/maths.md, "Lambert"), for vertices counter-clockwise about the receiver normal n. Penumbra's rings
 // are oriented about the *emitter's* normal (which faces p), the opposite sense, so the
 // functions here take rings CCW about the emitter normal and flip the sign.
 #pragma once
@@ -24,7 +24,7 @@ double form_factor(Vec3 p, Vec3 n, const std::vector<Vec3>& ring);
 double form_factor(Vec3 p, Vec3 n, Vec3 a, Vec3 b, Vec3 c);
 
 /// Analytic form factor from a point to a parallel a × b rectangle at height c, the
-/// point's normal through one corner of it (MATH.md): the closed form tests check against.
+/// point's normal through one corner of it (docs/maths.md, "Lambert"): the closed form tests check against.
 double corner_rectangle_form_factor(double a, double b, double c);
 
 }  // namespace penumbra

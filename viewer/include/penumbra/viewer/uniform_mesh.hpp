@@ -8,8 +8,8 @@
 // T-junctions, no cracks). Vertices are never shared between faces: each face keeps its
 // own flat normal, and light may be discontinuous across a face's boundary.
 //
-// This is the mesh the viewer shows until the discontinuity-conforming mesh of the
-// radiosity module exists (DESIGN.md: triangulated arrangements of discontinuity curves).
+// The viewer's lit mesh starts from it and merges triangles back where the light is linear
+// (coarsen_where_linear; `--tolerance 0` keeps it uniform).
 #pragma once
 #include <array>
 #include <cstdint>
