@@ -11,7 +11,10 @@ add_library(penumbra_aspect
   src/face_crossings.cpp
   src/snap_rounding.cpp
   src/aspect_graph.cpp
-  src/sweep_enumerate.cpp
+  src/sweep_enumerator.cpp
+  src/sweep_backprojection.cpp
+  src/sweep_edge_walk.cpp
+  src/sweep_crossings.cpp
   src/sweep_cast.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
