@@ -50,7 +50,10 @@ bool SweepEnumerator::Impl::lands_on_sigma(Vec3 x, Vec3 d) const {
 SweepEnumerator::Impl::Shaft SweepEnumerator::Impl::shaft_of(Vec3 P, Vec3 Q, const std::vector<int>& cand) const {
   Shaft sh;
   sh.lines.reserve(cand.size() + light_edges_.size());
-  for (int e : cand) sh.lines.push_back(line_of({Generator::Kind::scene_edge, e}));
+  for (int e : cand) {
+    sh.lines.push_back(line_of({Generator::Kind::scene_edge, e}));
+    sh.line_edges.push_back(e);
+  }
   for (int g = 0; g < int(light_edges_.size()); ++g) sh.lines.push_back(line_of({Generator::Kind::light_edge, g}));
   for (const Line3& l : sh.lines) {
     sh.normals_p.push_back(cross(l.p - P, l.d));
@@ -61,8 +64,26 @@ SweepEnumerator::Impl::Shaft SweepEnumerator::Impl::shaft_of(Vec3 P, Vec3 Q, con
   std::sort(vs.begin(), vs.end());
   vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
   for (int v : vs) sh.points.push_back(mesh_.vertices[v]);
+  sh.point_vertices = vs;
   sh.points.insert(sh.points.end(), light_vertices_.begin(), light_vertices_.end());
   return sh;
+}
+
+bool SweepEnumerator::Impl::silhouette(int e, Vec3 x) const {
+  const auto& inward = edge_inward_[e];
+  if (inward.size() != 2) return true;  // a boundary or non-manifold edge: always a candidate
+  const Edge& E = mesh_.edges[e];
+  const Vec3 a = mesh_.vertices[E.v0], b = mesh_.vertices[E.v1];
+  const Vec3 m = cross(a - x, b - x);
+  const double s0 = dot(m, inward[0]), s1 = dot(m, inward[1]);
+  const double tol = 1e-9 * length(m) * std::max(length(inward[0]), length(inward[1]));
+  return std::fabs(s0) <= tol || std::fabs(s1) <= tol || (s0 > 0) == (s1 > 0);
+}
+
+bool SweepEnumerator::Impl::on_silhouette(int v, Vec3 x) const {
+  for (int e : vertex_edges_[v])
+    if (silhouette(e, x)) return true;
+  return false;
 }
 
 std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const Shaft& shaft, double lo, double hi,
@@ -83,7 +104,8 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
       const Line3 A = line_of(c.gens[i]);
       if (!A.valid) continue;
       // A point's image meets this generator's line: x in plane(w, A).
-      for (const Vec3& w : points) {
+      for (size_t k = 0; k < points.size(); ++k) {
+        const Vec3& w = points[k];
         ++st.roots;
         const Vec3 mw = cross(A.p - w, A.d);
         const double t = linear(mw, w);
@@ -92,6 +114,10 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
         if (!(L_.height(w) < L_.height(x))) continue;
         const Vec3 d = w - x;
         if (!plausible(x, d, A) || !lands_on_sigma(x, d)) continue;
+        if (k < shaft.point_vertices.size() && !on_silhouette(shaft.point_vertices[k], x)) {
+          ++st.culled_events;
+          continue;
+        }
         out.push_back(t);
       }
       if (m < 2) continue;
@@ -114,6 +140,10 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
           const Vec3 d = cross(normal_at(A, x), normal_at(B, x));
           if (!(length(d) > 0)) continue;
           if (!plausible(x, d, A) || !plausible(x, d, B) || !plausible(x, d, C) || !lands_on_sigma(x, d)) continue;
+          if (k < shaft.line_edges.size() && !silhouette(shaft.line_edges[k], x)) {
+            ++st.culled_events;
+            continue;
+          }
           out.push_back(t);
         }
       }
@@ -165,26 +195,45 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, 
   // The next event known before sampling. The first segment has no backprojection before
   // it to bound it, so its sample starts next to the edge's end.
   double closing = std::min(t_hi, t_lo + 1e-6 * (t_hi - t_lo));
+  auto& memo = segments_[e];
   for (int segment = 0; segment < 100000; ++segment) {
-    // Sample the open segment (opening, closing); move the sample towards `opening` while
-    // the backprojection found there has an event of its own before the sample.
+    // A segment walked in an earlier round with the same ends and no cut inside has the
+    // same sample, backprojection and own events: reuse them (its surfaces are known).
+    const auto cut_inside = std::find_if(forced.begin(), forced.end(), [&](double t) { return t > opening + gap && t < closing; });
+    const auto known = memo.find({opening, closing});
     double ts = 0.5 * (opening + closing);
-    std::vector<Cycle> cycles;
     std::vector<double> ev;
-    bool isolated = false;
-    for (int k = 0; k < 60; ++k) {
-      cycles = backprojection_at(P + ts * (Q - P), cand, st);
-      ev = events(P, Q, cycles, shaft, opening + gap, t_hi, st);
-      for (double t : forced)
-        if (t > opening + gap && t <= t_hi) ev.push_back(t);
-      std::sort(ev.begin(), ev.end());
-      const auto before = std::find_if(ev.begin(), ev.end(), [&](double t) { return t < ts; });
-      if (before == ev.end()) { isolated = true; break; }
-      ++st.refinements;
-      ts = 0.5 * (opening + *before);
+    if (known != memo.end() && cut_inside == forced.end()) {
+      ++st.reused_segments;
+      ts = known->second.sample;
+      ev = known->second.own_events;
+    } else {
+      // Sample the open segment (opening, closing); move the sample towards `opening`
+      // while the backprojection found there has an event of its own before the sample.
+      std::vector<Cycle> cycles;
+      std::vector<double> own;
+      bool isolated = false;
+      for (int k = 0; k < 60; ++k) {
+        cycles = backprojection_at(P + ts * (Q - P), cand, st);
+        own = events(P, Q, cycles, shaft, opening + gap, t_hi, st);
+        ev = own;
+        for (double t : forced)
+          if (t > opening + gap && t <= t_hi) ev.push_back(t);
+        std::sort(ev.begin(), ev.end());
+        const auto before = std::find_if(ev.begin(), ev.end(), [&](double t) { return t < ts; });
+        if (before == ev.end()) { isolated = true; break; }
+        ++st.refinements;
+        ts = 0.5 * (opening + *before);
+      }
+      if (!isolated) ++st.unresolved;
+      record(e, cycles, found);
+      memo[{opening, closing}] = {ts, std::move(own)};
+      ev.clear();
+      ev = memo[{opening, closing}].own_events;
     }
-    if (!isolated) ++st.unresolved;
-    record(e, cycles, found);
+    for (double t : forced)
+      if (t > opening + gap && t <= t_hi) ev.push_back(t);
+    std::sort(ev.begin(), ev.end());
     // The next event after the sample, and the one after it.
     auto next = std::find_if(ev.begin(), ev.end(), [&](double t) { return t > ts; });
     if (next == ev.end()) break;

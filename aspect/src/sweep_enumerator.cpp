@@ -13,7 +13,8 @@ namespace penumbra {
 
 void SweepStats::add(const SweepStats& o) {
   vertex_events += o.vertex_events; edge_walks += o.edge_walks; edge_events += o.edge_events;
-  refinements += o.refinements; unresolved += o.unresolved; roots += o.roots;
+  refinements += o.refinements; unresolved += o.unresolved; roots += o.roots; culled_events += o.culled_events;
+  reused_segments += o.reused_segments;
   backprojection_vertices += o.backprojection_vertices;
   backprojection_max = std::max(backprojection_max, o.backprojection_max);
   shaft_edges += o.shaft_edges; rounds += o.rounds; forced_events += o.forced_events;
@@ -45,6 +46,21 @@ SweepEnumerator::Impl::Impl(const Polyhedra& mesh, const LightPolygon& light)
     edge_bounds_[e].extend(mesh.vertices[mesh.edges[e].v0]);
     edge_bounds_[e].extend(mesh.vertices[mesh.edges[e].v1]);
   }
+  // Into each face across its edges: the loops run counter-clockwise about the face's
+  // normal, so normal × (w − u) points inside for the loop step u → w.
+  std::vector<std::vector<Vec3>> inward(mesh.edges.size());
+  for (const Face& face : mesh.faces)
+    for (const auto& loop : face.loops)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const int u = loop[i], w = loop[(i + 1) % loop.size()];
+        for (int e : vertex_edges_[u])
+          if (mesh.edges[e].v0 == w || mesh.edges[e].v1 == w)
+            inward[e].push_back(cross(face.normal, mesh.vertices[w] - mesh.vertices[u]));
+      }
+  for (int e = 0; e < int(mesh.edges.size()); ++e)
+    if (inward[e].size() == 2 && mesh.edges[e].faces.size() == 2) edge_inward_.push_back(std::move(inward[e]));
+    else edge_inward_.emplace_back();
+  segments_.resize(mesh.edges.size());
   Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
   for (const Vec2& q : L_.hull_2d) {
     lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};

@@ -8,6 +8,7 @@
 #include <tbb/combinable.h>
 
 #include <chrono>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,10 @@ class SweepEnumerator::Impl {
   // pivot, meeting the fan's edges, landing on σ's box, x beyond the features? Loose: it
   // only drops crossings that cannot be.
   bool fan_line_plausible(const Curve& c, Vec3 x) const;
+  // Is the line from x with direction d properly blocked before σ's plane: through the
+  // interior of some face triangle (touching an edge or vertex, or grazing, is not)? A
+  // surface whose line through x is blocked does not reach x, so B cannot change there.
+  bool blocked(Vec3 x, Vec3 d) const;
   // The plane of an EV or D1 fan (normal m through w); false for the receiver-plane
   // horizon events (lines in a receiver's own plane, no fan).
   bool fan_plane(const Curve& c, Vec3& m, Vec3& w) const;
@@ -102,7 +107,17 @@ class SweepEnumerator::Impl {
     std::vector<Line3> lines;
     std::vector<Vec3> normals_p, normals_q;  // (l.p − x) × l.d at x = P and x = Q
     std::vector<Vec3> points;
+    std::vector<int> line_edges;      // lines[k]'s scene edge (σ's edges follow them)
+    std::vector<int> point_vertices;  // points[k]'s scene vertex (σ's vertices follow them)
   };
+  // Is scene edge e on the silhouette seen from x: both its faces on one side of the
+  // plane through x and e (or x in a face's plane, or e not between exactly two faces)?
+  // Only there can e's image bound B(x); an event on an edge whose image lies inside the
+  // projection of its own faces changes nothing.
+  bool silhouette(int e, Vec3 x) const;
+  // Is vertex v the end of some silhouette edge seen from x (only then can its image be a
+  // vertex of B(x))?
+  bool on_silhouette(int v, Vec3 x) const;
   Shaft shaft_of(Vec3 P, Vec3 Q, const std::vector<int>& cand) const;
   // Candidate event parameters in (lo, hi] where B(x(t)), x(t) = P + t (Q − P), can change,
   // for a backprojection with cycles `cycles`: sorted.
@@ -146,6 +161,17 @@ class SweepEnumerator::Impl {
   std::vector<int> light_prev_;
   std::vector<std::vector<int>> vertex_edges_, vertex_faces_;
   std::vector<Box3> edge_bounds_;
+  // Per edge between two faces, the direction into each face across the edge (in the
+  // face's plane, perpendicular to the edge); empty for other edges.
+  std::vector<std::vector<Vec3>> edge_inward_;
+  // Per edge, the segments walked so far, keyed by their (opening, closing) events: the
+  // sample and the events of its backprojection. A later round re-walks an edge only to
+  // split the segments its new cuts fall in. Each edge is walked by one thread at a time.
+  struct WalkedSegment {
+    double sample = 0;
+    std::vector<double> own_events;
+  };
+  mutable std::vector<std::map<std::pair<double, double>, WalkedSegment>> segments_;
   Vec2 sigma_lo_, sigma_hi_;
   double sigma_size_ = 0;
 };

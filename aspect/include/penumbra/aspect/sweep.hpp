@@ -72,8 +72,10 @@ struct SweepStats {
   long long edge_walks = 0;           ///< edges walked (in front of σ, able to generate)
   long long edge_events = 0;          ///< segments sampled along edges (one backprojection each)
   long long refinements = 0;          ///< extra backprojections moving a sample towards its event
+  long long reused_segments = 0;      ///< segments of a re-walked edge known from an earlier round
   long long unresolved = 0;           ///< segments whose sample could not be isolated (gave up)
   long long roots = 0;                ///< candidate event equations solved
+  long long culled_events = 0;        ///< roots dropped: the edge or vertex off the silhouette
   long long backprojection_vertices = 0;  ///< summed over every backprojection computed
   long long backprojection_max = 0;       ///< the largest (vertices)
   long long shaft_edges = 0;          ///< summed candidate edges over walked edges
