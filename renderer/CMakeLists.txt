@@ -23,6 +23,7 @@ add_library(penumbra_renderer
   src/random_crowd.cpp
   src/irradiance_check.cpp
   src/box_stack.cpp
+  src/geodesic_sphere.cpp
   src/point_csv.cpp
 )
 target_include_directories(penumbra_renderer PUBLIC include)

@@ -1,10 +1,11 @@
 // bench_sweep: the σ-aspect graph by the output-sensitive construction (aspect/sweep.hpp)
 // against the reference construction, complete (EV + EEE + face crossings, arrangements,
 // region structures by the Gigus–Canny–Seidel traversal as the renders use them), on box
-// stacks (layers of k × k boxes above a floor) and random boxes, light 0. Prints a table;
-// never asserted in tests.
+// stacks (layers of k × k boxes above a floor), random boxes and geodesic spheres on a
+// floor, light 0. Prints a table; never asserted in tests.
 //
 // usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S]
+//                    [--spheres 2,3]
 //                    [--reference-faces N]   (the reference too up to N faces; default 1300)
 //                    [--no-reference]        (--help lists them)
 #include <sys/resource.h>
@@ -18,6 +19,7 @@
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/renderer/box_stack.hpp"
+#include "penumbra/renderer/geodesic_sphere.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
 
 using namespace penumbra;
@@ -110,7 +112,7 @@ void row(const std::string& name, const Scene& scene, bool reference) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> stacks = {10, 16, 20, 24}, boxes = {20, 40, 80};
+  std::vector<int> stacks = {10, 16, 20, 24}, boxes = {20, 40, 80}, spheres = {};
   int layers = 2, reference_faces = 1300;
   uint64_t seed = 1;
   bool no_reference = false;
@@ -120,6 +122,8 @@ int main(int argc, char** argv) {
   app.add_option("--stacks", stacks, "box stacks: k × k boxes per layer")->delimiter(',');
   app.add_option("--layers", layers, "layers of each box stack")->check(CLI::Range(1, 100));
   app.add_option("--boxes", boxes, "random-box scenes (renderer/random_boxes.hpp)")->delimiter(',');
+  app.add_option("--spheres", spheres, "geodesic spheres on a floor: subdivisions (2: 320, 3: 1,280, 4: 5,120 triangles)")
+      ->delimiter(',');
   app.add_option("--seed", seed, "random boxes' seed");
   app.add_option("--reference-faces", reference_faces, "also run the reference construction up to this many faces");
   app.add_flag("--no-reference", no_reference, "the sweep only");
@@ -136,6 +140,10 @@ int main(int argc, char** argv) {
   for (int n : boxes) {
     const Scene scene = random_boxes(n, seed);
     row("random boxes " + std::to_string(n), scene, int(scene.mesh.faces.size()) <= reference_faces);
+  }
+  for (int sub : spheres) {
+    const Scene scene = geodesic_sphere(sub);
+    row("geodesic sphere " + std::to_string(sub), scene, int(scene.mesh.faces.size()) <= reference_faces);
   }
   return 0;
 }
