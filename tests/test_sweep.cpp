@@ -15,6 +15,7 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/box_stack.hpp"
+#include "penumbra/renderer/geodesic_sphere.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
 #include "../tools/lit_points.hpp"
 
@@ -168,6 +169,12 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
 
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
                          ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 2}));
+
+// A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
+// vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
+TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {
+  for (int subdivisions : {1, 2}) expect_identical(geodesic_sphere(subdivisions), "geodesic sphere " + std::to_string(subdivisions));
+}
 
 // The swept graph: the same regions and structures as the reference's, and irradiance at
 // random points equal to the brute force within 1e-9 of the unoccluded value outside the
