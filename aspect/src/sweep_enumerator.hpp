@@ -64,10 +64,6 @@ class SweepEnumerator::Impl {
   // pivot, meeting the fan's edges, landing on σ's box, x beyond the features? Loose: it
   // only drops crossings that cannot be.
   bool fan_line_plausible(const Curve& c, Vec3 x) const;
-  // Is the line from x with direction d properly blocked before σ's plane: through the
-  // interior of some face triangle (touching an edge or vertex, or grazing, is not)? A
-  // surface whose line through x is blocked does not reach x, so B cannot change there.
-  bool blocked(Vec3 x, Vec3 d) const;
   // The plane of an EV or D1 fan (normal m through w); false for the receiver-plane
   // horizon events (lines in a receiver's own plane, no fan).
   bool fan_plane(const Curve& c, Vec3& m, Vec3& w) const;
