@@ -7,6 +7,8 @@ add_library(penumbra_aspect
   src/backprojection.cpp
   src/structure.cpp
   src/ev_caster.cpp
+  src/ev_fan_cast.cpp
+  src/ev_degenerate_families.cpp
   src/eee_caster.cpp
   src/face_crossings.cpp
   src/snap_rounding.cpp

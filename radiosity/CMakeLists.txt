@@ -5,7 +5,12 @@ add_library(penumbra_radiosity
   src/aspect_irradiance.cpp
   src/backprojection_traversal.cpp
   src/structure_store.cpp
+  src/face_mesher.cpp
+  src/curve_conditioning.cpp
   src/discontinuity_mesh.cpp
+  src/node_splitting.cpp
+  src/uniform_mesh.cpp
+  src/mesh_locator.cpp
   src/radiosity_solver.cpp
   src/contact_curves.cpp
   src/hierarchy.cpp

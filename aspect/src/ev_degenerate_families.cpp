@@ -1,0 +1,285 @@
+// EV surfaces that exist only in degenerate position: the D1 planes of parallel edge pairs,
+// convex faces seen edge-on, a face's plane through a vertex, and events in a receiver's own
+// plane where its horizon cuts σ.
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "ev_fan.hpp"
+
+namespace penumbra::ev_fan {
+
+void Caster::parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& st) {
+  const Edge& E1 = mesh_.edges[e1];
+  const Edge& E2 = mesh_.edges[e2];
+  if (E1.flat || E2.flat) return;
+  if (E1.v0 == E2.v0 || E1.v0 == E2.v1 || E1.v1 == E2.v0 || E1.v1 == E2.v1) return;
+  Vec3 a1, b1, a2, b2;
+  if (!front_edge(e1, a1, b1) || !front_edge(e2, a2, b2)) return;
+  const Vec3 d1 = b1 - a1;
+  if (!parallel(d1, b2 - a2)) return;
+  const Vec3 m = cross(d1, a2 - a1);  // plane(e1, e2); zero when collinear
+  if (length(m) <= eps_ * length(d1)) return;
+  const Vec3 mn = normalize(m);
+  if (!edge_tangent_in_plane(e1, m, d1) || !edge_tangent_in_plane(e2, m, b2 - a2)) return;
+  // Π must reach σ for any line of it to leave σ.
+  bool pos = false, neg = false;
+  for (const Vec3& s : L_.hull) {
+    const double d = dot(mn, s - a1);
+    pos |= d >= -eps_;
+    neg |= d <= eps_;
+  }
+  if (!pos || !neg) return;
+  // Scene edges piercing Π: lines through the pierce point crossing both edges.
+  for (int e3 = 0; e3 < int(mesh_.edges.size()); ++e3) {
+    if (e3 == e1 || e3 == e2 || mesh_.edges[e3].flat || !edge_convex_[e3]) continue;
+    const Edge& E3 = mesh_.edges[e3];
+    const Vec3 p = mesh_.vertices[E3.v0], q = mesh_.vertices[E3.v1];
+    const double s0 = dot(mn, p - a1), s1 = dot(mn, q - a1);
+    if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;
+    const Vec3 P = p + (s0 / (s0 - s1)) * (q - p);
+    if (L_.height(P) <= eps_) continue;
+    ++st.candidates[int(SurfaceKind::ev_scene)];
+    Fan fan;
+    fan.mode = Mode::scene_point_pair;
+    fan.frame = make_frame(P, m, a1 - P);
+    fan.chords = sigma_chords(fan.frame);
+    if (fan.chords.empty()) continue;
+    fan.ea = fan.frame.to2(a1);
+    fan.eb = fan.frame.to2(b1);
+    fan.ga = fan.frame.to2(a2);
+    fan.gb = fan.frame.to2(b2);
+    const double up = std::atan2(dot(L_.normal, fan.frame.v), dot(L_.normal, fan.frame.u));
+    fan.phi0 = up - 0.5 * kPi + 1e-12;
+    fan.phi1 = up + 0.5 * kPi - 1e-12;
+    fan.edge = e3;
+    fan.excluded_faces = E1.faces;
+    fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
+    fan.excluded_faces.insert(fan.excluded_faces.end(), E3.faces.begin(), E3.faces.end());
+    fan.prototype.kind = SurfaceKind::ev_scene;
+    fan.prototype.generators = {Feature{Feature::Type::scene_edge, e3}, Feature{Feature::Type::scene_edge, e1},
+                                Feature{Feature::Type::scene_edge, e2}};
+    fan.prototype.generator_count = 3;
+    fan.prototype.order = Order::d1;
+    cast(fan, out, st);
+  }
+  for (int g = 0; g < int(light_edges_.size()); ++g) {
+    const auto [G0, G1] = light_edges_[g];
+    const double s0 = dot(mn, G0 - a1), s1 = dot(mn, G1 - a1);
+    if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;  // g must pierce Π
+    ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+    const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
+    Fan fan;
+    fan.mode = Mode::light_point_pair;
+    fan.frame = make_frame(P, m, a1 - P);
+    fan.ea = fan.frame.to2(a1);
+    fan.eb = fan.frame.to2(b1);
+    fan.ga = fan.frame.to2(a2);
+    fan.gb = fan.frame.to2(b2);
+    const auto arc1 = arc_of(fan.ea, fan.eb), arc2 = arc_of(fan.ga, fan.gb);
+    const auto both = intersect_arcs(arc1, arc2);
+    if (!both) continue;
+    std::tie(fan.phi0, fan.phi1) = *both;
+    fan.excluded_faces = E1.faces;
+    fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
+    fan.prototype.kind = SurfaceKind::ev_light_vertex;
+    fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_edge, e1},
+                                Feature{Feature::Type::scene_edge, e2}};
+    fan.prototype.generator_count = 3;
+    fan.prototype.order = Order::d1;
+    cast(fan, out, st);
+  }
+}
+
+// A face whose plane cuts σ sees σ ∩ its half-space, a polygon with fixed vertices q on the
+// cut (the same for the whole face). The projection of a scene edge e from a point w of
+// the face passes through q exactly when w, q and the point r where e pierces the face's
+// plane are collinear: the curve is the ray from q through r, beyond r, inside the face.
+// Likewise two pierce points r₁, r₂ whose line meets the cut: the projections of both
+// edges and the horizon are concurrent. These lines lie in the receiver's plane, so no
+// fan in another plane can produce them.
+void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
+  if (f == L_.face) return;
+  const Face& face = mesh_.faces[f];
+  struct Cut { Vec3 q; int g; };
+  std::vector<Cut> cut;
+  for (int g = 0; g < int(light_edges_.size()); ++g) {
+    const auto [a, b] = light_edges_[g];
+    const double da = dot(face.normal, a) - face.offset, db = dot(face.normal, b) - face.offset;
+    if ((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_)) cut.push_back({a + (da / (da - db)) * (b - a), g});
+  }
+  if (cut.size() < 2) return;
+  struct Pierce { Vec3 r; int e; };
+  std::vector<Pierce> pierces;
+  for (int e = 0; e < int(mesh_.edges.size()); ++e) {
+    const Edge& E = mesh_.edges[e];
+    if (E.flat || !edge_convex_[e]) continue;
+    if (std::find(E.faces.begin(), E.faces.end(), f) != E.faces.end()) continue;
+    const Vec3 a = mesh_.vertices[E.v0], b = mesh_.vertices[E.v1];
+    const double da = dot(face.normal, a) - face.offset, db = dot(face.normal, b) - face.offset;
+    if (!((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_))) continue;
+    const Vec3 r = a + (da / (da - db)) * (b - a);
+    if (L_.height(r) <= eps_) continue;
+    pierces.push_back({r, e});
+  }
+  // The face's polygon in its plane, for clipping rays (triangles: works for any face).
+  auto emit = [&](Vec3 from, Vec3 through, Curve proto, const std::vector<int>& edges) {
+    Vec3 d = through - from;
+    const double dl = length(d);
+    if (dl <= eps_) return;
+    d = d / dl;
+    for (int e : edges) {  // tangent at each pierced edge: the line must not enter its solid
+      const Edge& E = mesh_.edges[e];
+      if (E.faces.size() == 2 &&
+          dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return;
+    }
+    // Parameter range of the ray beyond `through` inside the face: union over triangles.
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& t : face.triangles) {
+      double t0 = 0, t1 = INFINITY;
+      for (int k = 0; k < 3 && t0 <= t1; ++k) {
+        const Vec3 a = mesh_.vertices[t[k]], b = mesh_.vertices[t[(k + 1) % 3]];
+        const Vec3 inward = cross(face.normal, b - a);
+        const double s0 = dot(inward, through - a), sd = dot(inward, d);
+        if (sd == 0) { if (s0 < 0) t0 = INFINITY; continue; }
+        const double tt = -s0 / sd;
+        if (sd > 0) t0 = std::max(t0, tt); else t1 = std::min(t1, tt);
+      }
+      if (t0 < t1) { lo = std::min(lo, t0); hi = std::max(hi, t1); }
+    }
+    if (!(hi > lo + eps_)) return;
+    Curve c = proto;
+    c.face = f;
+    c.a = through + lo * d;
+    c.b = through + hi * d;
+    out.push_back(c);
+    ++st.curves[int(c.kind)];
+    ++st.surfaces[int(c.kind)];
+  };
+  for (const Cut& q : cut)
+    for (const Pierce& p : pierces) {
+      ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+      Curve proto;
+      proto.kind = SurfaceKind::ev_light_vertex;
+      proto.generators = {Feature{Feature::Type::light_edge, q.g}, Feature{Feature::Type::scene_edge, p.e}, Feature{}};
+      emit(q.q, p.r, proto, {p.e});
+    }
+  const Vec3 q0 = cut[0].q, q1 = cut[1].q;
+  for (size_t i = 0; i < pierces.size(); ++i)
+    for (size_t j = i + 1; j < pierces.size(); ++j) {
+      // Does the line r_i r_j meet the cut [q0, q1], on the side of both pierces' σ?
+      const Vec3 ri = pierces[i].r, rj = pierces[j].r;
+      const Vec3 n = face.normal;
+      const double si = dot(cross(q1 - q0, ri - q0), n), sj = dot(cross(q1 - q0, rj - q0), n);
+      if (si * sj <= 0) continue;  // the cut must lie off the segment between them
+      const Vec3 d = rj - ri;
+      const double den = dot(cross(q1 - q0, d), n);
+      if (den == 0) continue;
+      const double u = dot(cross(ri - q0, d), n) / den;  // where the line meets q0 + u (q1 − q0)
+      if (u <= 0 || u >= 1) continue;
+      ++st.candidates[int(SurfaceKind::ev_scene)];
+      const bool i_first = std::fabs(si) < std::fabs(sj);  // nearer the cut = nearer σ
+      const Vec3 from = i_first ? ri : rj, through = i_first ? rj : ri;
+      Curve proto;
+      proto.kind = SurfaceKind::ev_scene;
+      proto.generators = {Feature{Feature::Type::scene_edge, pierces[i].e}, Feature{Feature::Type::scene_edge, pierces[j].e},
+                          Feature{}};
+      emit(from, through, proto, {pierces[i].e, pierces[j].e});
+    }
+}
+
+// A convex face seen edge-on: the silhouette passes from one of its edges to another where
+// the receiver point crosses its plane, over the stretch where lines of that plane from σ
+// graze across the face. Those lines leave σ on the chord σ ∩ plane; with the fans through
+// the face's vertices, the fans from the chord's end points (where σ's edges pierce the
+// plane) bound the stretch.
+void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
+  if (f == L_.face) return;
+  const Face& face = mesh_.faces[f];
+  if (!face.convex) return;
+  std::vector<Vec3> pts;
+  for (int v : face.loops[0]) pts.push_back(mesh_.vertices[v]);
+  for (const Vec3& p : pts)
+    if (L_.height(p) <= eps_) return;
+  for (int g = 0; g < int(light_edges_.size()); ++g) {
+    const auto [G0, G1] = light_edges_[g];
+    const double s0 = dot(face.normal, G0) - face.offset, s1 = dot(face.normal, G1) - face.offset;
+    if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;
+    ++st.candidates[int(SurfaceKind::ev_light_vertex)];
+    const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
+    Fan fan;
+    fan.mode = Mode::light_point_face;
+    fan.frame = make_frame(P, face.normal, pts[0] - P);
+    for (const Vec3& p : pts) fan.polygon.push_back(fan.frame.to2(p));
+    // Directions from P over the polygon: the arc between its extreme vertices.
+    double lo = INFINITY, hi = -INFINITY;
+    const double ref = std::atan2(fan.polygon[0].y, fan.polygon[0].x);
+    for (const Vec2& q : fan.polygon) {
+      double a = std::atan2(q.y, q.x) - ref;
+      while (a > kPi) a -= 2 * kPi;
+      while (a < -kPi) a += 2 * kPi;
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    if (!(hi - lo < kPi)) continue;  // P inside or on the face's outline: degenerate
+    fan.phi0 = ref + lo;
+    fan.phi1 = ref + hi;
+    fan.excluded_faces = {f};
+    for (int v : face.loops[0])
+      fan.excluded_faces.insert(fan.excluded_faces.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+    fan.prototype.kind = SurfaceKind::ev_light_vertex;
+    fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_face, f}, Feature{}};
+    fan.prototype.generator_count = 2;
+    fan.prototype.order = Order::d2;
+    cast(fan, out, st);
+  }
+}
+
+void Caster::face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st) {
+  if (f == L_.face) return;
+  const Face& face = mesh_.faces[f];
+  const Vec3 V = mesh_.vertices[v];
+  if (L_.height(V) < -eps_) return;
+  const bool on_sigma = L_.height(V) <= eps_;
+  if (on_sigma) {
+    // A vertex lying on σ (an occluder touching the light's plane inside σ) sends critical
+    // lines straight from σ: every direction of the face's plane into σ's front.
+    if (!L_.contains(L_.to_2d(V))) return;
+  }
+  bool pos = false, neg = false;
+  for (const Vec3& s : L_.hull) {
+    const double d = dot(face.normal, s) - face.offset;
+    pos |= d > eps_;
+    neg |= d < -eps_;
+  }
+  if (!pos || !neg) return;  // the face's plane must cut σ
+  ++st.candidates[int(SurfaceKind::ev_scene)];
+  // Lines through v in the face's plane graze its solid (a convex vertex's solid lies on
+  // one side of each of its faces' planes); at a reflex vertex a line may enter the solid,
+  // and then lands on a back face and is dropped.
+  const Vec3 along = std::fabs(face.normal.y) < 0.9 ? cross(face.normal, Vec3{0, 1, 0}) : cross(face.normal, Vec3{1, 0, 0});
+  const Frame frame = make_frame(V, face.normal, along);
+  Fan fan;
+  fan.mode = Mode::vertex_only;
+  fan.frame = frame;
+  fan.excluded_faces = vertex_faces_[v];
+  fan.vertex = v;
+  fan.prototype.kind = SurfaceKind::ev_scene;
+  fan.prototype.generators = {Feature{Feature::Type::scene_face, f}, Feature{Feature::Type::scene_vertex, v}, Feature{}};
+  fan.prototype.order = Order::d2;
+  if (on_sigma) {
+    const double up = std::atan2(dot(L_.normal, frame.v), dot(L_.normal, frame.u));
+    fan.source_at_pivot = true;
+    fan.phi0 = up - 0.5 * kPi + 1e-12;
+    fan.phi1 = up + 0.5 * kPi - 1e-12;
+    cast(fan, out, st);
+    return;
+  }
+  for (const auto& [c0, c1] : sigma_chords(frame)) {
+    Fan fc = fan;
+    std::tie(fc.phi0, fc.phi1) = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
+    cast(fc, out, st);
+  }
+}
+
+}  // namespace penumbra::ev_fan
