@@ -58,7 +58,8 @@ penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByE
               DiscontinuityMesh.LocatorFindsContainingElement=180)
 penumbra_test(test_mesh_invariance UNMEASURED)
 penumbra_test(test_path_tracer)
-penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=60)
+penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120
+              Radiosity.FurnaceGivesEOverOneMinusRho=180)
 penumbra_test(test_hierarchical_radiosity UNMEASURED)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
