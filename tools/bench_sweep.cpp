@@ -7,7 +7,7 @@
 // usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S]
 //                    [--spheres 2,3]
 //                    [--reference-faces N]   (the reference too up to N faces; default 1300)
-//                    [--no-reference]        (--help lists them)
+//                    [--no-reference] [--csv RUNS.csv]   (--help lists them)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -85,6 +85,17 @@ bool same_curves(const std::vector<Curve>& a, const std::vector<Curve>& b) {
   return true;
 }
 
+// --csv: one line per run, for tools/plot_sweep.sh.
+FILE* csv = nullptr;
+
+void csv_line(const std::string& name, const Scene& scene, const char* construction, const Run& r) {
+  if (!csv) return;
+  std::fprintf(csv, "%s,%zu,%s,%lld,%lld,%zu,%zu,%.3f,%.3f,%.3f,%ld,%.2f\n", name.c_str(), scene.mesh.faces.size(),
+               construction, r.cast_count, r.surfaces, r.curves, r.regions, r.cast, r.total, r.cpu, peak_rss_mib(),
+               1e6 * r.cpu / double(std::max<size_t>(1, r.curves + r.regions)));
+  std::fflush(csv);
+}
+
 void row(const std::string& name, const Scene& scene, bool reference) {
   const Run s = build(scene, Construction::sweep);
   const SweepStats& sw = s.stats.sweep;
@@ -100,6 +111,7 @@ void row(const std::string& name, const Scene& scene, bool reference) {
     std::printf(" %s %lld/%lld", to_string(SurfaceKind(k)), s.stats.cast.candidates[k], s.stats.cast.surfaces[k]);
   std::printf(" |\n");
   std::fflush(stdout);
+  csv_line(name, scene, "sweep", s);
   if (!reference) return;
   const Run r = build(scene, Construction::reference);
   std::printf("| %s | %zu | reference | %lld | %lld | %zu | %zu | – | – | – | %.2f | %.2f | %.2f | %.2f | %ld | %.1f | identical curves: %s, %.1fx |\n",
@@ -107,6 +119,7 @@ void row(const std::string& name, const Scene& scene, bool reference) {
               r.arrange + r.structures, peak_rss_mib(), 1e6 * r.total / double(std::max<size_t>(1, r.curves + r.regions)),
               same_curves(s.curve_list, r.curve_list) ? "yes" : "NO", r.total / s.total);
   std::fflush(stdout);
+  csv_line(name, scene, "reference", r);
 }
 
 }  // namespace
@@ -127,8 +140,19 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random boxes' seed");
   app.add_option("--reference-faces", reference_faces, "also run the reference construction up to this many faces");
   app.add_flag("--no-reference", no_reference, "the sweep only");
+  std::string csv_path;
+  app.add_option("--csv", csv_path, "also write the runs as CSV (scene, faces, construction, surfaces cast, exist, "
+                                    "curves, regions, cast s, total s, CPU s, peak MiB, CPU µs per curve+region)");
   if (const auto code = parse_command_line(app, argc, argv)) return *code;
   if (no_reference) reference_faces = -1;
+  if (!csv_path.empty()) {
+    csv = std::fopen(csv_path.c_str(), "w");
+    if (!csv) {
+      std::fprintf(stderr, "bench_sweep: cannot write %s\n", csv_path.c_str());
+      return 1;
+    }
+    std::fprintf(csv, "scene,faces,construction,cast,exist,curves,regions,cast_s,total_s,cpu_s,peak_mib,cpu_us_per_feature\n");
+  }
   std::printf("| scene | faces | construction | surfaces cast | exist | curves | regions | events vertex / edge | "
               "backprojection mean / max | enumerate s | cast s | total s | CPU s | arrangements + structures s | peak MiB | "
               "µs per curve+region | |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
