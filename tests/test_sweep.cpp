@@ -173,7 +173,8 @@ INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
 TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {
-  for (int subdivisions : {1, 2}) expect_identical(geodesic_sphere(subdivisions), "geodesic sphere " + std::to_string(subdivisions));
+  for (int subdivisions : {1, 2})
+    expect_identical(geodesic_sphere(subdivisions), "geodesic sphere " + std::to_string(subdivisions));
 }
 
 // The swept graph: the same regions and structures as the reference's, and irradiance at

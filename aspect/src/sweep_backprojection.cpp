@@ -9,7 +9,8 @@
 
 namespace penumbra {
 
-std::vector<sweep::Cycle> SweepEnumerator::Impl::backprojection_at(Vec3 x, const std::vector<int>& candidates, SweepStats& st) const {
+std::vector<sweep::Cycle> SweepEnumerator::Impl::backprojection_at(Vec3 x, const std::vector<int>& candidates,
+                                                                  SweepStats& st) const {
   const Backprojection bp = occ_.backprojection(x, -1.0 * L_.normal, -1);
   std::vector<Cycle> out;
   long long size = 0;

@@ -39,7 +39,8 @@ std::vector<std::vector<double>> SweepEnumerator::Impl::crossings(const std::vec
       const Curve& c = *sf.first;
       if (c.kind == SurfaceKind::face_crossing) continue;
       if (c.generator_count == 3 && (c.kind == SurfaceKind::eee_light_edge || c.kind == SurfaceKind::eee_scene)) {
-        const Line3 A = feature_line(c.generators[0]), B = feature_line(c.generators[1]), C = feature_line(c.generators[2]);
+        const Line3 A = feature_line(c.generators[0]), B = feature_line(c.generators[1]),
+                    C = feature_line(c.generators[2]);
         auto n = [](const Line3& l, Vec3 x) { return cross(l.p - x, l.d); };
         const Vec3 M = P + 0.5 * D;
         const double f0 = det3(n(A, P), n(B, P), n(C, P)), fh = det3(n(A, M), n(B, M), n(C, M)),

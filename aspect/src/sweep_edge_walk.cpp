@@ -86,8 +86,8 @@ bool SweepEnumerator::Impl::on_silhouette(int v, Vec3 x) const {
   return false;
 }
 
-std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const Shaft& shaft, double lo, double hi,
-                           SweepStats& st) const {
+std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const Shaft& shaft,
+                                                  double lo, double hi, SweepStats& st) const {
   std::vector<double> out, roots;
   const Vec3 D = Q - P;
   auto normal_at = [](const Line3& l, Vec3 x) { return cross(l.p - x, l.d); };
@@ -172,7 +172,8 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
   return out;
 }
 
-void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found, SweepStats& st) const {
+void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found,
+                                      SweepStats& st) const {
   if (!generating_edge(e)) return;
   const Edge& E = mesh_.edges[e];
   Vec3 P = mesh_.vertices[E.v0], Q = mesh_.vertices[E.v1];
@@ -199,7 +200,8 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, 
   for (int segment = 0; segment < 100000; ++segment) {
     // A segment walked in an earlier round with the same ends and no cut inside has the
     // same sample, backprojection and own events: reuse them (its surfaces are known).
-    const auto cut_inside = std::find_if(forced.begin(), forced.end(), [&](double t) { return t > opening + gap && t < closing; });
+    const auto cut_inside =
+        std::find_if(forced.begin(), forced.end(), [&](double t) { return t > opening + gap && t < closing; });
     const auto known = memo.find({opening, closing});
     double ts = 0.5 * (opening + closing);
     std::vector<double> ev;

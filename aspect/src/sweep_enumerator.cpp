@@ -88,7 +88,7 @@ SurfaceEnumeration SweepEnumerator::Impl::vertices(SweepStats& stats) const {
 }
 
 SurfaceEnumeration SweepEnumerator::Impl::edges(std::vector<int> edges, const std::vector<std::vector<double>>& forced,
-                         SweepStats& stats) const {
+                                                SweepStats& stats) const {
   tbb::combinable<SurfaceEnumeration> found;
   tbb::combinable<SweepStats> local;
   std::sort(edges.begin(), edges.end(), [&](int a, int b) { return min_height(a) < min_height(b); });
@@ -109,8 +109,8 @@ std::pair<Vec3, Vec3> SweepEnumerator::Impl::walk_ends(int e) const {
   return {P, Q};
 }
 
-SurfaceEnumeration SweepEnumerator::Impl::combine(tbb::combinable<SurfaceEnumeration>& found, tbb::combinable<SweepStats>& local,
-                           SweepStats& stats) const {
+SurfaceEnumeration SweepEnumerator::Impl::combine(tbb::combinable<SurfaceEnumeration>& found,
+                                                  tbb::combinable<SweepStats>& local, SweepStats& stats) const {
   SurfaceEnumeration out;
   found.combine_each([&](const SurfaceEnumeration& s) {
     out.light_vertex_edge.insert(out.light_vertex_edge.end(), s.light_vertex_edge.begin(), s.light_vertex_edge.end());
