@@ -49,7 +49,14 @@ penumbra_test(test_snap_rounding SLOW SnapRounding.EqualsCgalSnapRounding=60)
 penumbra_test(test_aspect_graph SLOW AspectGraph.EveryHardSceneBuildsWithoutNaN=700
               AspectGraph.SkewBarsAgreeOutsideTheChordBand=120)
 penumbra_test(test_eee)
-penumbra_test(test_sweep UNMEASURED)
+penumbra_test(test_sweep SLOW
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/9=180
+  Scenes/SweepCommitted.SameSurfacesAndCurvesAsReference/skew_bars_gltf=180
+  Stacks/SweepBoxStack.SameSurfacesAsReference/2=90
+  SweepGraph.RegionsAndIrradiance=60
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/6=40
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/7=40
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/8=40)
 penumbra_test(test_traversal SLOW Traversal.SkewBars=600 Traversal.RandomBoxes40=240)
 target_include_directories(test_traversal PRIVATE ${PROJECT_SOURCE_DIR}/radiosity/src)  # its internals
 penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByElementEdges=240
