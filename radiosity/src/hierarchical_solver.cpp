@@ -125,7 +125,8 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
   std::vector<Rgb> gathered(H);
 
   const int rounds = params.bounces == 0 ? 0 : std::max(1, params.refinement_rounds);
-  const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces;
+  // The final gather at the nodes is itself a bounce: N indirect bounces take N − 1 sweeps.
+  const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces - 1;
   double seconds_links = 0, seconds_sweeps = 0;
   for (int round = 0; round < rounds; ++round) {
     const auto tl = std::chrono::steady_clock::now();

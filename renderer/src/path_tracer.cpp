@@ -20,16 +20,19 @@ double max_component(Rgb c) { return std::max({c.r, c.g, c.b}); }
 
 /// A cosine-distributed direction about the unit normal n (pdf cos θ / π), through the
 /// branchless orthonormal basis of Duff et al. 2017.
-Vec3 cosine_direction(Vec3 n, Pcg32& rng) {
+Vec3 cosine_direction(Vec3 n, double u1, double u2) {
   const double sign = std::copysign(1.0, n.z);
   const double a = -1.0 / (sign + n.z);
   const double b = n.x * n.y * a;
   const Vec3 t{1 + sign * n.x * n.x * a, sign * b, -sign * n.x};
   const Vec3 bt{b, sign + n.y * n.y * a, -n.y};
-  const double u1 = rng.uniform(), u2 = rng.uniform();
   const double r = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
   // u1 < 1, so the normal component is at least 2^-12: the direction leaves the surface.
   return (r * std::cos(phi)) * t + (r * std::sin(phi)) * bt + std::sqrt(1 - u1) * n;
+}
+Vec3 cosine_direction(Vec3 n, Pcg32& rng) {
+  const double u1 = rng.uniform(), u2 = rng.uniform();
+  return cosine_direction(n, u1, u2);
 }
 
 /// Russian roulette before bounce number bounces + 1: T already holds the new reflectance.
@@ -220,6 +223,45 @@ RgbEstimate PathTracer::irradiance(Vec3 p, Vec3 n, int face, const PathParams& p
   const double N = paths;
   est.value = (1.0 / N) * sum;
   auto sigma = [N](double s, double s2) { return std::sqrt(std::max(s2 / N - (s / N) * (s / N), 0.0) / N); };
+  est.sigma = {sigma(sum.r, sum2.r), sigma(sum.g, sum2.g), sigma(sum.b, sum2.b)};
+  est.rays = local.rays + local.shadow_rays;
+  if (stats) stats->add(local);
+  return est;
+}
+
+RgbEstimate PathTracer::indirect_irradiance(Vec3 p, Vec3 n, int face, const PathParams& path_params, int strata,
+                                            int batches, Pcg32& rng, PathStats* stats) const {
+  RgbEstimate est;
+  if (strata <= 0 || batches < 2 || path_params.max_bounces == 0 || !(length(n) > 0.5) || face < 0 ||
+      face >= int(scene_.mesh.faces.size()))
+    return est;
+  PathStats local;
+  PathParams params = path_params;
+  params.mis = false;  // pure NEE: a bounce ray that meets an emitter adds nothing
+  const Vec3 origin = p + offset_ * n;
+  Rgb sum, sum2;
+  for (int b = 0; b < batches; ++b) {
+    Rgb batch;
+    for (int i = 0; i < strata; ++i)
+      for (int j = 0; j < strata; ++j) {
+        ++local.paths;
+        // The stratum's jitter stays below 1 so that u1 < 1 (the direction leaves the plane).
+        const double u1 = std::min((i + rng.uniform()) / strata, 1 - 0x1.0p-24), u2 = (j + rng.uniform()) / strata;
+        Ray ray;
+        ray.origin = origin;
+        ray.from = p;
+        ray.from_face = face;
+        ray.dir = cosine_direction(n, u1, u2);
+        ray.pdf = dot(n, ray.dir) * kInvPi;
+        batch += trace(ray, 1, {1, 1, 1}, false, params, rng, local);
+      }
+    batch = (std::numbers::pi / (double(strata) * strata)) * batch;
+    sum += batch;
+    sum2 += batch * batch;
+  }
+  const double N = batches;
+  est.value = (1.0 / N) * sum;
+  auto sigma = [N](double s, double s2) { return std::sqrt(std::max(s2 / N - (s / N) * (s / N), 0.0) / (N - 1)); };
   est.sigma = {sigma(sum.r, sum2.r), sigma(sum.g, sum2.g), sigma(sum.b, sum2.b)};
   est.rays = local.rays + local.shadow_rays;
   if (stats) stats->add(local);

@@ -76,6 +76,18 @@ class PathTracer {
   RgbEstimate irradiance(Vec3 p, Vec3 n, int face, const PathParams& params, int paths, Pcg32& rng,
                          PathStats* stats = nullptr) const;
 
+  /// Indirect irradiance alone at p (what light reaches p after at least one reflection):
+  /// π × the mean reflected radiance L_r(x') along cosine-distributed directions, x' the first
+  /// hit, L_r by pure next-event estimation from x' on (x''s own emission is not counted: it
+  /// is p's direct light). The directions are stratified, `strata` × `strata` cells of the
+  /// square that maps to the cosine lobe, one jittered direction per cell in each of `batches`
+  /// independent batches; sigma is the standard error of the mean over the batches (so it
+  /// holds the stratification's gain). `params` as for irradiance() (max_bounces counts the
+  /// reflection at x' as the first; mis is not used). For testing the radiosity solution.
+  RgbEstimate indirect_irradiance(Vec3 p, Vec3 n, int face, const PathParams& params, int strata, int batches,
+                                  Pcg32& rng,
+                                  PathStats* stats = nullptr) const;
+
  private:
   /// A ray leaving the surface point `from` (on face from_face, −1: a camera) in direction
   /// dir (unit, except for camera rays), sampled with solid-angle pdf `pdf` (cosine rays).
