@@ -60,6 +60,8 @@ penumbra_test(test_mesh_invariance UNMEASURED)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=60)
 penumbra_test(test_hierarchical_radiosity UNMEASURED)
+penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
+              IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
               GlobalIllumination.BakeWritesAReadablePly=90

@@ -178,6 +178,9 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
         sol.indirect[v] = gather_at(hs, mesh, e, points[v], normal(mesh.nodes[v].face));
       }
     });
+  // No centroid values (RadiositySolution::centroid_indirect): the links' gather at a point
+  // is low by ~0.5% (group sources by their centroid's point kernel), which the bubble
+  // would carry into the interpolant (Cornell, 4,000 elements: −0.66% against −0.24%).
   st.seconds_solve = seconds_sweeps + seconds_since(tg);
 
   sol.radiosity.resize(N);

@@ -178,6 +178,15 @@ std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const Disconti
   return out;
 }
 
+std::vector<Vec3> element_centroids(const DiscontinuityMesh& mesh) {
+  std::vector<Vec3> c(mesh.elements.size());
+  for (size_t e = 0; e < c.size(); ++e) {
+    const auto& nd = mesh.elements[e].nodes;
+    c[e] = (1.0 / 3) * (mesh.nodes[nd[0]].position + mesh.nodes[nd[1]].position + mesh.nodes[nd[2]].position);
+  }
+  return c;
+}
+
 std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   std::vector<Vec3> points(mesh.nodes.size());
   std::vector<char> done(mesh.nodes.size(), 0);
@@ -244,23 +253,27 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   tbb::parallel_for(size_t(0), N, [&](size_t v) { sol.direct[v] = direct(mesh.nodes[v].face, points[v], normal(v)); });
   st.seconds_direct = seconds_since(t0);
 
-  // The gather matrix, one compressed row per node.
+  // The gather matrix, one compressed row per node and per element centroid.
   t0 = std::chrono::steady_clock::now();
-  std::vector<std::vector<std::pair<int, float>>> rows(N);
+  // Rows 0..N−1 gather at the nodes, rows N..N+M−1 at the elements' centroids (the bubble
+  // term of the indirect light's interpolant, radiosity_solver.hpp).
+  const std::vector<Vec3> centroids = element_centroids(mesh);
+  std::vector<std::vector<std::pair<int, float>>> rows(N + M);
   std::atomic<long long> rays{0}, examined{0};
   if (params.bounces != 0)
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 16), [&](const tbb::blocked_range<size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, N + M, 16), [&](const tbb::blocked_range<size_t>& r) {
       long long local_rays = 0, local_examined = 0;
       for (size_t v = r.begin(); v < r.end(); ++v) {
-        RowBuilder rb(points[v], normal(v), mesh, polyhedra, visibility, params.visibility_samples,
-                      params.far_form_factor);
-        rb.build(mesh.nodes[v].face, [&](int e, double fv) { rows[v].push_back({e, float(fv)}); });
+        const int face = v < N ? mesh.nodes[v].face : mesh.elements[v - N].face;
+        RowBuilder rb(v < N ? points[v] : centroids[v - N], polyhedra.faces[face].normal, mesh, polyhedra,
+                      visibility, params.visibility_samples, params.far_form_factor);
+        rb.build(face, [&](int e, double fv) { rows[v].push_back({e, float(fv)}); });
         local_rays += rb.rays;
         local_examined += rb.examined;
       }
       rays += local_rays;
       examined += local_examined;
-      if (params.progress) params.progress((long long)(r.end() - r.begin()));
+      if (params.progress) params.progress((long long)std::min(r.end(), N) - (long long)std::min(r.begin(), N));
     });
   st.shadow_rays = rays;
   st.pairs_examined = examined;
@@ -270,23 +283,25 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
 
   // Jacobi sweeps on the reflected exitance R = ρ (E_d + Σ F V R̄). An element's mean R̄
   // takes the direct light's exact mean over the element (element_direct_means) and the
-  // indirect light's mean over its nodes (it is smooth: linear interpolation holds).
+  // indirect light's mean from its nodes and its centroid (RadiositySolution::indirect_mean).
   t0 = std::chrono::steady_clock::now();
   const std::vector<Rgb> direct_mean = element_direct_means(polyhedra, mesh, direct, params.direct_quadrature, sol.direct);
   std::vector<Rgb> R(N), element_mean(M);
   for (size_t v = 0; v < N; ++v) R[v] = rho(v) * sol.direct[v];
   sol.indirect.assign(N, Rgb{});
+  sol.centroid_indirect.assign(M, Rgb{});
   const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    for (size_t e = 0; e < M; ++e) {
-      const auto& nd = mesh.elements[e].nodes;
-      const Rgb ei = (1.0 / 3) * (sol.indirect[nd[0]] + sol.indirect[nd[1]] + sol.indirect[nd[2]]);
-      element_mean[e] = element_rho(e) * (direct_mean[e] + ei);
-    }
+    for (size_t e = 0; e < M; ++e)
+      element_mean[e] = element_rho(e) * (direct_mean[e] + sol.indirect_mean(mesh.elements[e], e));
     std::vector<Rgb> next(N);
-    tbb::parallel_for(size_t(0), N, [&](size_t v) {
+    tbb::parallel_for(size_t(0), N + M, [&](size_t v) {
       Rgb gathered;
       for (const auto& [e, f] : rows[v]) gathered += double(f) * element_mean[e];
+      if (v >= N) {
+        sol.centroid_indirect[v - N] = gathered;
+        return;
+      }
       sol.indirect[v] = gathered;
       next[v] = rho(v) * (sol.direct[v] + gathered);
     });
@@ -320,8 +335,7 @@ void finish_element_means(const std::vector<SurfaceMaterial>& materials, const D
     const MeshElement& e = mesh.elements[k];
     const SurfaceMaterial& m = materials[e.face];
     const Rgb rho_e = element_reflectance.empty() ? m.reflectance : element_reflectance[k];
-    Rgb total = direct_mean[k];
-    for (int v : e.nodes) total += (1.0 / 3) * sol.indirect[v];
+    const Rgb total = direct_mean[k] + sol.indirect_mean(e, k);
     const Rgb refl = rho_e * total;
     sol.element_exitance[k] = refl;
     st.emitted_power += (std::numbers::pi * e.area) * m.emission;

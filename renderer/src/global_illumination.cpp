@@ -86,6 +86,7 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
 
   RadiosityParams solve = params.solve;
   const std::vector<SurfaceMaterial> materials = surface_materials(scene);
+  for (const SurfaceMaterial& m : materials) face_reflectance_.push_back(m.reflectance);
   // A textured (or vertex-coloured) face reflects with each element's mean reflectance.
   const std::vector<Rgb> solve_rho = element_reflectances(scene, solve_mesh_);
   const RayVisibility visibility(tracer);
@@ -209,8 +210,19 @@ Rgb GlobalIllumination::indirect(int face, Vec3 p) const {
   if (e < 0) return {};
   if (!point_gather_.empty() && point_gather_[e])
     return gather_at(*hierarchical_, mesh_, e, p, polyhedra_->faces[face].normal);
-  return RadiositySolution::interpolate(solution_.indirect, mesh_.elements[e], b);
+  return solution_.indirect_at(mesh_.elements[e], size_t(e), b);
 }
-Rgb GlobalIllumination::radiosity(int face, Vec3 p) const { return interpolate(solution_.radiosity, face, p); }
+Rgb GlobalIllumination::radiosity(int face, Vec3 p) const {
+  std::array<double, 3> b;
+  const int e = locator_->locate(face, p, b);
+  if (e < 0) return {};
+  const MeshElement& el = mesh_.elements[e];
+  Rgb out = RadiositySolution::interpolate(solution_.radiosity, el, b);
+  if (!solution_.centroid_indirect.empty()) {  // B's indirect part takes the bubble too
+    const Rgb rho = element_reflectance_.empty() ? face_reflectance_[face] : element_reflectance_[e];
+    out += rho * (solution_.indirect_at(el, size_t(e), b) + (-1.0) * RadiositySolution::interpolate(solution_.indirect, el, b));
+  }
+  return out;
+}
 
 }  // namespace penumbra

@@ -89,7 +89,35 @@ struct RadiositySolution {
   std::vector<Rgb> indirect;    ///< per node: indirect irradiance E_i
   std::vector<Rgb> radiosity;   ///< per node: exitance B = π·Le + ρ·(E_d + E_i)
   std::vector<Rgb> element_exitance;  ///< per element: mean reflected exitance R̄ (what it sends)
+  /// Per element: E_i gathered at its centroid; empty: the indirect light is linear over
+  /// each element.
+  std::vector<Rgb> centroid_indirect;
   RadiosityStats stats;
+
+  /// The indirect light's interpolant over element `e` (index k) at barycentric b: linear in
+  /// the nodes plus the cubic bubble 27·b0·b1·b2·(E_i(c) − the nodes' mean), which is zero on
+  /// the element's edges (so the interpolant stays continuous) and passes through the value
+  /// gathered at the centroid c. Where E_i bends inside an element (near a concave corner,
+  /// a contact, under a bright spot) the linear interpolant alone misses by a bias of one
+  /// sign (tests/test_indirect_reference.cpp measures it).
+  Rgb indirect_at(const MeshElement& e, size_t k, const std::array<double, 3>& b) const {
+    Rgb out = interpolate(indirect, e, b);
+    if (!centroid_indirect.empty()) {
+      const Rgb mean = (1.0 / 3) * (indirect[e.nodes[0]] + indirect[e.nodes[1]] + indirect[e.nodes[2]]);
+      out += (27 * b[0] * b[1] * b[2]) * (centroid_indirect[k] + (-1.0) * mean);
+    }
+    return out;
+  }
+  /// The element's mean of E_i — what it sends on (R̄) and what enters the power balance:
+  /// ¼ × the nodes' mean + ¾ × the centroid's value, the triangle rule exact for quadratics
+  /// (the nodes' mean alone is exact for linear E_i only, and where E_i is concave it is
+  /// low every bounce: Cornell box, 4,000 elements, indirect light against the path tracer
+  /// at 500 points −0.69% with it, −0.24% with the interpolant's own mean 0.55/0.45,
+  /// −0.05% with this rule).
+  Rgb indirect_mean(const MeshElement& e, size_t k) const {
+    const Rgb nodes = (1.0 / 3) * (indirect[e.nodes[0]] + indirect[e.nodes[1]] + indirect[e.nodes[2]]);
+    return centroid_indirect.empty() ? nodes : 0.25 * nodes + 0.75 * centroid_indirect[k];
+  }
 
   /// A per-node quantity interpolated linearly at barycentric coordinates in an element.
   static Rgb interpolate(const std::vector<Rgb>& values, const MeshElement& e, const std::array<double, 3>& b) {
@@ -105,7 +133,7 @@ std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const Disconti
                                       const std::vector<Rgb>& node_direct);
 
 /// Fills sol.element_exitance (each element's reflected exitance: its reflectance × the
-/// mean of the direct light, `direct_mean`, plus the mean of its nodes' sol.indirect) and
+/// mean of the direct light, `direct_mean`, plus sol.indirect_mean) and
 /// the power balance in sol.stats (emitted, absorbed, reflected) over those means.
 /// `element_reflectance` empty: each face's material reflectance. Both solvers end so.
 void finish_element_means(const std::vector<SurfaceMaterial>& materials, const DiscontinuityMesh& mesh,
@@ -119,6 +147,8 @@ void finish_element_means(const std::vector<SurfaceMaterial>& materials, const D
 /// to it sees the wall with F → ½), and across a D0 curve each duplicated node takes its
 /// own side's limit.
 std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh);
+/// Per element: its centroid.
+std::vector<Vec3> element_centroids(const DiscontinuityMesh& mesh);
 
 /// F(x → E)·V(x, E) from point x (normal n) to element e of `mesh`, with the visibility
 /// sampling of `visibility_samples`.

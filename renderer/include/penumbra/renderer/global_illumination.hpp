@@ -85,6 +85,7 @@ class GlobalIllumination {
   RadiositySolution solution_;
   std::unique_ptr<HierarchicalState> hierarchical_;  ///< the hierarchical solve's links (else null)
   std::vector<char> point_gather_;  ///< per element of mesh_: gather per shading point
+  std::vector<Rgb> face_reflectance_;  ///< per face: its material's reflectance
   const Polyhedra* polyhedra_ = nullptr;
   GlobalIlluminationStats stats_;
   std::vector<Rgb> element_reflectance_;
