@@ -68,6 +68,8 @@ penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120
               Radiosity.FurnaceGivesEOverOneMinusRho=180)
 penumbra_test(test_hierarchical_radiosity UNMEASURED)
+penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
+              IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
               GlobalIllumination.BakeWritesAReadablePly=90

@@ -125,7 +125,8 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
   std::vector<Rgb> gathered(H);
 
   const int rounds = params.bounces == 0 ? 0 : std::max(1, params.refinement_rounds);
-  const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces;
+  // The final gather at the nodes is itself a bounce: N indirect bounces take N − 1 sweeps.
+  const int max_sweeps = params.bounces < 0 ? params.max_iterations : params.bounces - 1;
   double seconds_links = 0, seconds_sweeps = 0;
   for (int round = 0; round < rounds; ++round) {
     const auto tl = std::chrono::steady_clock::now();
@@ -177,6 +178,9 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
         sol.indirect[v] = gather_at(hs, mesh, e, points[v], normal(mesh.nodes[v].face));
       }
     });
+  // No centroid values (RadiositySolution::centroid_indirect): the links' gather at a point
+  // is low by ~0.5% (group sources by their centroid's point kernel), which the bubble
+  // would carry into the interpolant (Cornell, 4,000 elements: −0.66% against −0.24%).
   st.seconds_solve = seconds_sweeps + seconds_since(tg);
 
   sol.radiosity.resize(N);
