@@ -120,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
 // finds no surface the reference lacks, and misses at most the counts measured here
 // (the ratchet fails if it misses more; tighten it when it misses fewer).
 TEST(SweepKnownGaps, DegeneratePlanes) {
-  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 13}, {"hard/vertex_on_ev_plane.gltf", 9}}) {
+  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 9}, {"hard/vertex_on_ev_plane.gltf", 7}}) {
     const Scene scene = committed(name);
     const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
     EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;

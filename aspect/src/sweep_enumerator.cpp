@@ -82,6 +82,16 @@ SurfaceEnumeration SweepEnumerator::Impl::vertices(SweepStats& stats) const {
   auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(0, int(order.size()), [&](int i) { vertex_event(order[i], found.local(), local.local()); });
   tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { face_plane_fans(f, found.local()); });
+  // ⟨g, v⟩ and ⟨s, e⟩ are O(n) candidates (σ has a few features): every one is named, so
+  // that those a degenerate B(v) or walk does not show (v on another surface's plane, lines
+  // grazing several features at once) are cast too. The caster decides which exist.
+  SurfaceEnumeration& all_light = found.local();
+  for (int v = 0; v < int(mesh_.vertices.size()); ++v)
+    if (!vertex_edges_[v].empty() && L_.height(mesh_.vertices[v]) > eps_)
+      for (int g = 0; g < int(light_edges_.size()); ++g) all_light.light_edge_vertex.push_back({g, v});
+  for (int e = 0; e < int(mesh_.edges.size()); ++e)
+    if (generating_edge(e))
+      for (int sv = 0; sv < int(light_vertices_.size()); ++sv) all_light.light_vertex_edge.push_back({sv, e});
   SurfaceEnumeration out = combine(found, local, stats);
   stats.seconds_vertices += seconds_since(t0);
   return out;

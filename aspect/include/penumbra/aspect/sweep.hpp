@@ -31,7 +31,8 @@
 // third edge's image meets it at a vertex of B(x)). The families that are cheap to
 // enumerate the reference way (O(n) candidates: faces seen edge-on, fans from where σ's
 // edges pierce a face's plane, receiver-plane horizon events, face crossings) are cast
-// by the reference enumeration.
+// by the reference enumeration, and every ⟨g, v⟩ and ⟨s, e⟩ (σ has a few features) is
+// named outright, for those a degenerate B does not show.
 #pragma once
 #include <array>
 #include <memory>
