@@ -21,6 +21,7 @@ add_library(penumbra_renderer
   src/adaptive_sampling.cpp
   src/pixel_quadrature.cpp
   src/random_crowd.cpp
+  src/surface_points.cpp
   src/irradiance_check.cpp
   src/box_stack.cpp
   src/point_csv.cpp

@@ -40,7 +40,7 @@ endfunction()
 penumbra_test(test_lambert)
 penumbra_test(test_polyhedra)
 penumbra_test(test_loader)
-penumbra_test(test_gltf_scenes UNMEASURED)
+penumbra_test(test_gltf_scenes)
 target_link_libraries(test_gltf_scenes PRIVATE OpenImageIO::OpenImageIO)  # writes its test PNGs
 add_dependencies(test_loader penumbra)  # its CLI tests run build/bin/penumbra
 penumbra_test(test_oracle)
@@ -49,17 +49,20 @@ penumbra_test(test_snap_rounding SLOW SnapRounding.EqualsCgalSnapRounding=60)
 penumbra_test(test_aspect_graph SLOW AspectGraph.EveryHardSceneBuildsWithoutNaN=700
               AspectGraph.SkewBarsAgreeOutsideTheChordBand=120)
 penumbra_test(test_eee)
-penumbra_test(test_sweep UNMEASURED)
+penumbra_test(test_sweep SLOW Scenes/SweepCommitted.SameSurfacesAndCurvesAsReference/skew_bars_gltf=120
+              Boxes/SweepRandomBoxes.SameSurfacesAsReference/9=60)
 penumbra_test(test_traversal SLOW Traversal.SkewBars=600 Traversal.RandomBoxes40=240)
 target_include_directories(test_traversal PRIVATE ${PROJECT_SOURCE_DIR}/radiosity/src)  # its internals
 penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByElementEdges=240
               DiscontinuityMesh.ElementsArePositiveAndCounterClockwise=240
               DiscontinuityMesh.ElementAreasSumToFaceAreaOnEveryScene=240
               DiscontinuityMesh.LocatorFindsContainingElement=180)
-penumbra_test(test_mesh_invariance UNMEASURED)
+penumbra_test(test_mesh_invariance)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=60)
-penumbra_test(test_hierarchical_radiosity UNMEASURED)
+penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGivesEOverOneMinusRho=200
+              HierarchicalRadiosity.RowsSumToOneAndTransportIsReciprocal=150
+              HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=70)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
               GlobalIllumination.BakeWritesAReadablePly=90
@@ -67,7 +70,7 @@ penumbra_test(test_global_illumination SLOW
               GlobalIllumination.ZeroBouncesIsDirectLight=60
               GlobalIllumination.DiscontinuityMeshResolvesShadowsBetterThanUniform=60)
 add_dependencies(test_global_illumination penumbra)  # its bake tests run build/bin/penumbra
-penumbra_test(test_adaptive_sampling UNMEASURED)
+penumbra_test(test_adaptive_sampling SLOW AdaptiveSampling.MatchesUniformHighSpp=220)
 add_dependencies(test_adaptive_sampling penumbra)  # its CLI test runs build/bin/penumbra
 target_link_libraries(test_global_illumination PRIVATE TinyGLTF::TinyGLTF)  # reads the .glb bake back
 
@@ -116,7 +119,7 @@ add_subdirectory(viewer)
 # arbitrarily rotated boxes are not exact yet (aspect/README.md), so it would fail. Run it as
 #   PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 # (the full set; any mix by the two variables).
-penumbra_test(test_exact_classes UNMEASURED)
+penumbra_test(test_exact_classes)
 add_executable(test_crowd_regression test_crowd_regression.cpp)
 target_link_libraries(test_crowd_regression PRIVATE penumbra_renderer GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(test_crowd_regression PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

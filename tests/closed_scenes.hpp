@@ -6,6 +6,7 @@
 #include <string>
 #include <tuple>
 #include <vector>
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
 #include "penumbra/renderer/scene.hpp"
 
@@ -112,6 +113,16 @@ inline Scene closed_room_with_block() {
   mats[1].reflectance = {0.2, 0.2, 0.2};
   mats[1].emission = {1, 1, 1};
   return make_scene(soup, mats);
+}
+
+/// The mesh the closed room is solved on: conforming to its contact curves, `max_elements`
+/// split evenly (the whole budget for the base size, no light refinement).
+inline DiscontinuityMesh contact_mesh(const Scene& room, size_t max_elements) {
+  MeshParams mp;
+  mp.max_elements = max_elements;
+  mp.base_budget = 1.0;
+  mp.base_edge = 1e-4;
+  return build_discontinuity_mesh(room.mesh, contact_curves(room.mesh), {}, mp);
 }
 
 }  // namespace penumbra::testing

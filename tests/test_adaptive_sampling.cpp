@@ -28,16 +28,6 @@ const std::string kScenes = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/";
 
 double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
 
-double relmse(const Image& a, const Image& ref) {
-  double se = 0, s2 = 0;
-  for (size_t i = 0; i < ref.rgb.size(); i += 3) {
-    const double lr = luminance(&ref.rgb[i]), d = luminance(&a.rgb[i]) - lr;
-    se += d * d;
-    s2 += lr * lr;
-  }
-  return se / s2;
-}
-
 std::vector<AspectGraph> curve_graphs(const Scene& scene) {
   AspectGraphOptions go;
   go.brute_force_structures = false;  // curves and arrangements only
@@ -226,7 +216,7 @@ TEST(AdaptiveSampling, MatchesUniformHighSpp) {
     p.min_spp = 4;
     RenderStats st;
     const Image img = render(scene, p, &st);
-    const double err = relmse(img, ref), err_uniform = relmse(uniform, ref);
+    const double err = relative_mse(img, ref), err_uniform = relative_mse(uniform, ref);
     double se[4] = {0, 0, 0, 0}, s2 = 0;
     for (size_t i = 0; i < st.pixel_class.size(); ++i) {
       const double lr = luminance(&ref.rgb[3 * i]), d = luminance(&img.rgb[3 * i]) - lr;

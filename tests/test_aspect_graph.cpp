@@ -20,13 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group) {
-  s.triangles.push_back({a, b, c});
-  s.group.push_back(group);
-  s.triangles.push_back({a, c, d});
-  s.group.push_back(group);
-}
-
 struct Agreement {
   int points = 0, same = 0;
   int same_f = 0;         // points where |F_graph − F_bf| <= 1e-9 F_unoccluded

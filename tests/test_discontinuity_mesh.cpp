@@ -16,6 +16,7 @@
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
+#include "penumbra/aspect/winding.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 
 using namespace penumbra;
@@ -32,7 +33,6 @@ struct Lit {
   std::unique_ptr<AspectIrradiance> aspect;
   std::vector<Curve> curves;
   std::function<double(int, Vec3)> light;
-  double seconds_graphs = 0;
 };
 
 // Every committed scene (MESH_SCENE=<file name> restricts the list, for debugging one).
@@ -55,9 +55,7 @@ const Lit& lit(const std::string& path) {
     Lit& l = *slot;
     l.name = fs::relative(path, fs::path(PENUMBRA_SOURCE_DIR) / "scenes").string();
     l.scene = load_gltf(path);
-    const auto t0 = std::chrono::steady_clock::now();
     l.aspect = std::make_unique<AspectIrradiance>(l.scene.mesh, l.scene.lights);
-    l.seconds_graphs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (size_t k = 0; k < l.aspect->light_count(); ++k) {
       const auto& c = l.aspect->graph(k).curves();
       l.curves.insert(l.curves.end(), c.begin(), c.end());
@@ -86,10 +84,10 @@ const DiscontinuityMesh& mesh_of(const std::string& path) {
     it = cache.emplace(path, build_discontinuity_mesh(l.scene.mesh, l.curves, l.light, p)).first;
     const MeshStats& s = it->second.stats;
     std::printf("%-36s curves %6zu  elements %6zu  nodes %6zu  constraints %6zu  d0-dup %4zu  steps %6zu  "
-                "evals %7zu  dropped %zu (area %.2g)  est.err %.4f  %.2f s (graphs %.2f s)\n",
+                "evals %7zu  dropped %zu (area %.2g)  est.err %.4f\n",
                 l.name.c_str(), l.curves.size(), s.elements, s.nodes, s.constraint_segments,
                 s.d0_duplicated_nodes, s.refinement_steps, s.light_evaluations, s.dropped_elements,
-                s.dropped_area, s.max_error_estimate, s.seconds, l.seconds_graphs);
+                s.dropped_area, s.max_error_estimate);
   }
   return it->second;
 }
@@ -129,15 +127,11 @@ double boundary_distance(const Polyhedra& mesh, int f, Vec3 p) {
 }
 bool inside_face(const Polyhedra& mesh, int f, Vec3 p) {
   const FaceFrame fr = FaceFrame::of(mesh, f);
-  const auto q = fr.to2(p);
+  const Vec2 q = fr.to2(p);
   int winding = 0;
   for (const auto& loop : mesh.faces[f].loops)
-    for (size_t i = 0; i < loop.size(); ++i) {
-      const auto a = fr.to2(mesh.vertices[loop[i]]), b = fr.to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
-      const double side = (b[0] - a[0]) * (q[1] - a[1]) - (q[0] - a[0]) * (b[1] - a[1]);
-      if (a[1] <= q[1]) { if (b[1] > q[1] && side > 0) ++winding; }
-      else if (b[1] <= q[1] && side < 0) --winding;
-    }
+    for (size_t i = 0; i < loop.size(); ++i)
+      winding += winding_crossing(fr.to2(mesh.vertices[loop[i]]), fr.to2(mesh.vertices[loop[(i + 1) % loop.size()]]), q);
   return winding != 0;
 }
 
@@ -493,8 +487,8 @@ TEST(DiscontinuityMesh, UniformMeshHasAboutTheTargetCount) {
     const double mean = total / double(dm.elements.size());
     size_t within = 0;
     for (const MeshElement& e : dm.elements) within += e.area > 0.2 * mean && e.area < 3 * mean;
-    std::printf("uniform cornell target %zu: %zu elements, %.0f%% with area in [0.2, 3] × mean, %.3f s\n", target,
-                dm.elements.size(), 100.0 * double(within) / double(dm.elements.size()), dm.stats.seconds);
+    std::printf("uniform cornell target %zu: %zu elements, %.0f%% with area in [0.2, 3] × mean\n", target,
+                dm.elements.size(), 100.0 * double(within) / double(dm.elements.size()));
     EXPECT_NEAR(double(dm.elements.size()), double(target), 0.15 * double(target));
     EXPECT_GT(double(within), 0.8 * double(dm.elements.size()));
   }

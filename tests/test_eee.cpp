@@ -15,13 +15,6 @@ using namespace penumbra;
 
 namespace {
 
-void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group) {
-  s.triangles.push_back({a, b, c});
-  s.group.push_back(group);
-  s.triangles.push_back({a, c, d});
-  s.group.push_back(group);
-}
-
 // Plücker side product of the lines (p, p + d) and (q, q + e), scaled to be dimensionless.
 double side(Vec3 p, Vec3 d, Vec3 q, Vec3 e) {
   const double s = dot(d, cross(q, q + e)) + dot(e, cross(p, p + d));

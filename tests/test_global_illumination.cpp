@@ -73,7 +73,8 @@ int run(const std::string& args) {
 // points of the Cornell box away from face edges. The radiosity side's own errors (element
 // means near concave corners, visibility sampling, linear interpolation) are what is
 // measured: the summed indirect light must agree within 3%, 95% of the points within
-// 5σ + 3% of E, every point within 5σ + 25% — except inside the light's footprint on the
+// 5σ + 3% of E, every point within 5σ + 1% (measured: the largest difference is 5σ − 1.42%
+// of E; the margin 2.4% of E) — except inside the light's footprint on the
 // ceiling (the light hangs 0.1 mm under it: the ceiling there sees only the light's black
 // back, and an element spanning the footprint interpolates light from its rim; the camera
 // never sees it, the light is in front).
@@ -83,7 +84,7 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
   const PathTracer pt(s.scene, s.tracer);
   const LightPolygon& light = s.scene.lights[0].polygon;
   Pcg32 rng(7);
-  double sum_exact_indirect = 0, sum_pt_indirect = 0, sum_abs = 0, sum_e = 0;
+  double sum_exact_indirect = 0, sum_pt_indirect = 0, sum_abs = 0, sum_e = 0, worst_excess = -INFINITY;
   int points = 0, within = 0, footprint = 0;
   for (const auto& q : random_points(s.scene, 150, 11, true, 0.02)) {
     const Face& face = s.scene.mesh.faces[q.face];
@@ -95,7 +96,8 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
     const double mc = luminance(est.value), sigma = luminance(est.sigma);
     const double diff = std::fabs(exact - mc);
     within += diff <= 5 * sigma + 0.03 * mc;
-    EXPECT_LE(diff, 5 * sigma + 0.25 * mc) << "at (" << q.p.x << ", " << q.p.y << ", " << q.p.z << ") face "
+    worst_excess = std::max(worst_excess, (diff - 5 * sigma) / mc);
+    EXPECT_LE(diff, 5 * sigma + 0.01 * mc) << "at (" << q.p.x << ", " << q.p.y << ", " << q.p.z << ") face "
                                            << q.face << ": exact " << exact << ", path tracer " << mc << " ± " << sigma;
     sum_exact_indirect += exact - luminance(ed);
     sum_pt_indirect += mc - luminance(ed);
@@ -105,8 +107,9 @@ TEST(GlobalIllumination, CornellIrradianceMatchesPathTracer) {
   }
   const double indirect_bias = (sum_exact_indirect - sum_pt_indirect) / sum_pt_indirect;
   std::printf("Cornell, %d points (%d in the light's footprint skipped): mean |E_exact - E_pt| / E = %.2f%%, "
-              "within 5 sigma + 3%%: %d, indirect light radiosity / path tracer - 1 = %+.2f%%\n",
-              points, footprint, 100 * sum_abs / sum_e, within, 100 * indirect_bias);
+              "within 5 sigma + 3%%: %d, largest (|E_exact - E_pt| - 5 sigma) / E = %+.2f%%, indirect light "
+              "radiosity / path tracer - 1 = %+.2f%%\n",
+              points, footprint, 100 * sum_abs / sum_e, within, 100 * worst_excess, 100 * indirect_bias);
   EXPECT_GT(points, 100);
   EXPECT_GE(within, int(0.95 * points));
   // Measured −0.84% (146 of 146 points within 5σ + 3%, mean |difference| 1.03% of E) on the
@@ -153,9 +156,10 @@ TEST(GlobalIllumination, DiscontinuityMeshResolvesShadowsBetterThanUniform) {
               100 * all_um);
   EXPECT_LT(floor_dm, 0.5 * floor_um);
   EXPECT_LT(all_dm, 0.5 * all_um);
+  // The two meshes' element counts for one budget: measured ratio 1.147, allowed ±0.05.
   const double ratio = double(dm.mesh().elements.size()) / double(um.mesh().elements.size());
-  EXPECT_GT(ratio, 0.7);
-  EXPECT_LT(ratio, 1.4);
+  std::printf("element count ratio discontinuity / uniform %.3f\n", ratio);
+  EXPECT_NEAR(ratio, 1.147, 0.05);
 }
 
 // --bounces 0 is the direct light alone: `--method exact` then renders exactly what
@@ -183,7 +187,8 @@ TEST(GlobalIllumination, ZeroBouncesIsDirectLight) {
   }
   std::printf("Cornell 24x24: image sum direct %.3f, with interreflection %.3f (+%.1f%%)\n", direct_sum, full_sum,
               100 * (full_sum / direct_sum - 1));
-  EXPECT_GT(full_sum, 1.1 * direct_sum);
+  // Measured +25.3% (deterministic: fixed seeds); allowed ±3%.
+  EXPECT_NEAR(full_sum / direct_sum - 1, 0.253, 0.03);
 }
 
 // `penumbra bake` writes a PLY that reads back with every vertex finite and on its face;

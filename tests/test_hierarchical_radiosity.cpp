@@ -14,6 +14,7 @@
 #include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/radiosity/hierarchical_solver.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
 
@@ -21,13 +22,6 @@ using namespace penumbra;
 using namespace penumbra::testing;
 
 namespace {
-
-std::vector<SurfaceMaterial> materials_of(const Scene& scene) {
-  std::vector<SurfaceMaterial> m;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
-    m.push_back({scene.material(f).reflectance, scene.material(f).emission});
-  return m;
-}
 
 struct Solved {
   RadiositySolution solution;
@@ -41,9 +35,9 @@ Solved solve(const Scene& scene, const DiscontinuityMesh& dmesh, RadiosityParams
   Solved out;
   auto direct = [&](int face, Vec3 p, Vec3 n) { return oracle.irradiance(p, n, face); };
   if (params.solver == RadiositySolver::hierarchical)
-    out.solution = solve_hierarchical(scene.mesh, materials_of(scene), dmesh, direct, visibility, params, &out.state);
+    out.solution = solve_hierarchical(scene.mesh, surface_materials(scene), dmesh, direct, visibility, params, &out.state);
   else
-    out.solution = solve_radiosity(scene.mesh, materials_of(scene), dmesh, direct, visibility, params);
+    out.solution = solve_radiosity(scene.mesh, surface_materials(scene), dmesh, direct, visibility, params);
   return out;
 }
 
@@ -178,11 +172,7 @@ TEST(HierarchicalRadiosity, AgreesWithAllPairs) {
 // 0.1%.
 TEST(HierarchicalRadiosity, ClosedRoomAbsorbsWhatItEmits) {
   const Scene room = closed_room_with_block();
-  MeshParams mp;
-  mp.max_elements = 6656;
-  mp.base_budget = 1.0;
-  mp.base_edge = 1e-4;
-  const DiscontinuityMesh dmesh = build_discontinuity_mesh(room.mesh, contact_curves(room.mesh), {}, mp);
+  const DiscontinuityMesh dmesh = contact_mesh(room, 6656);
   const Solved s = solve(room, dmesh, hierarchical(1e-7));
   const double emitted = s.solution.stats.emitted_power.g, absorbed = s.solution.stats.absorbed_power.g;
   std::printf("hierarchical closed room: %zu elements, %lld links, emitted %.6f, absorbed %.6f (%+.3f%%)\n",
@@ -199,10 +189,8 @@ TEST(HierarchicalRadiosity, LinksGrowLinearly) {
     const DiscontinuityMesh dmesh = subdivided_mesh(room.mesh, level);
     const Solved s = solve(room, dmesh, hierarchical(1e-6));
     per_element.push_back(double(s.solution.stats.pairs_kept) / dmesh.elements.size());
-    std::printf("level %d: %zu elements, %lld links (%.1f per element), %lld shadow rays, %.2f s links, "
-                "%.2f s sweeps\n",
-                level, dmesh.elements.size(), s.solution.stats.pairs_kept, per_element.back(),
-                s.solution.stats.shadow_rays, s.solution.stats.seconds_form_factors, s.solution.stats.seconds_solve);
+    std::printf("level %d: %zu elements, %lld links (%.1f per element), %lld shadow rays\n", level,
+                dmesh.elements.size(), s.solution.stats.pairs_kept, per_element.back(), s.solution.stats.shadow_rays);
   }
   // 64× the elements from level 2 to 5: links per element may grow by a log factor at most.
   EXPECT_LT(per_element.back(), 3 * per_element.front() + 20);

@@ -11,54 +11,23 @@
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/surface_points.hpp"
+#include "committed_scenes.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> committed_scenes() {
-  std::vector<std::string> out;
-  for (const char* dir : {"scenes", "scenes/hard"})
-    for (const auto& e : fs::directory_iterator(fs::path(PENUMBRA_SOURCE_DIR) / dir))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using penumbra::testing::committed_scene_name;
+using penumbra::testing::committed_scenes;
 
-struct Sample {
-  Vec3 p;
-  int face;
-};
+using Sample = SurfacePoint;
 
 // Uniform random points on the non-emissive faces (area-weighted), strictly inside a
 // triangle (barycentric coordinates kept ≥ 1e-3 so that no point sits on an edge).
 std::vector<Sample> random_points(const Scene& scene, int count, uint64_t seed) {
-  Pcg32 rng(seed);
-  std::vector<std::pair<int, std::array<int, 3>>> tris;
-  std::vector<double> cdf;
-  double total = 0;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    if (scene.face_light[f] >= 0) continue;
-    for (const auto& t : scene.mesh.faces[f].triangles) {
-      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
-      total += 0.5 * length(cross(b - a, c - a));
-      tris.push_back({f, t});
-      cdf.push_back(total);
-    }
-  }
-  std::vector<Sample> out;
-  for (int i = 0; i < count; ++i) {
-    const double u = rng.uniform() * total;
-    const size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), u) - cdf.begin()), tris.size() - 1);
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    b1 = std::clamp(b1, 1e-3, 0.998); b2 = std::clamp(b2, 1e-3, 0.999 - b1);
-    const auto& t = tris[k].second;
-    const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
-    out.push_back({(1 - b1 - b2) * a + b1 * b + b2 * c, tris[k].first});
-  }
-  return out;
+  return random_surface_points(scene, count, seed, {.skip_lights = true, .back_sides = false, .margin = 1e-3});
 }
 
 class OracleVsMonteCarlo : public ::testing::TestWithParam<std::string> {};
@@ -108,11 +77,7 @@ TEST_P(OracleVsMonteCarlo, AgreeWithinMonteCarloErrorAtRandomPoints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CommittedScenes, OracleVsMonteCarlo, ::testing::ValuesIn(committed_scenes()),
-                         [](const auto& info) {
-                           std::string name = fs::path(info.param).stem().string();
-                           if (info.param.find("/hard/") != std::string::npos) name = "hard_" + name;
-                           return name;
-                         });
+                         committed_scene_name);
 
 TEST(Oracle, FullLightUmbraAndPenumbraUnderSingleOccluder) {
   // single_occluder: 0.5 m light at y = 2 (|x|,|z| ≤ 0.25), 0.6 m plate around y = 0.8.

@@ -15,6 +15,7 @@
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
 #include "surface_points.hpp"
+#include "committed_scenes.hpp"
 
 using namespace penumbra;
 using penumbra::testing::SurfacePoint;
@@ -84,7 +85,11 @@ Scene furnace(Rgb Le, double rho) {
   s.path = "furnace";
   std::array<int, 6> groups{};
   for (int k = 0; k < 6; ++k) {
-    s.materials.push_back({"wall" + std::to_string(k), {rho, rho, rho}, Le, false});
+    Material wall;
+    wall.name = "wall" + std::to_string(k);
+    wall.reflectance = {rho, rho, rho};
+    wall.emission = Le;
+    s.materials.push_back(wall);
     groups[k] = k;
   }
   TriangleSoup soup;
@@ -100,14 +105,7 @@ Vec3 uniform_sphere(Pcg32& rng) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-std::vector<std::string> committed_scenes() {
-  std::vector<std::string> out;
-  for (const char* dir : {"scenes", "scenes/hard"})
-    for (const auto& e : fs::directory_iterator(fs::path(PENUMBRA_SOURCE_DIR) / dir))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using penumbra::testing::committed_scenes;
 
 const std::string kCornell = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell.gltf";
 
@@ -322,11 +320,17 @@ Scene closed_room() {
   Scene s;
   s.path = "closed room";
   const Rgb Le{4.0, 3.0, 2.0};
-  s.materials = {
-      {"floor", {0.7, 0.6, 0.5}, {}, false}, {"wall", {0.5, 0.5, 0.5}, {}, false},
-      {"red", {0.8, 0.2, 0.2}, {}, false},   {"light", {0.3, 0.3, 0.3}, Le, false},
-      {"box", {0.6, 0.7, 0.8}, {}, false},   {"plate", {0.9, 0.9, 0.9}, {}, true},
+  auto material = [](const char* name, Rgb reflectance, Rgb emission = {}, bool double_sided = false) {
+    Material m;
+    m.name = name;
+    m.reflectance = reflectance;
+    m.emission = emission;
+    m.double_sided = double_sided;
+    return m;
   };
+  s.materials = {material("floor", {0.7, 0.6, 0.5}), material("wall", {0.5, 0.5, 0.5}),
+                 material("red", {0.8, 0.2, 0.2}),   material("light", {0.3, 0.3, 0.3}, Le),
+                 material("box", {0.6, 0.7, 0.8}),   material("plate", {0.9, 0.9, 0.9}, {}, true)};
   TriangleSoup soup;
   std::vector<std::string> names;
   // Room 2 × 1 × 1.5; faces: -x, +x, -y (floor), +y (ceiling: the light), -z, +z.
@@ -360,16 +364,14 @@ TEST(PathTracerEnergy, AbsorbedPowerEqualsEmittedInClosedRoom) {
   PathParams params;
   params.mis = mis;
   Accumulator absorbed;
-  const auto t0 = std::chrono::steady_clock::now();
   for (const SurfacePoint& p : random_points(s, 6000, 8, false)) {
     const RgbEstimate e = pt.irradiance(p.p, p.n, p.face, params, 8, rng);
     const Rgb rho = s.material(p.face).reflectance;
     absorbed.add(total_area * (Rgb{1 - rho.r, 1 - rho.g, 1 - rho.b} * e.value));
   }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   expect_within(absorbed.mean(), absorbed.sigma(), (kPi * s.lights[0].polygon.area) * Le, 5, "absorbed power");
-  std::printf("  closed room (%s): absorbed %.4f ± %.4f W (red channel), emitted %.4f W; %.2f s\n",
-              mis ? "mis" : "nee", absorbed.mean().r, absorbed.sigma().r, emitted, secs);
+  std::printf("  closed room (%s): absorbed %.4f ± %.4f W (red channel), emitted %.4f W\n", mis ? "mis" : "nee",
+              absorbed.mean().r, absorbed.sigma().r, emitted);
   }
 }
 

@@ -7,15 +7,6 @@
 
 using namespace penumbra;
 
-namespace {
-void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group = 0) {
-  s.triangles.push_back({a, b, c});
-  s.group.push_back(group);
-  s.triangles.push_back({a, c, d});
-  s.group.push_back(group);
-}
-}  // namespace
-
 TEST(Polyhedra, WeldsCornersWithinToleranceOnly) {
   // Two quads sharing an edge whose corners differ by 1e-13 (below 1e-9 × diagonal) weld;
   // a third quad 1e-3 away does not.

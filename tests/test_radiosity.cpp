@@ -12,6 +12,7 @@
 #include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/radiosity/radiosity_solver.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
 #include "penumbra/renderer/ray_visibility.hpp"
 #include "penumbra/renderer/scene.hpp"
@@ -21,13 +22,6 @@ using namespace penumbra;
 using namespace penumbra::testing;
 
 namespace {
-
-std::vector<SurfaceMaterial> surface_materials(const Scene& scene) {
-  std::vector<SurfaceMaterial> m;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f)
-    m.push_back({scene.material(f).reflectance, scene.material(f).emission});
-  return m;
-}
 
 RadiositySolution solve(const Scene& scene, const DiscontinuityMesh& dmesh, const RadiosityParams& params) {
   const DirectIrradianceOracle oracle(scene.mesh, scene.lights);
@@ -173,11 +167,12 @@ TEST(Radiosity, FormFactorsAreReciprocal) {
   std::printf("reciprocity over %d element pairs: max |AiFij - AjFji| / (Ai + Aj) = %.2e, max relative %.2e, "
               "sum |AiFij - AjFji| / sum (AiFij + AjFji) = %.2e\n",
               pairs, worst, worst_rel, sum_diff / sum_both);
-  // Measured: 1.2e-3, 0.25 (a pair 0.3 apart, half hidden by the block: 16 visibility
-  // points on a 0.5-wide element) and 1.5e-2 overall.
+  // Measured: 1.2e-3, 0.248 (a pair 0.3 apart, half hidden by the block: 16 visibility
+  // points on a 0.5-wide element) and 1.5e-2 overall. The bound on the worst pair is that
+  // value plus 0.05 (a fifth of it) for other visibility sampling.
   EXPECT_GT(pairs, 100);
   EXPECT_LT(worst, 3e-3);
-  EXPECT_LT(worst_rel, 0.4);
+  EXPECT_LT(worst_rel, 0.3);
   EXPECT_LT(sum_diff / sum_both, 0.03);
 }
 
@@ -195,11 +190,7 @@ TEST(Radiosity, FormFactorsAreReciprocal) {
 //   rays: 0.005%) and the light's one-sided back (the 1 mm gap under the ceiling: ~1e-4).
 TEST(Radiosity, ClosedRoomAbsorbsWhatItEmits) {
   const Scene room = closed_room_with_block();
-  MeshParams mp;
-  mp.max_elements = 1664;
-  mp.base_budget = 1.0;
-  mp.base_edge = 1e-4;
-  const DiscontinuityMesh dmesh = build_discontinuity_mesh(room.mesh, contact_curves(room.mesh), {}, mp);
+  const DiscontinuityMesh dmesh = contact_mesh(room, 1664);
   double imbalance[2] = {0, 0};
   for (int quadrature : {0, 16}) {
     RadiosityParams params;

@@ -9,20 +9,15 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "committed_scenes.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> committed_scenes() {
-  std::vector<std::string> out;
-  for (const char* dir : {"scenes", "scenes/hard"})
-    for (const auto& e : fs::directory_iterator(fs::path(PENUMBRA_SOURCE_DIR) / dir))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using penumbra::testing::committed_scene_name;
+using penumbra::testing::committed_scenes;
 
 struct Sample {
   Vec3 p;
@@ -108,11 +103,7 @@ TEST_P(StructureOnScene, InstantiatedStructureMatchesBruteForceNearby) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CommittedScenes, StructureOnScene, ::testing::ValuesIn(committed_scenes()),
-                         [](const auto& info) {
-                           std::string name = fs::path(info.param).stem().string();
-                           if (info.param.find("/hard/") != std::string::npos) name = "hard_" + name;
-                           return name;
-                         });
+                         committed_scene_name);
 
 TEST(Structure, HandDerivedUmbraPenumbraAndFullLight) {
   // single_occluder: from (1.5, 0, 1.5) the light is whole: its 4 edges. From the origin

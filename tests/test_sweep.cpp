@@ -163,7 +163,9 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
   const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
   EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
   EXPECT_LE(c.missing, size_t(known_missing)) << name << ": " << c.reference << " surfaces\n" << c.detail;
-  if (known_missing == 0) EXPECT_TRUE(c.identical_curves) << name;
+  if (known_missing == 0) {
+    EXPECT_TRUE(c.identical_curves) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,

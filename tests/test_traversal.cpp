@@ -5,7 +5,6 @@
 // stores far less than every region's structure.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,22 +22,18 @@
 
 using namespace penumbra;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Totals {
   size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0, exceptions = 0;
   size_t mismatches_outside_band = 0;  // whose sample is farther than the chord band from every EEE curve
   size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
-  double seconds = 0, seconds_brute_force = 0;
   double fallback_fraction() const { return regions > roots ? double(fallbacks) / double(regions - roots) : 0; }
 };
 
-// Every light of the scene: the traversal with the check on, the tree against the
-// materialized structures, and the brute force's time for every region (the check).
+// Every light of the scene: the traversal with the check on (the brute force at every
+// region) and the tree against the materialized structures.
 Totals run(const Scene& scene, const std::string& name, int points = 0) {
   Totals t;
   for (size_t k = 0; k < scene.lights.size(); ++k) {
@@ -51,17 +46,12 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     const TraversalStats& st = tr.stats();
     size_t tree_bad = 0;
     for (size_t i = 0; i < g.regions().size(); ++i) tree_bad += tr.structure(int(i)) != tr.materialized(int(i));
-    const auto tq = Clock::now();
-    size_t sink = 0;
-    for (size_t i = 0; i < g.regions().size(); ++i) sink += tr.structure(int(i)).size();
-    const double stab_us = 1e6 * since(tq) / std::max<size_t>(g.regions().size(), 1);
-    std::printf("%-32s light %zu: stabbing query %.2f µs per region (%zu cycles)\n", name.c_str(), k, stab_us, sink);
     std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
-                "%zu mismatches, tree≠materialized %zu; %.3f s (oracle %.3f s) vs brute force %.3f s; "
+                "%zu mismatches, tree≠materialized %zu; "
                 "bytes/region %.1f (tree: %.1f intervals, %.1f nodes, %.1f features, %.1f index) vs %.1f (materialized; %.1f "
                 "with malloc overhead), %zu intervals, %zu features, %zu exceptions, %.0f candidates/region\n",
                 name.c_str(), k, st.regions, st.roots, st.two_step, st.arbitrated, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
-                st.mismatches, tree_bad, st.seconds, st.seconds_oracle, st.seconds_check,
+                st.mismatches, tree_bad,
                 double(st.bytes_traversal) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_intervals) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_tree_nodes) / std::max<size_t>(st.regions, 1),
@@ -125,8 +115,6 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     t.bytes_traversal += st.bytes_traversal;
     t.bytes_materialized += st.bytes_materialized;
     t.bytes_materialized_heap += st.bytes_materialized_heap;
-    t.seconds += st.seconds;
-    t.seconds_brute_force += st.seconds_check;
   }
   return t;
 }
@@ -298,18 +286,15 @@ TEST(Traversal, AspectIrradianceQueries) {
     pts.push_back({(1 - b1 - b2) * mesh.vertices[t[0]] + b1 * mesh.vertices[t[1]] + b2 * mesh.vertices[t[2]], f});
   }
   std::vector<double> fa(pts.size()), fb(pts.size()), fc(pts.size());
-  auto time = [&](const AspectIrradiance& x, std::vector<double>& out) {
-    const auto t0 = Clock::now();
+  auto query = [&](const AspectIrradiance& x, std::vector<double>& out) {
     for (size_t i = 0; i < pts.size(); ++i) out[i] = x.form_factor(0, pts[i].p, mesh.faces[pts[i].f].normal, pts[i].f);
-    return 1e6 * since(t0) / double(pts.size());
   };
-  const double ua = time(a, fa), ub = time(b, fb), uc = time(c, fc);
+  query(a, fa), query(b, fb), query(c, fc);
   double worst = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
     worst = std::max({worst, std::fabs(fa[i] - fb[i]), std::fabs(fc[i] - fb[i])});
   }
-  std::printf("cornell queries: %.2f µs materialized, %.2f µs by stabbing query, %.2f µs brute-force structures; "
-              "max |ΔF| %.2g\n", ua, uc, ub, worst);
+  std::printf("cornell queries (materialized, stabbing query, brute-force structures): max |ΔF| %.2g\n", worst);
   EXPECT_LE(worst, 1e-12);
   for (size_t i = 0; i < a.graph(0).regions().size(); ++i)
     EXPECT_EQ(canonical(a.traversal(0)->materialized(int(i))), canonical(b.graph(0).region(int(i)).structure)) << i;

@@ -40,18 +40,6 @@ double cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
-
-double relmse(const Image& a, const Image& ref) {
-  double se = 0, s2 = 0;
-  for (size_t i = 0; i < ref.rgb.size(); i += 3) {
-    const double lr = luminance(&ref.rgb[i]), d = luminance(&a.rgb[i]) - lr;
-    se += d * d;
-    s2 += lr * lr;
-  }
-  return s2 > 0 ? se / s2 : 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -160,7 +148,7 @@ int main(int argc, char** argv) {
       p.seed = 3;
       RenderStats st;
       const auto [img, t] = run(p, st);
-      row("check", check_spp, check_spp, t, st, relmse(img, ref));
+      row("check", check_spp, check_spp, t, st, relative_mse(img, ref));
     }
     for (int spp : uniform) {
       RenderParams p = base;
@@ -168,7 +156,7 @@ int main(int argc, char** argv) {
       p.seed = 7;  // independent of the reference's samples
       RenderStats st;
       const auto [img, t] = run(p, st);
-      row("uniform", spp, spp, t, st, relmse(img, ref));
+      row("uniform", spp, spp, t, st, relative_mse(img, ref));
     }
     for (int spp : adaptive) {
       RenderParams p = base;
@@ -177,7 +165,7 @@ int main(int argc, char** argv) {
       p.seed = 7;
       RenderStats st;
       const auto [img, t] = run(p, st);
-      row("adaptive", spp, min_spp, t, st, relmse(img, ref));
+      row("adaptive", spp, min_spp, t, st, relative_mse(img, ref));
     }
     for (int spp : no_split) {  // whether the split cells pay: edges stratified instead
       RenderParams p = base;
@@ -187,7 +175,7 @@ int main(int argc, char** argv) {
       p.seed = 7;
       RenderStats st;
       const auto [img, t] = run(p, st);
-      row("nosplit", spp, min_spp, t, st, relmse(img, ref));
+      row("nosplit", spp, min_spp, t, st, relative_mse(img, ref));
     }
     if (light == "direct")
       for (int spp : mc) {
@@ -198,7 +186,7 @@ int main(int argc, char** argv) {
         p.seed = 7;
         RenderStats st;
         const auto [img, t] = run(p, st);
-        row("mc", spp, spp, t, st, relmse(img, ref));
+        row("mc", spp, spp, t, st, relative_mse(img, ref));
       }
   }
   std::printf("wrote %s\n", csv.c_str());

@@ -5,8 +5,8 @@
 // Gigus–Canny–Seidel retrieval of the region structures (radiosity/backprojection_traversal.hpp),
 // its time, fallbacks and storage split, per light 0.
 // `bench_aspect --help` lists the options.
-#include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -19,14 +19,18 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "process_usage.hpp"
 #include "lit_points.hpp"
 #include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/structure.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -34,19 +38,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-long peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024;
-}
-
 void bench(const std::string& name, const Scene& scene, int queries) {
   const Polyhedra& mesh = scene.mesh;
   const auto t0 = Clock::now();
   const AspectGraph g(mesh, scene.lights[0].polygon);
-  const double build = since(t0);
+  const double build = seconds_since(t0);
   const AspectStats& st = g.stats();
   // Query points on lit faces.
   const std::vector<tools::LitPoint> pts = tools::random_lit_points(mesh, g, queries, 1);
@@ -55,7 +51,7 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   auto t1 = Clock::now();
   for (size_t i = 0; i < pts.size(); ++i)
     exact[i] = form_factor(pts[i].p, mesh.faces[pts[i].face].normal, occ.visible_part(pts[i].p, mesh.faces[pts[i].face].normal, pts[i].face));
-  const double bf_us = 1e6 * since(t1) / pts.size();
+  const double bf_us = 1e6 * seconds_since(t1) / pts.size();
   double graph_err = 0, sum = 0;
   int agree = 0;
   t1 = Clock::now();
@@ -66,7 +62,7 @@ void bench(const std::string& name, const Scene& scene, int queries) {
     agree += std::fabs(f - exact[i]) <= 1e-9 * std::max(exact[i], 1e-6);
     sum += exact[i];
   }
-  const double graph_us = 1e6 * since(t1) / pts.size();
+  const double graph_us = 1e6 * seconds_since(t1) / pts.size();
   const RayTracer tracer(mesh);
   const MonteCarloDirect mc(scene, tracer);
   double mc_err = 0;
@@ -74,7 +70,7 @@ void bench(const std::string& name, const Scene& scene, int queries) {
   Pcg32 r2(3);
   for (size_t i = 0; i < pts.size(); ++i)
     mc_err += std::fabs(mc.form_factor(0, pts[i].p, mesh.faces[pts[i].face].normal, pts[i].face, 256, r2).value - exact[i]);
-  const double mc_us = 1e6 * since(t1) / pts.size();
+  const double mc_us = 1e6 * seconds_since(t1) / pts.size();
   std::printf("%-28s %6zu %6lld %6lld %6lld %6lld %6zu %7zu %7zu %8.3f %8.3f %8.3f %8.3f %6ld | %7.2f %7.2f %5.1f%% %9.2g | %7.2f %8.2g\n",
               name.c_str(), mesh.faces.size(), st.cast.surfaces[0], st.cast.surfaces[1], st.cast.surfaces[2],
               st.cast.surfaces[3] + st.cast.surfaces[4], st.curves,
@@ -91,20 +87,24 @@ void bench_traversal(const std::string& name, const Scene& scene) {
   go.brute_force_structures = false;
   const AspectGraph g(scene.mesh, scene.lights[0].polygon, go);
   // CPU seconds too: on a shared machine they vary much less than the wall time.
-  auto cpu = [] {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-  };
-  const double cpu0 = cpu();
+  const double cpu0 = cpu_seconds();
   const BackprojectionTraversal tr(g);
-  const double cpu_s = cpu() - cpu0;
+  const double cpu_s = cpu_seconds() - cpu0;
   const TraversalStats& st = tr.stats();
   const double r = double(std::max<size_t>(st.regions, 1));
   const auto t0 = Clock::now();
   size_t bad = 0;
   for (size_t i = 0; i < st.regions; ++i) bad += tr.structure(int(i)) != tr.materialized(int(i));
-  const double stab_us = 1e6 * since(t0) / r;
+  const double stab_us = 1e6 * seconds_since(t0) / r;
+  // What the traversal replaces: the oracle's structure at every region's sample.
+  const OccluderSet occ(scene.mesh, g.light());
+  const auto t1 = Clock::now();
+  std::vector<size_t> cycles(st.regions);
+  tbb::parallel_for(0, int(st.regions), [&](int i) {
+    const Region& R = g.region(i);
+    cycles[i] = canonical(structure_of(occ.backprojection(R.sample, scene.mesh.faces[R.face].normal, R.face))).size();
+  });
+  const double brute_s = seconds_since(t1);
   // A digest of every region's structure and of where the walk derived it from: equal
   // digests mean the same results (to compare builds that should not change them).
   uint64_t digest = 0xcbf29ce484222325ull;
@@ -116,13 +116,13 @@ void bench_traversal(const std::string& name, const Scene& scene) {
       for (const Generator& g : c) mix((uint64_t(g.kind) << 32) | uint32_t(g.id));
     }
   }
-  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %6zu %8.3f %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu %016llx\n",
+  std::printf("%-28s %7zu %5zu %5zu %5zu %5zu %6zu %8.3f %8.3f %8.3f | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %5.3f %5.3f | %6.2f %3zu %8.3f %016llx\n",
               name.c_str(), st.regions, st.roots, st.fallbacks, st.arbitrated, st.two_step, st.candidates, st.seconds, cpu_s,
               st.seconds_oracle,
               st.bytes_intervals / r, st.bytes_tree_nodes / r, st.bytes_features / r, st.bytes_index / r,
               st.bytes_exceptions / r, st.bytes_traversal / r, st.bytes_materialized / r, st.bytes_materialized_heap / r,
               double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized, 1)),
-              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized_heap, 1)), stab_us, bad,
+              double(st.bytes_traversal) / double(std::max<size_t>(st.bytes_materialized_heap, 1)), stab_us, bad, brute_s,
               (unsigned long long)digest);
   std::fflush(stdout);
 }
@@ -166,11 +166,12 @@ int main(int argc, char** argv) {
                 "over all threads, oracle s = the oracle's part (summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
                 "structures kept whole, their total; the materialized structures (and with malloc's overhead);\n"
                 "stab = µs per stabbing query; bad = queries that differ from the materialized structure; cands =\n"
-                "candidate structures validated; digest: of every region's structure and derived_from.\n\n",
+                "candidate structures validated; bf s = the oracle's structure at every region's sample instead (the\n"
+                "same parallelism); digest: of every region's structure and derived_from.\n\n",
                 tbb::this_task_arena::max_concurrency());
-    std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %16s\n",
+    std::printf("%-28s %7s %5s %5s %5s %5s %6s %8s %8s %8s | %6s %6s %6s %6s %6s %6s | %6s %6s %5s %5s | %6s %3s %8s %16s\n",
                 "scene", "regions", "roots", "fallb", "arbit", "2step", "cands", "s", "cpu s", "oracle s", "intv", "nodes", "feat",
-                "index", "whole", "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad", "digest");
+                "index", "whole", "total", "mater", "malloc", "ratio", "(mal)", "stab", "bad", "bf s", "digest");
     for (const auto& path : scenes) bench_traversal(fs::relative(path, root).string(), load_gltf(path));
     for (int n : boxes) bench_traversal("random boxes " + std::to_string(n), random_boxes(n, 42 + n));
     return 0;

@@ -22,6 +22,7 @@
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -29,7 +30,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Query {
   Vec3 p;
@@ -57,7 +57,7 @@ void bench(const std::string& name, const Scene& scene, const std::vector<double
     opt.eee.chord_tolerance = tol;
     const auto t0 = Clock::now();
     const AspectIrradiance aspect(scene.mesh, {scene.lights[0]}, opt);
-    const double seconds = since(t0);
+    const double seconds = seconds_since(t0);
     const AspectGraph& g = aspect.graph(0);
     if (pts.empty()) pts = queries(scene, g, count);
     int within = 0;

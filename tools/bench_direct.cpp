@@ -18,6 +18,8 @@
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
+#include "penumbra/renderer/surface_points.hpp"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -25,36 +27,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct Point { Vec3 p; Vec3 n; int face; };
-
-std::vector<Point> random_points(const Scene& scene, int count, uint64_t seed) {
-  Pcg32 rng(seed);
-  std::vector<std::pair<int, std::array<int, 3>>> tris;
-  std::vector<double> cdf;
-  double total = 0;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    if (scene.face_light[f] >= 0) continue;
-    for (const auto& t : scene.mesh.faces[f].triangles) {
-      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
-      total += 0.5 * length(cross(b - a, c - a));
-      tris.push_back({f, t});
-      cdf.push_back(total);
-    }
-  }
-  std::vector<Point> out;
-  for (int i = 0; i < count; ++i) {
-    const size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), rng.uniform() * total) - cdf.begin()),
-                              tris.size() - 1);
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    const auto& t = tris[k].second;
-    const Vec3 p = (1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] + b2 * scene.mesh.vertices[t[2]];
-    out.push_back({p, scene.mesh.faces[tris[k].first].normal, tris[k].first});
-  }
-  return out;
+std::vector<SurfacePoint> random_points(const Scene& scene, int count, uint64_t seed) {
+  return random_surface_points(scene, count, seed, {.skip_lights = true, .back_sides = false});
 }
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
 

@@ -15,29 +15,17 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "process_usage.hpp"
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "penumbra/renderer/box_stack.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 using namespace penumbra;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-long peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024;
-}
 
 struct Run {
   double total = 0, cpu = 0, cast = 0, arrange = 0, structures = 0;
@@ -56,7 +44,7 @@ Run build(const Scene& scene, Construction c) {
   go.construction = c;
   AspectGraph graph(scene.mesh, scene.lights[0].polygon, go);
   BackprojectionTraversal traversal(graph);
-  r.total = since(t0);
+  r.total = seconds_since(t0);
   r.cpu = cpu_seconds() - cpu0;
   r.stats = graph.stats();
   r.cast = r.stats.seconds_cast;

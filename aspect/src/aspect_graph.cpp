@@ -17,6 +17,9 @@
 #include "penumbra/aspect/face_crossings.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 #include "penumbra/aspect/snap_rounding.hpp"
+#include "penumbra/aspect/uniform_grid.hpp"
+#include "penumbra/aspect/winding.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
 namespace {
@@ -32,22 +35,8 @@ using PointLocation = CGAL::Arr_landmarks_point_location<Arrangement>;
 using Point2 = K::Point_2;
 using Segment2 = K::Segment_2;
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-// Winding-number test of a point against a face's loops (outer CCW, holes CW) in 2D.
-bool inside_loops(const std::vector<std::vector<Vec2>>& loops, Vec2 q) {
-  int winding = 0;
-  for (const auto& loop : loops)
-    for (size_t i = 0; i < loop.size(); ++i) {
-      const Vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
-      const double side = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
-      if (a.y <= q.y) { if (b.y > q.y && side > 0) ++winding; }
-      else if (b.y <= q.y && side < 0) --winding;
-    }
-  return winding != 0;
-}
+// Whether q lies inside a face's loops (outer CCW, holes CW) in 2D.
+bool inside_loops(const std::vector<std::vector<Vec2>>& loops, Vec2 q) { return winding_number_of_loops(loops, q) != 0; }
 
 }  // namespace
 
@@ -66,9 +55,8 @@ struct FastLocator {
     std::vector<Vec2> pts;       // every CCB, each closed by repeating its first point
   };
   std::vector<Poly> polys;
-  double gx0 = 0, gy0 = 0, cell = 1, tol = 0;
-  int nx = 0, ny = 0;
-  std::vector<std::vector<int>> cells;
+  double tol = 0;
+  UniformGrid grid;   // the polygons by their boxes, widened by tol
 
   void build(const Arrangement& arr, double tolerance) {
     tol = tolerance;
@@ -94,25 +82,19 @@ struct FastLocator {
     }
     if (polys.empty()) return;
     const double side = std::max(X1 - X0, Y1 - Y0);
-    nx = ny = std::clamp(int(std::sqrt(double(polys.size()))) * 2, 1, 512);
-    cell = std::max(side / nx, 1e-300);
-    gx0 = X0;
-    gy0 = Y0;
-    cells.assign(size_t(nx) * ny, {});
+    const int n = std::clamp(int(std::sqrt(double(polys.size()))) * 2, 1, 512);
+    const double cell = std::max(side / n, 1e-300);
+    grid = UniformGrid(X0, Y0, cell, cell, n, n);
     for (int k = 0; k < int(polys.size()); ++k) {
       const Poly& p = polys[k];
-      const int i0 = index(p.x0 - tol, gx0, nx), i1 = index(p.x1 + tol, gx0, nx);
-      const int j0 = index(p.y0 - tol, gy0, ny), j1 = index(p.y1 + tol, gy0, ny);
-      for (int i = i0; i <= i1; ++i)
-        for (int j = j0; j <= j1; ++j) cells[size_t(i) * ny + j].push_back(k);
+      grid.insert(k, p.x0 - tol, p.y0 - tol, p.x1 + tol, p.y1 + tol);
     }
   }
-  int index(double x, double origin, int n) const { return std::clamp(int(std::floor((x - origin) / cell)), 0, n - 1); }
 
   // The region holding q, or -2 when the floating-point test cannot decide.
   int locate(Vec2 q) const {
-    if (cells.empty()) return -2;
-    for (int k : cells[size_t(index(q.x, gx0, nx)) * ny + index(q.y, gy0, ny)]) {
+    if (grid.empty()) return -2;
+    for (int k : grid.at(q.x, q.y)) {
       const Poly& p = polys[k];
       if (q.x < p.x0 - tol || q.x > p.x1 + tol || q.y < p.y0 - tol || q.y > p.y1 + tol) continue;
       int winding = 0;
@@ -123,9 +105,7 @@ struct FastLocator {
         const double t = l2 > 0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
         const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y;
         if (ex * ex + ey * ey <= tol * tol) return -2;  // too near an edge: exact location
-        const double side = dx * (q.y - a.y) - (q.x - a.x) * dy;
-        if (a.y <= q.y) { if (b.y > q.y && side > 0) ++winding; }
-        else if (b.y <= q.y && side < 0) --winding;
+        winding += winding_crossing(a, b, q);
       }
       if (winding != 0) return p.region;
     }
@@ -260,17 +240,19 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       };
       collect(fit->outer_ccb());
       for (auto in = fit->inner_ccbs_begin(); in != fit->inner_ccbs_end(); ++in) collect(*in);
-      auto clearance = [&](Vec2 q) {  // distance to the boundary, or -1 outside (even-odd)
+      // The CCBs keep the face on their left (outer counter-clockwise, holes clockwise; an
+      // antenna is walked both ways and cancels), so the winding number is the face's.
+      auto clearance = [&](Vec2 q) {  // distance to the boundary, or -1 outside
         double best = INFINITY;
-        bool inside = false;
+        int winding = 0;
         for (const auto& [a, b] : boundary) {
-          if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) inside = !inside;
+          winding += winding_crossing(a, b, q);
           const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
           const double t = l2 > 0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
           const double ex = q.x - a.x - t * dx, ey = q.y - a.y - t * dy;
           best = std::min(best, ex * ex + ey * ey);
         }
-        return inside ? std::sqrt(best) : -1.0;
+        return winding != 0 ? std::sqrt(best) : -1.0;
       };
       bool found = false;
       Vec2 sample{};

@@ -58,42 +58,12 @@ Caster::Caster(const Polyhedra& mesh, const LightPolygon& light)
   }
 }
 
-void Caster::run(std::vector<Curve>& out, CastStats& stats) {
-  tbb::combinable<std::vector<Curve>> curves;
-  tbb::combinable<CastStats> local_stats;
-  const int nlv = int(light_vertices_.size()), ne = int(mesh_.edges.size()), nv = int(mesh_.vertices.size());
-  // ⟨σ vertex, scene edge⟩
-  tbb::parallel_for(0, nlv * ne, [&](int i) {
-    light_vertex_edge(i / ne, i % ne, curves.local(), local_stats.local());
-  });
-  // ⟨σ edge, scene vertex⟩
-  tbb::parallel_for(0, nlv * nv, [&](int i) {
-    light_edge_vertex(i / nv, i % nv, curves.local(), local_stats.local());
-  });
-  // ⟨σ edge, e1 ∥ e2⟩: the D1 planes of parallel edge pairs, fanned from where σ's edges
-  // pierce them (with the EV fans from the pair's end points these bound the D1 strip).
-  tbb::parallel_for(0, ne, [&](int e1) {
-    for (int e2 = e1 + 1; e2 < ne; ++e2) parallel_pair(e1, e2, curves.local(), local_stats.local());
-  });
-  // ⟨σ edge, face⟩: lines grazing across a face from where σ's edges pierce its plane.
-  tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { light_point_face(f, curves.local(), local_stats.local()); });
-  // Events in a receiver's own plane, where its horizon cuts σ.
-  tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { horizon_events(f, curves.local(), local_stats.local()); });
-  // ⟨face plane, vertex⟩
-  tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) {
-    for (const auto& loop : mesh_.faces[f].loops)
-      for (int v : loop) face_plane_vertex(f, v, curves.local(), local_stats.local());
-  });
-  // ⟨scene edge, scene vertex⟩
-  tbb::parallel_for(0, ne, [&](int e) {
-    for (int v = 0; v < nv; ++v) scene_edge_vertex(e, v, curves.local(), local_stats.local());
-  });
-  finish(curves, local_stats, out, stats);
-}
+// Every family in full: the listed run with no list.
+void Caster::run(std::vector<Curve>& out, CastStats& stats) { run_listed(EvSurfaceList{}, out, stats); }
 
 // The same families, but ⟨σ vertex, edge⟩, ⟨σ edge, vertex⟩ and ⟨edge, vertex⟩ only for
 // the listed pairs (an output-sensitive enumerator found them); a null list casts that
-// family in full, as run() does.
+// family in full. The order of the families does not matter: finish() sorts the curves.
 void Caster::run_listed(const EvSurfaceList& list, std::vector<Curve>& out, CastStats& stats) {
   tbb::combinable<std::vector<Curve>> curves;
   tbb::combinable<CastStats> local_stats;
@@ -149,7 +119,7 @@ void Caster::light_vertex_edge(int s, int e, std::vector<Curve>& out, CastStats&
   if (!edge_tangent_in_plane(e, m, b - a)) return;
   Fan fan;
   fan.mode = Mode::light_vertex_edge;
-  fan.frame = make_frame(S, m, a - S);
+  fan.frame = Frame::through(S, m, a - S);
   fan.ea = fan.frame.to2(a);
   fan.eb = fan.frame.to2(b);
   std::tie(fan.phi0, fan.phi1) = arc_of(fan.ea, fan.eb);
@@ -178,7 +148,7 @@ void Caster::light_edge_vertex(int g, int v, std::vector<Curve>& out, CastStats&
   if (length(m) <= eps_ * length(G1 - G0)) return;
   Fan fan;
   fan.mode = Mode::light_edge_vertex;
-  fan.frame = make_frame(V, m, V - G0);
+  fan.frame = Frame::through(V, m, V - G0);
   fan.ga = fan.frame.to2(G0);
   fan.gb = fan.frame.to2(G1);
   // Beyond-directions: from points of g through v, i.e. the arc of −(g − v).
@@ -210,17 +180,10 @@ void Caster::scene_edge_vertex(int e, int v, std::vector<Curve>& out, CastStats&
   const Vec3 m = cross(a - V, b - V);
   if (length(m) <= eps_ * length(b - a)) return;
   const Vec3 mn = normalize(m);
-  // Π must reach σ: σ's hull on both sides of (or touching) Π.
-  bool pos = false, neg = false;
-  for (const Vec3& s : L_.hull) {
-    const double d = dot(mn, s - V);
-    pos |= d >= -eps_;
-    neg |= d <= eps_;
-  }
-  if (!pos || !neg) return;
+  if (!plane_reaches_sigma(mn, V)) return;
   if (!edge_tangent_in_plane(e, m, b - a)) return;
   // σ ∩ Π: the chords of σ's loops along the line where Π meets σ's plane.
-  const Frame frame = make_frame(V, m, a - V);
+  const Frame frame = Frame::through(V, m, a - V);
   std::vector<std::pair<Vec2, Vec2>> chords = sigma_chords(frame);
   if (chords.empty()) return;
   // Split e where it crosses v's height above σ: there the order σ, e, v flips.

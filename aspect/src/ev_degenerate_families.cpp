@@ -22,14 +22,22 @@ void Caster::parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& s
   if (length(m) <= eps_ * length(d1)) return;
   const Vec3 mn = normalize(m);
   if (!edge_tangent_in_plane(e1, m, d1) || !edge_tangent_in_plane(e2, m, b2 - a2)) return;
-  // Π must reach σ for any line of it to leave σ.
-  bool pos = false, neg = false;
-  for (const Vec3& s : L_.hull) {
-    const double d = dot(mn, s - a1);
-    pos |= d >= -eps_;
-    neg |= d <= eps_;
-  }
-  if (!pos || !neg) return;
+  if (!plane_reaches_sigma(mn, a1)) return;  // else no line of Π leaves σ
+  // A fan of Π from pivot P through both edges: the edges in its frame, their faces excluded.
+  auto pair_fan = [&](Mode mode, Vec3 P) {
+    Fan fan;
+    fan.mode = mode;
+    fan.frame = Frame::through(P, m, a1 - P);
+    fan.ea = fan.frame.to2(a1);
+    fan.eb = fan.frame.to2(b1);
+    fan.ga = fan.frame.to2(a2);
+    fan.gb = fan.frame.to2(b2);
+    fan.excluded_faces = E1.faces;
+    fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
+    fan.prototype.generator_count = 3;
+    fan.prototype.order = Order::d1;
+    return fan;
+  };
   // Scene edges piercing Π: lines through the pierce point crossing both edges.
   for (int e3 = 0; e3 < int(mesh_.edges.size()); ++e3) {
     if (e3 == e1 || e3 == e2 || mesh_.edges[e3].flat || !edge_convex_[e3]) continue;
@@ -40,27 +48,17 @@ void Caster::parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& s
     const Vec3 P = p + (s0 / (s0 - s1)) * (q - p);
     if (L_.height(P) <= eps_) continue;
     ++st.candidates[int(SurfaceKind::ev_scene)];
-    Fan fan;
-    fan.mode = Mode::scene_point_pair;
-    fan.frame = make_frame(P, m, a1 - P);
+    Fan fan = pair_fan(Mode::scene_point_pair, P);
     fan.chords = sigma_chords(fan.frame);
     if (fan.chords.empty()) continue;
-    fan.ea = fan.frame.to2(a1);
-    fan.eb = fan.frame.to2(b1);
-    fan.ga = fan.frame.to2(a2);
-    fan.gb = fan.frame.to2(b2);
     const double up = std::atan2(dot(L_.normal, fan.frame.v), dot(L_.normal, fan.frame.u));
     fan.phi0 = up - 0.5 * kPi + 1e-12;
     fan.phi1 = up + 0.5 * kPi - 1e-12;
     fan.edge = e3;
-    fan.excluded_faces = E1.faces;
-    fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
     fan.excluded_faces.insert(fan.excluded_faces.end(), E3.faces.begin(), E3.faces.end());
     fan.prototype.kind = SurfaceKind::ev_scene;
     fan.prototype.generators = {Feature{Feature::Type::scene_edge, e3}, Feature{Feature::Type::scene_edge, e1},
                                 Feature{Feature::Type::scene_edge, e2}};
-    fan.prototype.generator_count = 3;
-    fan.prototype.order = Order::d1;
     cast(fan, out, st);
   }
   for (int g = 0; g < int(light_edges_.size()); ++g) {
@@ -69,24 +67,14 @@ void Caster::parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& s
     if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;  // g must pierce Π
     ++st.candidates[int(SurfaceKind::ev_light_vertex)];
     const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
-    Fan fan;
-    fan.mode = Mode::light_point_pair;
-    fan.frame = make_frame(P, m, a1 - P);
-    fan.ea = fan.frame.to2(a1);
-    fan.eb = fan.frame.to2(b1);
-    fan.ga = fan.frame.to2(a2);
-    fan.gb = fan.frame.to2(b2);
+    Fan fan = pair_fan(Mode::light_point_pair, P);
     const auto arc1 = arc_of(fan.ea, fan.eb), arc2 = arc_of(fan.ga, fan.gb);
     const auto both = intersect_arcs(arc1, arc2);
     if (!both) continue;
     std::tie(fan.phi0, fan.phi1) = *both;
-    fan.excluded_faces = E1.faces;
-    fan.excluded_faces.insert(fan.excluded_faces.end(), E2.faces.begin(), E2.faces.end());
     fan.prototype.kind = SurfaceKind::ev_light_vertex;
     fan.prototype.generators = {Feature{Feature::Type::light_edge, g}, Feature{Feature::Type::scene_edge, e1},
                                 Feature{Feature::Type::scene_edge, e2}};
-    fan.prototype.generator_count = 3;
-    fan.prototype.order = Order::d1;
     cast(fan, out, st);
   }
 }
@@ -209,7 +197,7 @@ void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
     const Vec3 P = G0 + (s0 / (s0 - s1)) * (G1 - G0);
     Fan fan;
     fan.mode = Mode::light_point_face;
-    fan.frame = make_frame(P, face.normal, pts[0] - P);
+    fan.frame = Frame::through(P, face.normal, pts[0] - P);
     for (const Vec3& p : pts) fan.polygon.push_back(fan.frame.to2(p));
     // Directions from P over the polygon: the arc between its extreme vertices.
     double lo = INFINITY, hi = -INFINITY;
@@ -258,7 +246,7 @@ void Caster::face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats&
   // one side of each of its faces' planes); at a reflex vertex a line may enter the solid,
   // and then lands on a back face and is dropped.
   const Vec3 along = std::fabs(face.normal.y) < 0.9 ? cross(face.normal, Vec3{0, 1, 0}) : cross(face.normal, Vec3{1, 0, 0});
-  const Frame frame = make_frame(V, face.normal, along);
+  const Frame frame = Frame::through(V, face.normal, along);
   Fan fan;
   fan.mode = Mode::vertex_only;
   fan.frame = frame;

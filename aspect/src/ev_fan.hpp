@@ -18,13 +18,11 @@
 
 #include "penumbra/aspect/ev_caster.hpp"
 #include "penumbra/aspect/front_pieces.hpp"
+#include "penumbra/aspect/plane_frame.hpp"
 
 namespace penumbra::ev_fan {
 
 constexpr double kPi = std::numbers::pi;
-
-inline double cross2(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline Vec2 sub2(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 
 // An angle brought into [lo, lo + 2π).
 inline double wrap(double a, double lo) {
@@ -37,7 +35,7 @@ inline double wrap(double a, double lo) {
 // origin): [lo, hi] with hi − lo < π.
 inline std::pair<double, double> arc_of(Vec2 p, Vec2 q) {
   double a = std::atan2(p.y, p.x), b = std::atan2(q.y, q.x);
-  if (cross2(p, q) < 0) std::swap(a, b);
+  if (cross(p, q) < 0) std::swap(a, b);
   b = wrap(b, a);
   return {a, b};
 }
@@ -57,37 +55,26 @@ inline std::optional<std::pair<double, double>> intersect_arcs(std::pair<double,
 
 // Parameter t where the line {t·d} meets the line through p, q; NaN if parallel.
 inline double ray_line(Vec2 d, Vec2 p, Vec2 q) {
-  const Vec2 e = sub2(q, p);
-  const double den = cross2(d, e);
+  const Vec2 e = q - p;
+  const double den = cross(d, e);
   if (den == 0) return NAN;
-  return cross2(p, e) / den;
+  return cross(p, e) / den;
 }
 
 // The same, but only where it meets the closed segment [p, q].
 inline bool ray_segment(Vec2 d, Vec2 p, Vec2 q, double& t) {
-  const Vec2 e = sub2(q, p);
-  const double den = cross2(d, e);
+  const Vec2 e = q - p;
+  const double den = cross(d, e);
   if (den == 0) return false;
-  t = cross2(p, e) / den;
-  const double u = cross2(p, d) / den;
+  t = cross(p, e) / den;
+  const double u = cross(p, d) / den;
   return u >= 0 && u <= 1;
 }
 
-struct Frame {
-  Vec3 origin, u, v, n;
-  Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
-  Vec3 to3(Vec2 q) const { return origin + q.x * u + q.y * v; }
-  Vec3 dir3(double phi) const { return std::cos(phi) * u + std::sin(phi) * v; }
-};
-
-inline Frame make_frame(Vec3 pivot, Vec3 normal, Vec3 along) {
-  Frame f;
-  f.origin = pivot;
-  f.n = normalize(normal);
-  f.u = normalize(along - dot(along, f.n) * f.n);
-  f.v = cross(f.n, f.u);
-  return f;
-}
+// A fan's plane Π, origin at the pivot: the critical line at angle φ has direction
+// cos φ·u + sin φ·v.
+using Frame = PlaneFrame;
+inline Vec3 direction(const Frame& f, double phi) { return std::cos(phi) * f.u + std::sin(phi) * f.v; }
 
 struct Trace {
   Vec2 a, b;
@@ -147,6 +134,7 @@ class Caster {
   bool front_edge(int e, Vec3& a, Vec3& b) const;
   bool edge_tangent_in_plane(int e, Vec3 m, Vec3 edge_dir) const;
   bool parallel(Vec3 a, Vec3 b) const;
+  bool plane_reaches_sigma(Vec3 unit_normal, Vec3 point) const;
   std::vector<std::vector<Vec3>> solid_cones(int v) const;
   bool enters_solid_at(int v, Vec3 d) const;
   std::vector<std::pair<Vec2, Vec2>> sigma_chords(const Frame& frame) const;

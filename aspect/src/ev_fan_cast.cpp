@@ -30,6 +30,17 @@ bool Caster::edge_tangent_in_plane(int e, Vec3 m, Vec3 edge_dir) const {
   return s1 * s2 <= 0;
 }
 
+// Π (unit normal, through point) must reach σ: σ's hull on both sides of (or touching) Π.
+bool Caster::plane_reaches_sigma(Vec3 unit_normal, Vec3 point) const {
+  bool pos = false, neg = false;
+  for (const Vec3& s : L_.hull) {
+    const double d = dot(unit_normal, s - point);
+    pos |= d >= -eps_;
+    neg |= d <= eps_;
+  }
+  return pos && neg;
+}
+
 bool Caster::parallel(Vec3 a, Vec3 b) const { return length(cross(a, b)) <= 1e-9 * length(a) * length(b); }
 
 // The solids meeting at vertex v whose corner there is convex, each as the outward normals
@@ -117,7 +128,7 @@ std::vector<std::pair<Vec2, Vec2>> Caster::sigma_chords(const Frame& frame) cons
 Caster::Evaluation Caster::evaluate(const Fan& fan, const std::vector<Trace>& traces, double phi) const {
   Evaluation ev;
   const Vec2 d{std::cos(phi), std::sin(phi)};
-  const Vec3 d3 = fan.frame.dir3(phi);
+  const Vec3 d3 = direction(fan.frame, phi);
   double t_src = 0, t_gen = 0;
   switch (fan.mode) {
     case Mode::light_vertex_edge:
@@ -150,8 +161,8 @@ Caster::Evaluation Caster::evaluate(const Fan& fan, const std::vector<Trace>& tr
       const size_t m = fan.polygon.size();
       for (size_t k = 0; k < m; ++k) {
         const Vec2 a = fan.polygon[k], b = fan.polygon[(k + 1) % m];
-        const Vec2 e = sub2(b, a);
-        const double s0 = cross2(e, {-a.x, -a.y}), sd = cross2(e, d);  // inside: ≥ 0
+        const Vec2 e = b - a;
+        const double s0 = cross(e, -a), sd = cross(e, d);  // inside: ≥ 0
         if (sd == 0) { if (s0 < 0) return ev; continue; }
         const double t = -s0 / sd;
         if (sd > 0) t_in = std::max(t_in, t); else t_out = std::min(t_out, t);
@@ -260,11 +271,11 @@ void Caster::cast(const Fan& fan, std::vector<Curve>& out, CastStats& st) {
   for (const auto& [p, q] : segs) { add_point(p); add_point(q); }
   for (size_t i = 0; i < segs.size(); ++i)
     for (size_t j = i + 1; j < segs.size(); ++j) {
-      const Vec2 p = segs[i].first, r = sub2(segs[i].second, p);
-      const Vec2 q = segs[j].first, s = sub2(segs[j].second, q);
-      const double den = cross2(r, s);
+      const Vec2 p = segs[i].first, r = segs[i].second - p;
+      const Vec2 q = segs[j].first, s = segs[j].second - q;
+      const double den = cross(r, s);
       if (den == 0) continue;
-      const double t = cross2(sub2(q, p), s) / den, u = cross2(sub2(q, p), r) / den;
+      const double t = cross(q - p, s) / den, u = cross(q - p, r) / den;
       if (t > 0 && t < 1 && u > 0 && u < 1) add_point({p.x + t * r.x, p.y + t * r.y});
     }
   std::sort(cuts.begin(), cuts.end());

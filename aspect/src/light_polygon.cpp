@@ -4,6 +4,8 @@
 #include <CGAL/convex_hull_2.h>
 #include <cmath>
 
+#include "penumbra/aspect/winding.hpp"
+
 namespace penumbra {
 
 LightPolygon make_light_polygon(const Polyhedra& mesh, int face) {
@@ -50,14 +52,6 @@ LightPolygon make_light_polygon(const Polyhedra& mesh, int face) {
   return L;
 }
 
-bool LightPolygon::contains(Vec2 q) const {
-  bool inside = false;
-  for (const auto& loop : loops_2d)
-    for (size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++)
-      if ((loop[i].y > q.y) != (loop[j].y > q.y) &&
-          q.x < (loop[j].x - loop[i].x) * (q.y - loop[i].y) / (loop[j].y - loop[i].y) + loop[i].x)
-        inside = !inside;
-  return inside;
-}
+bool LightPolygon::contains(Vec2 q) const { return winding_number_of_loops(loops_2d, q) != 0; }
 
 }  // namespace penumbra

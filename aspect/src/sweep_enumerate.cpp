@@ -10,6 +10,7 @@
 
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/aspect/sweep.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
 
@@ -311,10 +312,6 @@ class SweepEnumerator::Impl {
         if (parallel(t[i], t[j])) out.parallel_pairs.push_back({std::min(t[i], t[j]), std::max(t[i], t[j])});
     unique(out.parallel_pairs);
     return out;
-  }
-
-  static double seconds_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   }
 
   double min_height(int e) const {

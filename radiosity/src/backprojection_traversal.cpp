@@ -14,6 +14,7 @@
 #include "penumbra/aspect/backprojection.hpp"
 #include "structure_store.hpp"
 #include "traversal_context.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
 
@@ -22,7 +23,6 @@ using namespace traversal;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 constexpr size_t kBeam = 24;       // second-step candidates expanded per region
 constexpr int kHalvedFace = 2000;  // regions from which a face is walked as two halves
@@ -162,7 +162,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       const auto t = Clock::now();
       const Region& R = regions[id];
       materialized_[id] = canonical(structure_of(occluders.backprojection(R.sample, mesh.faces[R.face].normal, R.face)));
-      oracle_seconds += since(t);
+      oracle_seconds += seconds_since(t);
     };
     std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0);
     std::vector<int> tried_with(size_t(hi - lo), -1);  // resolved neighbours at the last failed try
@@ -294,7 +294,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   walk_tasks.wait();
 
   store_ = std::make_unique<StructureStore>(materialized_, crossings, stats_);
-  stats_.seconds = since(t_start);
+  stats_.seconds = seconds_since(t_start);
 
   if (options.check) {
     const auto t = Clock::now();
@@ -309,7 +309,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       if (bad[i]) stats_.mismatched.push_back(int(i));
     stats_.checked = r;
     stats_.mismatches = stats_.mismatched.size();
-    stats_.seconds_check = since(t);
+    stats_.seconds_check = seconds_since(t);
   }
   if (!options.keep_materialized) {
     materialized_.clear();

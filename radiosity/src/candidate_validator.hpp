@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/winding.hpp"
 #include "validator_memo.hpp"
 
 namespace penumbra::traversal {
@@ -292,14 +293,7 @@ class Validator {
   static int winding(const std::vector<const Ring2*>& rings, Vec2 q, const Ring2* skip) {
     int w = 0;
     for (const Ring2* r : rings) {
-      if (r == skip) continue;
-      const auto& loop = r->pts;
-      for (size_t i = 0; i < loop.size(); ++i) {
-        const Vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
-        const double side = (b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y);
-        if (a.y <= q.y) { if (b.y > q.y && side > 0) ++w; }
-        else if (b.y <= q.y && side < 0) --w;
-      }
+      if (r != skip) w += winding_number(r->pts, q);
     }
     return w;
   }

@@ -68,6 +68,7 @@ FaceFrame FaceFrame::of(const Polyhedra& mesh, int face) {
   fr.origin = mesh.vertices[f.loops[0][0]];
   fr.u = normalize(mesh.vertices[f.loops[0][1]] - fr.origin);
   fr.v = cross(f.normal, fr.u);
+  fr.n = f.normal;
   return fr;
 }
 

@@ -10,6 +10,8 @@
 //   uniform_mesh.cpp        the uniform mesh of a budget, for comparison.
 #pragma once
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
+#include "penumbra/aspect/vec2.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
@@ -54,16 +56,10 @@ using CDTP = CGAL::Constrained_triangulation_plus_2<CDT>;
 using FaceH = CDTP::Face_handle;
 using VertexH = CDTP::Vertex_handle;
 
-inline double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-struct P2 {
-  double x = 0, y = 0;
-};
+using P2 = Vec2;  // a point of a face, in the mesher's frame and units
 inline P2 approx(const Point2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
-inline double cross2(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y); }
-inline double dist2(P2 a, P2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
+inline double cross2(P2 a, P2 b, P2 c) { return orient(a, b, c); }
+inline double dist2(P2 a, P2 b) { return distance2(a, b); }
 
 // Distance from p to segment ab.
 inline double seg_dist(P2 p, P2 a, P2 b) {
@@ -137,10 +133,10 @@ struct FaceMesher {
   double area_of(FaceH f) const { return 0.5 * cross2(pt(f, 0), pt(f, 1), pt(f, 2)); }
   double scene_area(FaceH f) const { return area_of(f) * unit * unit; }
   P2 local(Vec3 x) const {
-    const auto q = frame.to2(x);
-    return {on_grid(q[0] / unit), on_grid(q[1] / unit)};
+    const Vec2 q = frame.to2(x);
+    return {on_grid(q.x / unit), on_grid(q.y / unit)};
   }
-  Vec3 to3(P2 q) const { return frame.to3(q.x * unit, q.y * unit); }
+  Vec3 to3(P2 q) const { return frame.to3({q.x * unit, q.y * unit}); }
   // Where a vertex of the triangulation goes in the scene (see on_grid).
   Vec3 place(VertexH v) const {
     const P2 q = approx(v->point());

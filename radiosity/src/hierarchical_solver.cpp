@@ -1,4 +1,5 @@
 #include "penumbra/radiosity/hierarchical_solver.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,10 +11,6 @@
 
 namespace penumbra {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 double luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 double max_channel(Rgb c) { return std::max({std::fabs(c.r), std::fabs(c.g), std::fabs(c.b)}); }

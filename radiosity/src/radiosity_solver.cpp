@@ -10,13 +10,10 @@
 #include <numbers>
 
 #include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 double max_channel(Rgb c) { return std::max({std::fabs(c.r), std::fabs(c.g), std::fabs(c.b)}); }
 

@@ -12,6 +12,7 @@
 
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
+#include "penumbra/aspect/winding.hpp"
 #include "traversal_cycles.hpp"
 
 namespace penumbra::traversal {
@@ -160,12 +161,8 @@ struct Context {
     if (only_interior) {
       int w = 0;
       for (const auto& loop : F.loops)
-        for (size_t i = 0; i < loop.size(); ++i) {
-          const Vec2 a = to2(mesh.vertices[loop[i]]), b = to2(mesh.vertices[loop[(i + 1) % loop.size()]]);
-          const double side = (b.x - a.x) * (P.y - a.y) - (P.x - a.x) * (b.y - a.y);
-          if (a.y <= P.y) { if (b.y > P.y && side > 0) ++w; }
-          else if (b.y <= P.y && side < 0) --w;
-        }
+        for (size_t i = 0; i < loop.size(); ++i)
+          w += winding_crossing(to2(mesh.vertices[loop[i]]), to2(mesh.vertices[loop[(i + 1) % loop.size()]]), P);
       if (w == 0) return -1;
     }
     const double margin = 1e-9 * diag;
@@ -178,9 +175,7 @@ struct Context {
         t = std::clamp(t, 0.0, 1.0);
         const double ex = P.x - a.x - t * dx, ey = P.y - a.y - t * dy;  // (no hypot: hot)
         if (ex * ex + ey * ey <= margin * margin) return 0;
-        const double side = dx * (P.y - a.y) - (P.x - a.x) * dy;
-        if (a.y <= P.y) { if (b.y > P.y && side > 0) ++winding; }
-        else if (b.y <= P.y && side < 0) --winding;
+        winding += winding_crossing(a, b, P);
       }
     return winding != 0 ? 1 : -1;
   }

@@ -13,25 +13,14 @@
 #include <sstream>
 
 #include "penumbra/renderer/input_error.hpp"
+#include "penumbra/renderer/mat4.hpp"
 
 namespace penumbra {
 namespace {
 
 // Column-major 4×4 affine transform, as glTF stores it.
-using Mat4 = std::array<double, 16>;
 
 Mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
-
-Mat4 multiply(const Mat4& a, const Mat4& b) {
-  Mat4 c{};
-  for (int col = 0; col < 4; ++col)
-    for (int row = 0; row < 4; ++row) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = s;
-    }
-  return c;
-}
 
 Vec3 transform_point(const Mat4& m, Vec3 p) {
   return {m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12],

@@ -24,12 +24,27 @@ bool is_exr(const std::string& path) {
 
 }  // namespace
 
-void write_image(const Image& image, const std::string& path) {
+void create_parent_directories(const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
   }
+}
+
+double relative_mse(const Image& a, const Image& ref) {
+  auto luminance = [](const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; };
+  double se = 0, s2 = 0;
+  for (size_t i = 0; i < ref.rgb.size(); i += 3) {
+    const double lr = luminance(&ref.rgb[i]), d = luminance(&a.rgb[i]) - lr;
+    se += d * d;
+    s2 += lr * lr;
+  }
+  return s2 > 0 ? se / s2 : 0;
+}
+
+void write_image(const Image& image, const std::string& path) {
+  create_parent_directories(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw std::runtime_error(path + ": cannot write: " + OIIO::geterror());
   if (is_exr(path)) {

@@ -9,36 +9,14 @@
 #include <cstdio>
 
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/surface_points.hpp"
 
 namespace penumbra {
 
 std::vector<CheckPoint> random_check_points(const Scene& scene, int count, uint64_t seed) {
-  struct Tri { int face; std::array<int, 3> t; };
-  std::vector<Tri> tris;
-  std::vector<double> cdf;
-  double total = 0;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    if (scene.face_light[f] >= 0) continue;
-    for (const auto& t : scene.mesh.faces[f].triangles) {
-      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
-      total += 0.5 * length(cross(b - a, c - a));
-      tris.push_back({f, t});
-      cdf.push_back(total);
-    }
-  }
   std::vector<CheckPoint> out;
-  if (tris.empty() || !(total > 0)) return out;
-  Pcg32 rng(seed);
-  for (int i = 0; i < count; ++i) {
-    const double u = rng.uniform() * total;
-    const size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), u) - cdf.begin()), tris.size() - 1);
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1) { b1 = 1 - b1; b2 = 1 - b2; }
-    const auto& t = tris[k].t;
-    out.push_back({(1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] +
-                       b2 * scene.mesh.vertices[t[2]],
-                   tris[k].face});
-  }
+  for (const SurfacePoint& sp : random_surface_points(scene, count, seed, {.skip_lights = true, .back_sides = false}))
+    out.push_back({sp.p, sp.face});
   return out;
 }
 

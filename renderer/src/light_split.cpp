@@ -35,12 +35,7 @@ SampledLights::SampledLights(const Scene& scene, const RayTracer& tracer, std::v
 RgbEstimate SampledLights::irradiance(Vec3 p, Vec3 n, int receiver, Pcg32& rng) const {
   RgbEstimate e;
   for (int k : lights_) {
-    const Estimate f = mc_.form_factor(size_t(k), p, n, receiver, samples_, rng);
-    const Rgb L = scene_.lights[k].radiance;
-    e.value += (std::numbers::pi * f.value) * L;
-    const double s = std::numbers::pi * f.sigma;
-    e.sigma = {std::hypot(e.sigma.r, s * L.r), std::hypot(e.sigma.g, s * L.g), std::hypot(e.sigma.b, s * L.b)};
-    e.rays += f.rays;
+    add_light(e, mc_.form_factor(size_t(k), p, n, receiver, samples_, rng), scene_.lights[k].radiance);
   }
   return e;
 }

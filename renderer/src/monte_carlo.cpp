@@ -69,12 +69,7 @@ Estimate MonteCarloDirect::form_factor(size_t k, Vec3 p, Vec3 n, int receiver, i
 RgbEstimate MonteCarloDirect::irradiance(Vec3 p, Vec3 n, int receiver, int samples, Pcg32& rng) const {
   RgbEstimate e;
   for (size_t k = 0; k < samplers_.size(); ++k) {
-    const Estimate f = form_factor(k, p, n, receiver, samples, rng);
-    const Rgb L = scene_.lights[k].radiance;
-    e.value += (std::numbers::pi * f.value) * L;
-    const double s = std::numbers::pi * f.sigma;
-    e.sigma = {std::hypot(e.sigma.r, s * L.r), std::hypot(e.sigma.g, s * L.g), std::hypot(e.sigma.b, s * L.b)};
-    e.rays += f.rays;
+    add_light(e, form_factor(k, p, n, receiver, samples, rng), scene_.lights[k].radiance);
   }
   return e;
 }

@@ -2,15 +2,11 @@
 
 #include <cmath>
 
+#include "box_scenes.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 
 namespace penumbra {
 namespace {
-
-void quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int g) {
-  s.triangles.push_back({a, b, c}); s.group.push_back(g);
-  s.triangles.push_back({a, c, d}); s.group.push_back(g);
-}
 
 // A rotation R and an origin c: the frame a box and its partner share. A corner's world
 // position is c + R·(x, y, z), computed by one expression, so equal local coordinates give
@@ -23,13 +19,7 @@ struct Frame {
 // The box [x0, x1] × [y0, y1] × [z0, z1] of the frame, faces outward (counter-clockwise seen
 // from outside, R being a proper rotation).
 void box(TriangleSoup& s, const Frame& f, double x0, double x1, double y0, double y1, double z0, double z1) {
-  auto P = [&](double x, double y, double z) { return f.at(x, y, z); };
-  quad(s, P(x0, y1, z0), P(x0, y1, z1), P(x1, y1, z1), P(x1, y1, z0), 0);  // top
-  quad(s, P(x0, y0, z0), P(x1, y0, z0), P(x1, y0, z1), P(x0, y0, z1), 0);  // bottom
-  quad(s, P(x0, y0, z1), P(x1, y0, z1), P(x1, y1, z1), P(x0, y1, z1), 0);  // +z
-  quad(s, P(x1, y0, z0), P(x0, y0, z0), P(x0, y1, z0), P(x1, y1, z0), 0);  // -z
-  quad(s, P(x1, y0, z1), P(x1, y0, z0), P(x1, y1, z0), P(x1, y1, z1), 0);  // +x
-  quad(s, P(x0, y0, z0), P(x0, y0, z1), P(x0, y1, z1), P(x0, y1, z0), 0);  // -x
+  box_scenes::box(s, [&](double x, double y, double z) { return f.at(x, y, z); }, x0, x1, y0, y1, z0, z1);
 }
 
 Frame random_frame(Pcg32& rng, Vec3 centre) {
@@ -50,8 +40,8 @@ Frame random_frame(Pcg32& rng, Vec3 centre) {
 Scene random_crowd(int n, uint64_t seed) {
   Pcg32 rng(seed, 0x2545f4914f6cdd1dULL);
   TriangleSoup s;
-  quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
-  quad(s, {-0.8, 2.6, -0.8}, {0.8, 2.6, -0.8}, {0.8, 2.6, 0.8}, {-0.8, 2.6, 0.8}, 1);
+  add_quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, 0);
+  add_quad(s, {-0.8, 2.6, -0.8}, {0.8, 2.6, -0.8}, {0.8, 2.6, 0.8}, {-0.8, 2.6, 0.8}, 1);
   auto side = [&] { return 0.1 + 0.4 * rng.uniform(); };
   for (int i = 0; i < n; ++i) {
     // Corners reach 0.87 m (a 0.5 m cube's diagonal) from the frame's origin: below 1.6 m
@@ -72,12 +62,7 @@ Scene random_crowd(int n, uint64_t seed) {
       default: box(s, f, -w2, 0, -h2, 0, -d2, 0); break;                  // the corner 0
     }
   }
-  Scene scene;
-  scene.path = "random_crowd_" + std::to_string(n) + "_seed" + std::to_string(seed);
-  scene.materials = {Material{"white", {0.7, 0.7, 0.7}, {}, false}, Material{"light", {0, 0, 0}, {10, 10, 10}, false}};
-  std::vector<std::string> names(s.triangles.size(), "box");
-  finish_scene(scene, s, names);
-  return scene;
+  return box_scenes::make_scene(s, "random_crowd_" + std::to_string(n) + "_seed" + std::to_string(seed));
 }
 
 }  // namespace penumbra

@@ -12,7 +12,12 @@ namespace penumbra::testing_fixtures {
 inline Scene floor_under_light(double w = 1.0, double h = 1.0, double L = 2.0) {
   Scene scene;
   scene.path = "floor_under_light (built in code)";
-  scene.materials = {Material{"white", {0.5, 0.5, 0.5}, {}, false}, Material{"light", {0, 0, 0}, {L, L, L}, false}};
+  scene.materials.resize(2);
+  scene.materials[0].name = "white";
+  scene.materials[0].reflectance = {0.5, 0.5, 0.5};
+  scene.materials[1].name = "light";
+  scene.materials[1].reflectance = {0, 0, 0};
+  scene.materials[1].emission = {L, L, L};
   TriangleSoup soup;
   const Vec3 f00{0, 0, 0}, f10{w, 0, 0}, f11{w, 0, w}, f01{0, 0, w};
   // CCW about +y seen from above: (0,0,0) → (0,0,w) → (w,0,w) is counter-clockwise about +y.

@@ -73,20 +73,18 @@ int run(const BakeOptions& o) {
 
 Command add_bake(CLI::App& app) {
   auto o = std::make_shared<BakeOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "bake", "the radiosity solution on the discontinuity mesh, as a PLY\nwith vertex colours (any viewer; "
-              "'penumbra view --lit') or glTF\nbinary (.glb: engines; COLOR_0 linear, KHR_materials_unlit)");
-  cmd->footer(
-      "Computes the σ-aspect graph of every light, the discontinuity mesh of every face, the exact\n"
-      "direct light at its nodes and the diffuse interreflection (radiosity/README.md), and writes\n"
-      "the lit mesh as ASCII PLY: per vertex its position, normal, sRGB colour (clamped, no tone\n"
-      "mapping), linear radiance and face; per element three vertex indices. Vertices are\n"
-      "duplicated across contact (D0) curves so shadows stay sharp with per-vertex colours.\n"
-      "With a .glb name it writes glTF 2.0 binary instead (renderer/lit_gltf.hpp): the same mesh\n"
-      "as triangles, COLOR_0 the linear radiance clamped to [0, 1], KHR_materials_unlit, the\n"
-      "unclamped radiance and the face in _RADIANCE and _FACE.\n"
-      "'penumbra view SCENE --lit LIT.ply' (or LIT.glb) shows the file without recomputing.");
-  add_scene_argument(*cmd, o->scene);
+  CLI::App* cmd = add_scene_command(
+      app, "bake", "the radiosity solution on the discontinuity mesh, as a PLY\nwith vertex colours (any viewer; "
+          "'penumbra view --lit') or glTF\nbinary (.glb: engines; COLOR_0 linear, KHR_materials_unlit)", o->scene,
+      R"(Computes the σ-aspect graph of every light, the discontinuity mesh of every face, the exact
+direct light at its nodes and the diffuse interreflection (radiosity/README.md), and writes
+the lit mesh as ASCII PLY: per vertex its position, normal, sRGB colour (clamped, no tone
+mapping), linear radiance and face; per element three vertex indices. Vertices are
+duplicated across contact (D0) curves so shadows stay sharp with per-vertex colours.
+With a .glb name it writes glTF 2.0 binary instead (renderer/lit_gltf.hpp): the same mesh
+as triangles, COLOR_0 the linear radiance clamped to [0, 1], KHR_materials_unlit, the
+unclamped radiance and the face in _RADIANCE and _FACE.
+'penumbra view SCENE --lit LIT.ply' (or LIT.glb) shows the file without recomputing.)");
   cmd->add_option("-o,--output", o->output, "output file (required)")->required()->type_name("LIT.ply|LIT.glb");
   add_gi_options(*cmd, o->gi, "20000;\nthe baked mesh gets one final gather from the solve)");
   cmd->add_flag("--quiet", o->quiet, "no progress bar or statistics");

@@ -13,6 +13,14 @@ void add_scene_argument(CLI::App& cmd, std::string& path) {
   cmd.add_option("SCENE", path, "the scene, glTF 2.0 (.gltf or .glb)")->required()->type_name("");
 }
 
+CLI::App* add_scene_command(CLI::App& app, const std::string& name, const std::string& summary, std::string& scene,
+                            const std::string& footer) {
+  CLI::App* cmd = app.add_subcommand(name, summary);
+  cmd->footer(footer);
+  add_scene_argument(*cmd, scene);
+  return cmd;
+}
+
 Scene load_scene(const std::string& path, bool quiet) {
   Scene scene = load_gltf(path);
   if (!quiet)

@@ -34,6 +34,11 @@ Command add_view(CLI::App& app);
 /// The positional SCENE argument (.gltf or .glb), required.
 void add_scene_argument(CLI::App& cmd, std::string& path);
 
+/// Registers subcommand `name` (`summary`: its line in `penumbra --help`; `footer`: what its
+/// own --help ends with) with the SCENE argument bound to `scene`.
+CLI::App* add_scene_command(CLI::App& app, const std::string& name, const std::string& summary, std::string& scene,
+                            const std::string& footer);
+
 /// Loads the scene; prints the loader's warnings on stderr unless quiet.
 Scene load_scene(const std::string& path, bool quiet);
 

@@ -56,15 +56,13 @@ int run(const std::string& path) {
 
 Command add_info(CLI::App& app) {
   auto path = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("info", "faces, edges, vertices, lights, bounds after welding/merging");
-  cmd->footer(
-      "Prints the scene after welding split vertices and merging coplanar adjacent triangles of\n"
-      "one material into polygonal faces: counts of input triangles, vertices, faces, edges, and\n"
-      "each light's area, radiance and polygon; the faces made planar within export precision\n"
-      "(docs/planarity.md: largest deviation and vertex correction), the textures and their\n"
-      "sizes, the largest deviation of an emissive texture from its light's mean, the lights\n"
-      "ranked by emitted power π·A·L; the bounding box and the camera.");
-  add_scene_argument(*cmd, *path);
+  CLI::App* cmd = add_scene_command(app, "info", "faces, edges, vertices, lights, bounds after welding/merging", *path,
+      R"(Prints the scene after welding split vertices and merging coplanar adjacent triangles of
+one material into polygonal faces: counts of input triangles, vertices, faces, edges, and
+each light's area, radiance and polygon; the faces made planar within export precision
+(docs/planarity.md: largest deviation and vertex correction), the textures and their
+sizes, the largest deviation of an emissive texture from its light's mean, the lights
+ranked by emitted power π·A·L; the bounding box and the camera.)");
   return {cmd, [path] { return run(*path); }};
 }
 

@@ -121,13 +121,11 @@ int run(const IrradianceOptions& o) {
 
 Command add_irradiance(CLI::App& app) {
   auto o = std::make_shared<IrradianceOptions>();
-  CLI::App* cmd = app.add_subcommand("irradiance", "direct irradiance at points on the scene's faces");
-  cmd->footer(
-      "IN.csv has one point per line, 'x,y,z' (an optional header line); every point must lie on a\n"
-      "face of the scene. Writes a header and 'x,y,z,face,E_r,E_g,E_b' per point (direct\n"
-      "irradiance in W/m² per unit radiance, full double precision); with --method mc three more\n"
-      "columns give each channel's standard error (sigma_r,sigma_g,sigma_b).");
-  add_scene_argument(*cmd, o->scene);
+  CLI::App* cmd = add_scene_command(app, "irradiance", "direct irradiance at points on the scene's faces", o->scene,
+      R"(IN.csv has one point per line, 'x,y,z' (an optional header line); every point must lie on a
+face of the scene. Writes a header and 'x,y,z,face,E_r,E_g,E_b' per point (direct
+irradiance in W/m² per unit radiance, full double precision); with --method mc three more
+columns give each channel's standard error (sigma_r,sigma_g,sigma_b).)");
   auto* points = cmd->add_option("--points", o->points, "query points (required unless --check --random)")->type_name("IN.csv");
   auto* check = cmd->add_flag("--check", o->check,
                               "compare the σ-aspect graph with the brute force at the points instead: per point and "

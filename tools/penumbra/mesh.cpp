@@ -147,15 +147,13 @@ int run(const MeshOptions& o) {
 
 Command add_mesh(CLI::App& app) {
   auto o = std::make_shared<MeshOptions>();
-  CLI::App* cmd = app.add_subcommand("mesh", "the σ-aspect graph: curves and regions per face (JSON, OBJ)");
-  cmd->footer(
-      "Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on\n"
-      "every face σ can light, and the regions of each face's arrangement with their\n"
-      "backprojection structure. Reference construction: EV surfaces (with their degenerate\n"
-      "families) and EEE surfaces (polylines within 1e-6 x diagonal of the exact conics); see\n"
-      "aspect/README.md for what is not cast yet. In the JSON a number that is not finite is\n"
-      "written as null.");
-  add_scene_argument(*cmd, o->scene);
+  CLI::App* cmd = add_scene_command(app, "mesh", "the σ-aspect graph: curves and regions per face (JSON, OBJ)", o->scene,
+      R"(Computes the σ-aspect graph of every light (or only light K): the discontinuity curves on
+every face σ can light, and the regions of each face's arrangement with their
+backprojection structure. Reference construction: EV surfaces (with their degenerate
+families) and EEE surfaces (polylines within 1e-6 x diagonal of the exact conics); see
+aspect/README.md for what is not cast yet. In the JSON a number that is not finite is
+written as null.)");
   cmd->add_option("-o,--output", o->output,
                   "the graph as JSON (default: standard output unless --obj or\n--stats alone is asked for)")
       ->type_name("OUT.json");

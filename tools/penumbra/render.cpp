@@ -108,12 +108,10 @@ int run(const RenderOptions& o) {
 
 Command add_render(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "render the scene (direct + interreflected light) to a float EXR");
-  cmd->footer(
-      "Renders SCENE (.gltf or .glb) through its camera (or a default one framing the scene):\n"
-      "pixel = emitted radiance where a light is seen, plus reflectance × E / π, E the irradiance\n"
-      "(direct from every area light, and indirect from interreflection). Linear float RGB EXR.");
-  add_scene_argument(*cmd, o->scene);
+  CLI::App* cmd = add_scene_command(app, "render", "render the scene (direct + interreflected light) to a float EXR", o->scene,
+      R"(Renders SCENE (.gltf or .glb) through its camera (or a default one framing the scene):
+pixel = emitted radiance where a light is seen, plus reflectance × E / π, E the irradiance
+(direct from every area light, and indirect from interreflection). Linear float RGB EXR.)");
   cmd->add_option("-o,--output", o->output, "output image (required)")->required()->type_name("OUT.exr");
   cmd->add_option("--width", o->width, "image width in pixels (default 256)")->type_name("W")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o->height, "image height (default: from the camera's aspect ratio, else W)")

@@ -11,15 +11,9 @@
 #include "renderer_gl.hpp"
 #include "screenshot.hpp"
 #include "view_modes.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
-namespace {
-
-double since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-}  // namespace
 
 int run_headless(const ViewOptions& o, const Scene& scene, const LitMeshSource& source) {
   using clock = std::chrono::steady_clock;
@@ -27,17 +21,17 @@ int run_headless(const ViewOptions& o, const Scene& scene, const LitMeshSource& 
   // The context first: without a display the user learns it before the light is computed.
   auto t = clock::now();
   GlContext context({o.width, o.height, "penumbra view (headless)", /*visible=*/false});
-  const double context_s = since(t);
+  const double context_s = seconds_since(t);
 
   t = clock::now();
   const LitMesh lit = source(nullptr);
-  const double mesh_s = since(t);
+  const double mesh_s = seconds_since(t);
 
   t = clock::now();
   Framebuffer fb(o.width, o.height);
   SceneRendererGl renderer(scene, lit);
   glFinish();
-  const double upload_s = since(t);
+  const double upload_s = seconds_since(t);
 
   const OrbitCamera camera(scene.camera, scene.mesh.bounds);
   std::vector<double> ms;
@@ -46,7 +40,7 @@ int run_headless(const ViewOptions& o, const Scene& scene, const LitMeshSource& 
     t = clock::now();
     renderer.draw(fb, camera.frame(), camera.yfov(), o.settings);
     glFinish();
-    ms.push_back(1e3 * since(t));
+    ms.push_back(1e3 * seconds_since(t));
   }
   if (const GLenum err = glGetError(); err != GL_NO_ERROR)
     std::fprintf(stderr, "penumbra: warning: OpenGL error 0x%04x while drawing\n", unsigned(err));

@@ -30,16 +30,7 @@ CameraFrame camera_frame(const Camera& c) {
   return f;
 }
 
-Mat4 operator*(const Mat4& a, const Mat4& b) {
-  Mat4 c{};
-  for (int col = 0; col < 4; ++col)
-    for (int row = 0; row < 4; ++row) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = s;
-    }
-  return c;
-}
+Mat4 operator*(const Mat4& a, const Mat4& b) { return multiply(a, b); }
 
 std::array<float, 16> to_float(const Mat4& m) {
   std::array<float, 16> f;

@@ -6,17 +6,15 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "penumbra/renderer/image_io.hpp"
+
 namespace penumbra {
 
 void save_screenshot(const Framebuffer& fb, const std::string& path) {
   // The bytes are already sRGB (the shaders encode): write them untouched rather than
   // through write_image(), whose linear-float input would round-trip through a decode.
   const std::vector<uint8_t> rgb = fb.read_rgb8();
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-  }
+  create_parent_directories(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw std::runtime_error(path + ": cannot write: " + OIIO::geterror());
   OIIO::ImageSpec spec(fb.width(), fb.height(), 3, OIIO::TypeDesc::UINT8);

@@ -4,13 +4,10 @@
 #include <vector>
 #include <array>
 #include "penumbra/aspect/polyhedra.hpp"
+#include "penumbra/aspect/vec2.hpp"
 #include "penumbra/aspect/vec3.hpp"
 
 namespace penumbra {
-
-struct Vec2 {
-  double x = 0, y = 0;
-};
 
 struct LightPolygon {
   int face = -1;                                ///< the face of the polyhedra it came from

@@ -16,6 +16,14 @@ struct TriangleSoup {
   std::vector<int> group;   ///< per triangle; triangles of different groups never merge
 };
 
+/// Appends quad abcd (counter-clockwise seen from its front) as triangles abc, acd of `group`.
+inline void add_quad(TriangleSoup& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int group = 0) {
+  s.triangles.push_back({a, b, c});
+  s.group.push_back(group);
+  s.triangles.push_back({a, c, d});
+  s.group.push_back(group);
+}
+
 struct PolyhedraParams {
   /// Vertices closer than this × the scene's bounding-box diagonal are one vertex.
   double weld_tolerance = 1e-9;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 #include "penumbra/aspect/discontinuity.hpp"
+#include "penumbra/aspect/plane_frame.hpp"
 #include "penumbra/aspect/polyhedra.hpp"
 
 namespace penumbra {
@@ -87,11 +88,8 @@ DiscontinuityMesh build_uniform_mesh(const Polyhedra& mesh, size_t target_elemen
 /// The 2D frame of a face's plane used by the mesher and the locator: origin at the first
 /// vertex of the first loop, u along its first edge, v = normal × u (so CCW in (u, v) is CCW
 /// about the normal).
-struct FaceFrame {
-  Vec3 origin, u, v;
+struct FaceFrame : PlaneFrame {
   static FaceFrame of(const Polyhedra& mesh, int face);
-  std::array<double, 2> to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
-  Vec3 to3(double a, double b) const { return origin + a * u + b * v; }
 };
 
 /// Finds the element of a face containing a point, with barycentric coordinates.

@@ -28,4 +28,12 @@ void write_image(const Image& image, const std::string& path);
 /// Reads an image written by write_image (any format OpenImageIO reads) as linear RGB.
 Image read_image(const std::string& path);
 
+/// Creates the directory `path` is to be written in, if it has one (errors are left to the
+/// write that follows).
+void create_parent_directories(const std::string& path);
+
+/// Relative mean squared error of a's luminance (Rec. 709) against ref's: Σ (L_a − L_ref)² /
+/// Σ L_ref² over the pixels (0 for a black reference); the images have one size.
+double relative_mse(const Image& a, const Image& ref);
+
 }  // namespace penumbra

@@ -1,7 +1,9 @@
 // Monte Carlo direct irradiance: stratified samples on each light σ, Embree shadow rays.
 // The estimator a user would otherwise pick, and an independent check of the exact oracle.
 #pragma once
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 #include "penumbra/renderer/light_sampler.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
@@ -37,6 +39,14 @@ struct RgbEstimate {
   Rgb value, sigma;
   long long rays = 0;
 };
+
+/// Adds one light's irradiance π·F·L to `e` (its σ in quadrature with the others').
+inline void add_light(RgbEstimate& e, const Estimate& f, Rgb L) {
+  e.value += (std::numbers::pi * f.value) * L;
+  const double s = std::numbers::pi * f.sigma;
+  e.sigma = {std::hypot(e.sigma.r, s * L.r), std::hypot(e.sigma.g, s * L.g), std::hypot(e.sigma.b, s * L.b)};
+  e.rays += f.rays;
+}
 
 class MonteCarloDirect {
  public:

@@ -4,6 +4,7 @@
 // right/up construction — so the same pixel sees the same surface point in both.
 #pragma once
 #include <array>
+#include "penumbra/renderer/mat4.hpp"
 #include "penumbra/renderer/scene.hpp"
 
 namespace penumbra {
@@ -18,8 +19,7 @@ struct CameraFrame {
 /// up = right × forward.
 CameraFrame camera_frame(const Camera& c);
 
-/// Column-major 4×4, as OpenGL takes it; composed in double, handed to GL as float.
-using Mat4 = std::array<double, 16>;
+/// Column-major 4×4 (renderer/mat4.hpp), as OpenGL takes it; composed in double, handed to GL as float.
 Mat4 operator*(const Mat4& a, const Mat4& b);
 std::array<float, 16> to_float(const Mat4& m);
 
