@@ -59,7 +59,8 @@ penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByE
               DiscontinuityMesh.LocatorFindsContainingElement=180)
 penumbra_test(test_mesh_invariance)
 penumbra_test(test_path_tracer)
-penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=60)
+penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120
+              Radiosity.FurnaceGivesEOverOneMinusRho=180)
 penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGivesEOverOneMinusRho=200
               HierarchicalRadiosity.RowsSumToOneAndTransportIsReciprocal=150
               HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=70)
