@@ -14,6 +14,7 @@
 
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/aspect/sweep.hpp"
+#include "penumbra/aspect/seconds_since.hpp"
 
 namespace penumbra {
 namespace sweep {
@@ -128,9 +129,6 @@ class SweepEnumerator::Impl {
   }
   Vec3 feature_point(const Feature& f) const {
     return f.type == Feature::Type::light_vertex ? light_vertices_[f.id] : mesh_.vertices[f.id];
-  }
-  static double seconds_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   }
   double min_height(int e) const {
     return std::min(L_.height(mesh_.vertices[mesh_.edges[e].v0]), L_.height(mesh_.vertices[mesh_.edges[e].v1]));
