@@ -224,9 +224,27 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           std::vector<Structure> valid;
           std::vector<int> valid_source;
           accepted = accept(V, cands, nullptr, valid, valid_source, winner, winner_source);
-          if (accepted == 0) {
-            // Several events at once (curves that coincide, as for edges parallel to σ's):
-            // a second step from the candidates that repaired most of the parent's defects.
+          // Several events at once: curves that coincide (edges parallel to σ's), or one
+          // curve through a vertex where several solids' fans meet (a corner shared by two
+          // boxes crossing an edge: the edge leaves one ring and a triangle of it and the
+          // other fan's edges appears). There one change may fit at the sample while the
+          // true one is two (the triangle can miss every probe): the two-step candidates
+          // are found too, and the true visibility decides between them.
+          bool fans = false;
+          for (const auto& [nb, k] : sources)
+            for (int c : crossings[k].curves)
+              if (c >= 0 && c < int(curves.size()))
+                for (int g = 0; g < curves[c].generator_count; ++g)
+                  if (curves[c].generators[g].type == Feature::Type::scene_vertex &&
+                      C.several_fans[curves[c].generators[g].id])
+                    fans = true;
+          const bool first_winner = accepted == 1 && fans;
+          const Structure first = first_winner ? winner : Structure{};
+          const int first_source = winner_source;
+          if (accepted == 0 || first_winner) {
+            valid.clear();
+            valid_source.clear();
+            // A second step from the candidates that repaired most of the parent's defects.
             std::vector<std::tuple<int, View, int>> scored;  // (defects, structure, source)
             std::map<int, int> parent_defects;
             for (const auto& [nb, k] : sources) parent_defects[nb] = V.defects(view_of(materialized_[nb], parent_view));
@@ -254,7 +272,26 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
                     candidates(s, G, src, second, [&](const Cycle& tri) { return V.cycle_ok(tri); },
                                [&](Generator g) { return V.line_ok(g); });
             accepted = accept(V, second, &cands, valid, valid_source, winner, winner_source);
-            two_step += accepted == 1;
+            if (first_winner) {
+              if (accepted == 0) {
+                accepted = 1;
+                winner = first;
+                winner_source = first_source;
+              } else {
+                valid.insert(valid.begin(), first);
+                valid_source.insert(valid_source.begin(), first_source);
+                const int w = V.arbitrate(valid);
+                accepted = w >= 0 ? 1 : int(valid.size());
+                if (w >= 0) {
+                  ++arbitrated;
+                  two_step += w > 0;
+                  winner = valid[w];
+                  winner_source = valid_source[w];
+                }
+              }
+            } else {
+              two_step += accepted == 1;
+            }
           }
         }
         if (accepted != 1) {

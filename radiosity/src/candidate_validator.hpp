@@ -387,6 +387,45 @@ class Validator {
     return true;
   }
 
+  // The mesh vertex that scene edges g0 and g1 share, or -1.
+  int shared_vertex(Generator g0, Generator g1) const {
+    if (g0.kind != Kind::scene_edge || g1.kind != Kind::scene_edge || g0.id == g1.id) return -1;
+    const Edge &a = C_.mesh.edges[g0.id], &b = C_.mesh.edges[g1.id];
+    if (a.v0 == b.v0 || a.v0 == b.v1) return a.v0;
+    if (a.v1 == b.v0 || a.v1 == b.v1) return a.v1;
+    return -1;
+  }
+  // Where the lines of consecutive generators g0, g1 meet in σ's plane. Two scene edges
+  // with a common vertex meet at its projection from q, also when their lines coincide
+  // (the two pieces of an edge split at a vertex of another solid lying on it): the
+  // lines' meet is then 0/0, or a rounding away from the projection when they are
+  // nearly one line. False when there is no meet.
+  bool meet(Generator g0, Generator g1, const Line& l0, const Line& l1, Vec2& out) const {
+    if (const int v = shared_vertex(g0, g1); v >= 0) {
+      const double hq = C_.L.height(q_), hv = C_.L.height(C_.mesh.vertices[v]);
+      if (!(hq - hv != 0)) return false;
+      out = C_.L.to_2d(q_ + (hq / (hq - hv)) * (C_.mesh.vertices[v] - q_));
+      return true;
+    }
+    const double w = l0.a * l1.b - l0.b * l1.a;
+    if (std::fabs(w) < 1e-12) return false;
+    out = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
+    return true;
+  }
+  // Whether some edge of c is a point: three consecutive scene edges through one mesh
+  // vertex, whose middle one starts and ends at that vertex's projection. The oracle never
+  // lists such an edge; a candidate with one has the geometry of the cycle without it, so
+  // the geometric checks cannot reject it (it passed where the oracle has the two outer
+  // edges meeting at a vertex where two solids' edges cross).
+  bool zero_length_edge(const Cycle& c) const {
+    const size_t m = c.size();
+    for (size_t i = 0; i < m; ++i) {
+      const int v = shared_vertex(c[(i + m - 1) % m], c[i]);
+      if (v >= 0 && v == shared_vertex(c[i], c[(i + 1) % m])) return true;
+    }
+    return false;
+  }
+
   const Ring2* cycle(const Cycle& c) { return cycle(c, hash_of(c)); }
   const Ring2* cycle(const Cycle& c, uint64_t h) {
     int r;
@@ -417,12 +456,9 @@ class Validator {
       } else {
         std::vector<Vec2> pts(m);
         std::vector<char> ok(m, 1);
-        for (size_t i = 0; i < m; ++i) {
-          const Line &l0 = *ls[(i + m - 1) % m], &l1 = *ls[i];
-          const double w = l0.a * l1.b - l0.b * l1.a;
-          if (std::fabs(w) < 1e-12) { ok[i] = 0; ++d; continue; }
-          pts[i] = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
-        }
+        if (zero_length_edge(c)) ++d;
+        for (size_t i = 0; i < m; ++i)
+          if (!meet(c[(i + m - 1) % m], c[i], *ls[(i + m - 1) % m], *ls[i], pts[i])) { ok[i] = 0; ++d; }
         for (size_t i = 0; i < m; ++i) {
           if (!ok[i] || !ok[(i + 1) % m]) continue;
           const Vec2 a = pts[i], b = pts[(i + 1) % m];
@@ -461,11 +497,9 @@ class Validator {
     Ring2* r = &M_.rings[M_.used_rings];
     r->segments = size_t(-1);
     r->pts.resize(m);
+    if (zero_length_edge(c)) return fail;
     for (size_t i = 0; i < m; ++i) {  // vertex i starts edge i: the meet of edges i−1 and i
-      const Line &l0 = *ls[(i + m - 1) % m], &l1 = *ls[i];
-      const double w = l0.a * l1.b - l0.b * l1.a;
-      if (std::fabs(w) < 1e-12) return fail;
-      r->pts[i] = {(l0.b * l1.c - l0.c * l1.b) / w, (l0.c * l1.a - l0.a * l1.c) / w};
+      if (!meet(c[(i + m - 1) % m], c[i], *ls[(i + m - 1) % m], *ls[i], r->pts[i])) return fail;
       if (!std::isfinite(r->pts[i].x) || !std::isfinite(r->pts[i].y)) return fail;
     }
     // Every edge runs along its line with the visible side on its left, with positive length.

@@ -27,6 +27,10 @@ struct Context {
   std::vector<std::array<int, 2>> light_vertex_edges;          // flattened σ vertex → its two edges
   std::vector<std::array<Vec2, 2>> light_edges;                // flattened σ edge → its end points
   std::vector<Vec2> probes;                                    // points of σ for the global check
+  /// Per mesh vertex: its faces fall into several fans joined by its edges (solids sharing
+  /// a corner, an edge crossing another's): one curve of it stands for several events at
+  /// once, one per fan.
+  std::vector<char> several_fans;
 
   Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
     scale = std::sqrt(std::max(L.area, 1e-300));
@@ -64,6 +68,26 @@ struct Context {
           if (face_occludes[f])
             edge_inward[it->second].push_back({f, cross(F.normal, mesh.vertices[b] - mesh.vertices[a])});
         }
+    }
+    several_fans.assign(mesh.vertices.size(), 0);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      // Union-find over the faces at v, joined across each edge at v.
+      std::vector<int> faces;
+      for (int e : vertex_edges[v]) faces.insert(faces.end(), mesh.edges[e].faces.begin(), mesh.edges[e].faces.end());
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      if (faces.size() < 2) continue;
+      std::vector<int> parent(faces.size());
+      for (size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
+      auto index = [&](int f) { return int(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin()); };
+      auto root = [&](int i) { while (parent[i] != i) i = parent[i] = parent[parent[i]]; return i; };
+      for (int e : vertex_edges[v]) {
+        const auto& fs = mesh.edges[e].faces;
+        for (size_t k = 1; k < fs.size(); ++k) parent[root(index(fs[k]))] = root(index(fs[0]));
+      }
+      int fans = 0;
+      for (size_t i = 0; i < parent.size(); ++i) fans += root(int(i)) == int(i);
+      several_fans[v] = fans > 1;
     }
     int base = 0;
     for (const auto& loop : L.loops_2d) {
