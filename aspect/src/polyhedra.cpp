@@ -61,11 +61,15 @@ uint64_t edge_key(int a, int b) {
   return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
 }
 
+// Convex: no corner turns right by more than a rounding. A straight corner (a vertex where
+// an edge is split, as where a box's face is merged with a coplanar face of a box sharing
+// part of it) is computed with a sine of ±1e-16: such a face is convex, and with it taken
+// for reflex, σ's edges crossing its plane cast no curve (ev_caster's light_point_face).
 bool convex_loop(const std::vector<Vec3>& pts, Vec3 normal) {
   const size_t m = pts.size();
   for (size_t i = 0; i < m; ++i) {
     Vec3 a = pts[i], b = pts[(i + 1) % m], c = pts[(i + 2) % m];
-    if (dot(cross(b - a, c - b), normal) < 0) return false;
+    if (dot(cross(b - a, c - b), normal) < -1e-12 * length(b - a) * length(c - b)) return false;
   }
   return true;
 }
