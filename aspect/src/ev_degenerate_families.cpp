@@ -109,7 +109,10 @@ void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
     if ((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_)) cut.push_back({a + (da / (da - db)) * (b - a), g});
   }
   if (cut.size() < 2) return;
-  struct Pierce { Vec3 r; int e; };
+  // Where an edge meets the plane: through its interior, or at an end (v) on the plane
+  // when the rest of it rises in front of the face (another solid's edge from a corner
+  // it shares with this face; an edge ending there and going behind is hidden by it).
+  struct Pierce { Vec3 r; int e; int v; };
   std::vector<Pierce> pierces;
   for (int e = 0; e < int(mesh_.edges.size()); ++e) {
     const Edge& E = mesh_.edges[e];
@@ -117,19 +120,26 @@ void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
     if (std::find(E.faces.begin(), E.faces.end(), f) != E.faces.end()) continue;
     const Vec3 a = mesh_.vertices[E.v0], b = mesh_.vertices[E.v1];
     const double da = dot(face.normal, a) - face.offset, db = dot(face.normal, b) - face.offset;
-    if (!((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_))) continue;
-    const Vec3 r = a + (da / (da - db)) * (b - a);
+    int v = -1;
+    if (std::fabs(da) <= eps_ && db > eps_) v = E.v0;
+    else if (std::fabs(db) <= eps_ && da > eps_) v = E.v1;
+    else if (!((da > eps_ && db < -eps_) || (da < -eps_ && db > eps_))) continue;
+    const Vec3 r = v >= 0 ? mesh_.vertices[v] : a + (da / (da - db)) * (b - a);
     if (L_.height(r) <= eps_) continue;
-    pierces.push_back({r, e});
+    pierces.push_back({r, e, v});
   }
   // The face's polygon in its plane, for clipping rays (triangles: works for any face).
-  auto emit = [&](Vec3 from, Vec3 through, Curve proto, const std::vector<int>& edges) {
+  auto emit = [&](Vec3 from, Vec3 through, Curve proto, const std::vector<Pierce>& at) {
     Vec3 d = through - from;
     const double dl = length(d);
     if (dl <= eps_) return;
     d = d / dl;
-    for (int e : edges) {  // tangent at each pierced edge: the line must not enter its solid
-      const Edge& E = mesh_.edges[e];
+    for (const Pierce& p : at) {  // tangent at each pierce: the line must not enter its solid
+      if (p.v >= 0) {
+        if (enters_solid_at(p.v, d)) return;
+        continue;
+      }
+      const Edge& E = mesh_.edges[p.e];
       if (E.faces.size() == 2 &&
           dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0) return;
     }
@@ -162,7 +172,7 @@ void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
       Curve proto;
       proto.kind = SurfaceKind::ev_light_vertex;
       proto.generators = {Feature{Feature::Type::light_edge, q.g}, Feature{Feature::Type::scene_edge, p.e}, Feature{}};
-      emit(q.q, p.r, proto, {p.e});
+      emit(q.q, p.r, proto, {p});
     }
   const Vec3 q0 = cut[0].q, q1 = cut[1].q;
   for (size_t i = 0; i < pierces.size(); ++i)
@@ -184,7 +194,7 @@ void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
       proto.kind = SurfaceKind::ev_scene;
       proto.generators = {Feature{Feature::Type::scene_edge, pierces[i].e}, Feature{Feature::Type::scene_edge, pierces[j].e},
                           Feature{}};
-      emit(from, through, proto, {pierces[i].e, pierces[j].e});
+      emit(from, through, proto, {pierces[i], pierces[j]});
     }
 }
 

@@ -193,6 +193,17 @@ Caster::Evaluation Caster::evaluate(const Fan& fan, const std::vector<Trace>& tr
     double t;
     if (!ray_segment(d, traces[i].a, traces[i].b, t)) continue;
     if (t > t_src + eps_ && t < t_gen - eps_) return ev;  // blocked between σ and the generator
+    // A piece whose boundary passes through the generator point (another solid's edge
+    // through the vertex: a box's corner lying on another box's edge) is only touched
+    // there. The line grazes it and goes on, or enters its solid and is then stopped by
+    // that solid's far side, seen from behind. Taken as the hit, it ended the line on the
+    // touched face, and the floor beyond got no curve.
+    if (std::fabs(t - t_gen) <= 1e3 * eps_) {
+      const Vec2 x{t_gen * d.x, t_gen * d.y};
+      if (std::min(std::hypot(traces[i].a.x - x.x, traces[i].a.y - x.y),
+                   std::hypot(traces[i].b.x - x.x, traces[i].b.y - x.y)) <= 1e3 * eps_)
+        continue;
+    }
     if (t >= t_gen - eps_ && t < best) { best = t; best_trace = int(i); }
   }
   if (best_trace < 0) return ev;

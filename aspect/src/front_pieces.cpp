@@ -1,5 +1,6 @@
 #include "penumbra/aspect/front_pieces.hpp"
 
+#include <cmath>
 #include <unordered_map>
 
 namespace penumbra {
@@ -20,8 +21,22 @@ std::vector<FacePiece> front_pieces(const Polyhedra& mesh, const LightPolygon& l
   for (int fi = 0; fi < int(mesh.faces.size()); ++fi) {
     if (fi == light.face) continue;
     const Face& f = mesh.faces[fi];
+    // A convex face goes whole unless some corner of it is straight (where an edge is
+    // split): its vertex's central projection is collinear with its neighbours' only up to
+    // rounding, so the exact hull that repairs a projection can drop it, leaving an edge on
+    // neither edge's line (a backprojection edge without a generator). Such faces go by
+    // their triangles, as non-convex ones.
+    bool straight = false;
+    if (f.convex) {
+      const auto& loop = f.loops[0];
+      const size_t m = loop.size();
+      for (size_t k = 0; k < m && !straight; ++k) {
+        const Vec3 a = mesh.vertices[loop[k]], b = mesh.vertices[loop[(k + 1) % m]], c = mesh.vertices[loop[(k + 2) % m]];
+        straight = std::fabs(dot(cross(b - a, c - b), f.normal)) <= 1e-12 * length(b - a) * length(c - b);
+      }
+    }
     std::vector<std::vector<int>> convex_parts;
-    if (f.convex) convex_parts.push_back(f.loops[0]);
+    if (f.convex && !straight) convex_parts.push_back(f.loops[0]);
     else for (const auto& t : f.triangles) convex_parts.push_back({t[0], t[1], t[2]});
     for (const auto& part : convex_parts) {
       std::vector<Vec3> pts;
