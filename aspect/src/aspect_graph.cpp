@@ -133,14 +133,19 @@ struct FastLocator {
   }
 };
 
+// A lit face's arrangement, in plane coordinates in units of the scene's diagonal: the
+// snap-rounding grid (a power of two) is then the same for the scene at any scale, and so
+// is the arrangement (in scene units the grid's pixel is a power of two of scene units, and
+// the Cornell box scaled by 1e3 got 141 regions on its floor against 144).
 struct AspectGraph::FaceArrangement {
   Vec3 origin, u, v;
+  double unit = 1;  // the scene's diagonal
   std::vector<std::vector<Vec2>> loops;
   Arrangement arr;
   std::unique_ptr<PointLocation> locator;
   FastLocator fast;
-  Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
-  Vec3 to3(Vec2 q) const { return origin + q.x * u + q.y * v; }
+  Vec2 to2(Vec3 x) const { const Vec3 d = x - origin; return {dot(d, u) / unit, dot(d, v) / unit}; }
+  Vec3 to3(Vec2 q) const { return origin + (q.x * unit) * u + (q.y * unit) * v; }
 };
 
 AspectGraph::AspectGraph(AspectGraph&&) noexcept = default;
@@ -195,6 +200,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     fa->origin = mesh.vertices[face.loops[0][0]];
     fa->u = normalize(mesh.vertices[face.loops[0][1]] - fa->origin);
     fa->v = cross(face.normal, fa->u);
+    fa->unit = std::max(mesh.diagonal(), 1e-300);
     for (const auto& loop : face.loops) {
       std::vector<Vec2> l2;
       for (int v : loop) l2.push_back(fa->to2(mesh.vertices[v]));
@@ -221,7 +227,8 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   // scene face, with a sample point found next to one of its edges.
   std::vector<std::vector<Region>> face_regions(mesh.faces.size());
   std::atomic<long long> faces_done{0};
-  const double pixel = snap_pixel(mesh.diagonal());
+  const double pixel = snap_pixel(1.0);  // plane coordinates are in units of the diagonal
+  snap_band_ = 2 * pixel * mesh.diagonal();
   tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
     struct Done {  // counts every face, whichever way the body returns
       std::atomic<long long>& n; const decltype(report)& r; long long total;
@@ -347,7 +354,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     if (!faces_[f]) continue;
     for (auto fit = faces_[f]->arr.faces_begin(); fit != faces_[f]->arr.faces_end(); ++fit)
       if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
-    faces_[f]->fast.build(faces_[f]->arr, 1e-10 * std::max(mesh.diagonal(), 1e-300));
+    faces_[f]->fast.build(faces_[f]->arr, 1e-10);  // in units of the diagonal
     stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
     stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
     for (auto v = faces_[f]->arr.vertices_begin(); v != faces_[f]->arr.vertices_end(); ++v)
@@ -446,6 +453,18 @@ std::vector<Ring> AspectGraph::visible_part(int face, Vec3 p, Vec3 n) const {
   const int r = locate(face, p);
   if (r < 0) return {};
   return instantiate(regions_[r].structure, light_, mesh_, p, n);
+}
+
+double AspectGraph::distance_to_curves(int face, Vec3 p) const {
+  double best = INFINITY;
+  for (const Curve& c : curves_) {
+    if (c.face != face) continue;
+    const Vec3 ab = c.b - c.a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(p - c.a, ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, length(p - (c.a + t * ab)));
+  }
+  return best;
 }
 
 double AspectGraph::distance_to_eee_curves(int face, Vec3 p) const {

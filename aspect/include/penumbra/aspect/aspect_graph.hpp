@@ -109,6 +109,13 @@ class AspectGraph {
   /// Distance from p to the nearest EEE curve piece on `face` (a linear scan: for tests
   /// and diagnostics), or infinity.
   double distance_to_eee_curves(int face, Vec3 p) const;
+  /// The snap band: snap rounding moves a curve by up to two pixels (2 × 2^-30 of the
+  /// diagonal), so a region may straddle a curve within this distance of it (a sliver
+  /// between two nearly coincident curves), and its sample there may see either side's
+  /// structure.
+  double snap_band() const { return snap_band_; }
+  /// Distance from p to the nearest curve on `face` (a linear scan), or infinity.
+  double distance_to_curves(int face, Vec3 p) const;
 
  private:
   struct FaceArrangement;
@@ -119,6 +126,7 @@ class AspectGraph {
   std::vector<Curve> curves_;
   AspectStats stats_;
   double chord_band_ = 0;
+  double snap_band_ = 0;
 };
 
 }  // namespace penumbra
