@@ -225,19 +225,17 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           std::vector<int> valid_source;
           accepted = accept(V, cands, nullptr, valid, valid_source, winner, winner_source);
           // Several events at once: curves that coincide (edges parallel to σ's), or one
-          // curve through a vertex where several solids' fans meet (a corner shared by two
-          // boxes crossing an edge: the edge leaves one ring and a triangle of it and the
-          // other fan's edges appears). There one change may fit at the sample while the
-          // true one is two (the triangle can miss every probe): the two-step candidates
-          // are found too, and the true visibility decides between them.
+          // curve standing for several events (Context::several_events: a corner shared by
+          // two boxes crossing an edge, where the edge leaves one ring and a triangle of it
+          // and the other fan's edges appears; coplanar edges of two solids, whose lines
+          // and two others become concurrent at once, so a quadrilateral appears). There
+          // one change may fit at the sample while the true one is two (the new ring can
+          // miss every probe): the two-step candidates are found too, and the true
+          // visibility decides between them.
           bool fans = false;
           for (const auto& [nb, k] : sources)
             for (int c : crossings[k].curves)
-              if (c >= 0 && c < int(curves.size()))
-                for (int g = 0; g < curves[c].generator_count; ++g)
-                  if (curves[c].generators[g].type == Feature::Type::scene_vertex &&
-                      C.several_fans[curves[c].generators[g].id])
-                    fans = true;
+              if (c >= 0 && c < int(curves.size())) fans |= C.several_events(curves[c]);
           const bool first_winner = accepted == 1 && fans;
           const Structure first = first_winner ? winner : Structure{};
           const int first_source = winner_source;
@@ -257,7 +255,10 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
             for (size_t i = 0; i < raw.size(); ++i) {
               const CandidateSet::Entry& e = raw.entry(i);
               const int d = V.defects(raw.view(e));
-              if (d <= parent_defects[e.source]) scored.push_back({d, raw.view(e), e.source});
+              // Beside a valid one-step change the parent has no defects at the sample: the
+              // first of the two true changes (a ring born too small for the probes) has a
+              // few, those of its missing part.
+              if (d <= parent_defects[e.source] + (first_winner ? 4 : 0)) scored.push_back({d, raw.view(e), e.source});
             }
             std::sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) {
               return std::get<0>(x) < std::get<0>(y) ||

@@ -129,6 +129,29 @@ struct Context {
     }
   }
 
+  /// Whether crossing curve c can make several changes at once: it passes through a vertex
+  /// where several fans meet, or it is an EEE curve two of whose scene edges lie in one plane (edges of two
+  /// solids sharing part of a face: every line meeting both passes through their lines'
+  /// meet, so the curve is where four lines become concurrent).
+  bool several_events(const Curve& c) const {
+    std::vector<int> edges;
+    for (int i = 0; i < c.generator_count; ++i) {
+      const Feature& ft = c.generators[i];
+      if (ft.type == Feature::Type::scene_vertex && ft.id >= 0 && several_fans[ft.id]) return true;
+      if (ft.type == Feature::Type::scene_edge && ft.id >= 0) edges.push_back(ft.id);
+    }
+    if (c.kind != SurfaceKind::eee_light_edge && c.kind != SurfaceKind::eee_scene) return false;
+    for (size_t i = 0; i < edges.size(); ++i)
+      for (size_t j = i + 1; j < edges.size(); ++j) {
+        const Edge &a = mesh.edges[edges[i]], &b = mesh.edges[edges[j]];
+        const Vec3 p = mesh.vertices[a.v0], da = mesh.vertices[a.v1] - p, db = mesh.vertices[b.v1] - mesh.vertices[b.v0];
+        const Vec3 w = mesh.vertices[b.v0] - p;
+        // Coplanar: the volume they span is a rounding of the edges' lengths.
+        if (std::fabs(dot(cross(da, db), w)) <= 1e-12 * length(da) * length(db) * std::max(length(w), diag)) return true;
+      }
+    return false;
+  }
+
   /// The generators a curve's features can bring into or take out of a structure.
   void generators_of(const Curve& c, std::vector<Generator>& out) const {
     auto faces_of_edge = [&](int e) {
