@@ -112,12 +112,16 @@ set_tests_properties(Regression.CornellDirectBruteForce Regression.CornellMonteC
   Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo PROPERTIES LABELS slow TIMEOUT 60)
 add_subdirectory(viewer)
 
-# Issue 11's configuration classes (scenes/hard/, scenes/open/). The randomized regression
-# (random crowds, test_crowd_regression.cpp) is built but not registered: crowds of
-# arbitrarily rotated boxes are not exact yet (aspect/README.md), so it would fail. Run it as
+# Issue 11's configuration classes (scenes/hard/, scenes/open/), and the randomized
+# regression (random crowds, test_crowd_regression.cpp). CI runs crowds of 16 boxes, seeds
+# 1-12 (each exact at 1000 points; 7 of the first 10 seeds were wrong before the traversal
+# and caster fixes for shared corners and edges; ~40 s). Larger crowds are not all exact yet
+# (aspect/README.md, "Configuration classes"); the full set, by hand:
 #   PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
-# (the full set; any mix by the two variables).
 penumbra_test(test_exact_classes UNMEASURED)
 add_executable(test_crowd_regression test_crowd_regression.cpp)
 target_link_libraries(test_crowd_regression PRIVATE penumbra_renderer GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(test_crowd_regression PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME RandomCrowd.Crowds16Seeds1To12 COMMAND test_crowd_regression)
+set_tests_properties(RandomCrowd.Crowds16Seeds1To12 PROPERTIES LABELS slow TIMEOUT 300
+  ENVIRONMENT "PENUMBRA_CROWD_SIZES=16;PENUMBRA_CROWD_SEEDS=12")

@@ -5,8 +5,8 @@
 // as the renders use) equals the brute force within 1e-9 of the unoccluded form factor
 // outside the chord band; the points inside the band are counted and printed.
 //
-// Not registered with ctest yet (crowds are not exact yet, see aspect/README.md). The mix of
-// sizes and seeds is set by
+// ctest runs 16 boxes, seeds 1-12 (tests/CMakeLists.txt); larger crowds are not all exact
+// yet (aspect/README.md, "Configuration classes"). The mix of sizes and seeds is set by
 //   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default 40,80,160)
 //   PENUMBRA_CROWD_SEEDS  (seeds 1..N per size, default 20)
 // e.g. the full set: PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
@@ -42,7 +42,7 @@ int seeds_from_env() {
 }  // namespace
 
 TEST(RandomCrowd, GraphEqualsBruteForceOutsideTheChordBand) {
-  size_t judged = 0, in_band = 0, scenes = 0;
+  size_t judged = 0, in_band = 0, scenes = 0, wrong = 0, wrong_scenes = 0;
   double worst = 0;
   for (int n : sizes_from_env())
     for (int seed = 1; seed <= seeds_from_env(); ++seed) {
@@ -55,18 +55,21 @@ TEST(RandomCrowd, GraphEqualsBruteForceOutsideTheChordBand) {
         points.push_back({sp.p, sp.face});
       const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, points, 1e-9);
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("crowd %3d seed %2d: %zu faces, %zu regions, %zu points, %zu in band, worst %.3g, graph %.1f s, total %.1f s\n",
-                  n, seed, scene.mesh.faces.size(), graph.graph(0).regions().size(), c.points, c.in_band, c.worst,
-                  graph_s, total_s);
+      std::printf("crowd %3d seed %2d: %zu faces, %zu regions, %zu points, %zu in band, %zu wrong, worst %.3g, graph %.1f s, total %.1f s\n",
+                  n, seed, scene.mesh.faces.size(), graph.graph(0).regions().size(), c.points, c.in_band, c.over,
+                  c.worst, graph_s, total_s);
       std::fflush(stdout);
       EXPECT_EQ(c.over, 0u) << "crowd " << n << " seed " << seed << ": worst " << c.worst << " at point "
                             << c.worst_point << " (" << points[c.worst_point].p.x << ", " << points[c.worst_point].p.y
                             << ", " << points[c.worst_point].p.z << ") face " << points[c.worst_point].face
                             << ": graph " << c.worst_graph << ", brute force " << c.worst_bruteforce;
+      wrong += c.over;
+      wrong_scenes += c.over > 0;
       judged += c.points - c.in_band;
       in_band += c.in_band;
       worst = std::max(worst, c.worst);
       ++scenes;
     }
-  std::printf("%zu scenes: %zu points judged, %zu in the chord band, worst error %.3g\n", scenes, judged, in_band, worst);
+  std::printf("%zu scenes: %zu points judged, %zu in the chord band, %zu wrong in %zu scenes, worst error %.3g\n", scenes,
+              judged, in_band, wrong, wrong_scenes, worst);
 }
