@@ -10,11 +10,11 @@
 #   moved (float shadow rays and the blocks' contact with the floor broken by roundings at
 #     1e4, so another discontinuity mesh and other ray hits): direct methods as above;
 #     mc, exact, radiosity only on average — at most 5% of the pixels beyond 2e-3.
-# Not registered with ctest: on cornell.gltf it fails today (32x32, 2 spp, 1500 elements):
-# aspect at 1e3 (max 3.6e-3: the snap pixel, aspect/README.md), mc moved (one pixel 0.52),
-# exact and radiosity at 1e-3 (6.2e-4 at 1500 elements; 7.1e-6 at the default 4000),
-# radiosity at 1e3 (0.011) and moved (0.025). Passes: bruteforce everywhere, aspect at 1e-3
-# and moved, mc at 1e-3 and 1e3.
+# Not registered with ctest: on cornell.gltf 4 of the 15 pairs fail today (32x32, 2 spp,
+# 1500 elements): mc moved (one pixel 0.52: float shadow rays at 1e4), exact and radiosity
+# at 1e-3 (6.2e-4 at 1500 elements), radiosity moved (0.025; exact moved 6.9e-3 is within
+# its average bound). Passes: aspect and bruteforce everywhere, mc at 1e-3 and 1e3, exact
+# and radiosity at 1e3.
 set -euo pipefail
 penumbra=$1 scene=$2 out=$3
 here=$(cd "$(dirname "$0")" && pwd)
