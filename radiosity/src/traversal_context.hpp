@@ -28,6 +28,10 @@ struct Context {
   std::vector<std::array<int, 2>> light_vertex_edges;          // flattened σ vertex → its two edges
   std::vector<std::array<Vec2, 2>> light_edges;                // flattened σ edge → its end points
   std::vector<Vec2> probes;                                    // points of σ for the global check
+  /// Per mesh vertex: its faces fall into several fans joined by its edges (solids sharing
+  /// a corner, an edge crossing another's): one curve of it stands for several events at
+  /// once, one per fan.
+  std::vector<char> several_fans;
 
   Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
     scale = std::sqrt(std::max(L.area, 1e-300));
@@ -65,6 +69,26 @@ struct Context {
           if (face_occludes[f])
             edge_inward[it->second].push_back({f, cross(F.normal, mesh.vertices[b] - mesh.vertices[a])});
         }
+    }
+    several_fans.assign(mesh.vertices.size(), 0);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      // Union-find over the faces at v, joined across each edge at v.
+      std::vector<int> faces;
+      for (int e : vertex_edges[v]) faces.insert(faces.end(), mesh.edges[e].faces.begin(), mesh.edges[e].faces.end());
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      if (faces.size() < 2) continue;
+      std::vector<int> parent(faces.size());
+      for (size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
+      auto index = [&](int f) { return int(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin()); };
+      auto root = [&](int i) { while (parent[i] != i) i = parent[i] = parent[parent[i]]; return i; };
+      for (int e : vertex_edges[v]) {
+        const auto& fs = mesh.edges[e].faces;
+        for (size_t k = 1; k < fs.size(); ++k) parent[root(index(fs[k]))] = root(index(fs[0]));
+      }
+      int fans = 0;
+      for (size_t i = 0; i < parent.size(); ++i) fans += root(int(i)) == int(i);
+      several_fans[v] = fans > 1;
     }
     int base = 0;
     for (const auto& loop : L.loops_2d) {
@@ -104,6 +128,29 @@ struct Context {
         if (L.contains(p)) probes.push_back(p);
       }
     }
+  }
+
+  /// Whether crossing curve c can make several changes at once: it passes through a vertex
+  /// where several fans meet, or it is an EEE curve two of whose scene edges lie in one plane (edges of two
+  /// solids sharing part of a face: every line meeting both passes through their lines'
+  /// meet, so the curve is where four lines become concurrent).
+  bool several_events(const Curve& c) const {
+    std::vector<int> edges;
+    for (int i = 0; i < c.generator_count; ++i) {
+      const Feature& ft = c.generators[i];
+      if (ft.type == Feature::Type::scene_vertex && ft.id >= 0 && several_fans[ft.id]) return true;
+      if (ft.type == Feature::Type::scene_edge && ft.id >= 0) edges.push_back(ft.id);
+    }
+    if (c.kind != SurfaceKind::eee_light_edge && c.kind != SurfaceKind::eee_scene) return false;
+    for (size_t i = 0; i < edges.size(); ++i)
+      for (size_t j = i + 1; j < edges.size(); ++j) {
+        const Edge &a = mesh.edges[edges[i]], &b = mesh.edges[edges[j]];
+        const Vec3 p = mesh.vertices[a.v0], da = mesh.vertices[a.v1] - p, db = mesh.vertices[b.v1] - mesh.vertices[b.v0];
+        const Vec3 w = mesh.vertices[b.v0] - p;
+        // Coplanar: the volume they span is a rounding of the edges' lengths.
+        if (std::fabs(dot(cross(da, db), w)) <= 1e-12 * length(da) * length(db) * std::max(length(w), diag)) return true;
+      }
+    return false;
   }
 
   /// The generators a curve's features can bring into or take out of a structure.
