@@ -1,8 +1,8 @@
 # Unit and property tests (GoogleTest) and image regressions (idiff), run by ctest.
 #
 # Labels: `ctest -L fast` runs every case that took under 12 s while five builds shared this
-# 2-core machine (191 cases, 302 s of test time there, so well under 2 minutes on 2 quiet
-# cores); `ctest -L slow` runs the scale and end-to-end cases (the whole committed scene
+# 2-core machine (244 cases: `ctest -L fast -j2` took 234 s there at load 10, 468 s of test
+# time; on 2 quiet cores it has not been timed since these were added); `ctest -L slow` runs the scale and end-to-end cases (the whole committed scene
 # set, skew_bars, random boxes, renders through the CLI, the viewer). Timeouts: 60 s for a
 # fast case, about twice its measured time (under that load) for a slow one.
 include(GoogleTest)
