@@ -7,9 +7,7 @@
 set -euo pipefail
 png=$1
 shift
-if ! command -v gnuplot >/dev/null; then
-  if [ "$(id -u)" = 0 ]; then apt-get install -y -q gnuplot-nox >/dev/null; else sudo apt-get install -y -q gnuplot-nox >/dev/null; fi
-fi
+source "$(dirname "$0")/ensure_gnuplot.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cat "$@" | awk -F, 'NR == 1 || $1 != "scene"' > "$tmp/all.csv"

@@ -5,9 +5,7 @@
 # usage: tools/plot_speed_error.sh speed_error.csv OUT.png
 set -euo pipefail
 csv=${1:-speed_error.csv} png=${2:-speed_error.png}
-if ! command -v gnuplot >/dev/null; then
-  if [ "$(id -u)" = 0 ]; then apt-get install -y -q gnuplot-nox >/dev/null; else sudo apt-get install -y -q gnuplot-nox >/dev/null; fi
-fi
+source "$(dirname "$0")/ensure_gnuplot.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scenes=$(tail -n +2 "$csv" | cut -d, -f1 | awk '!seen[$0]++')

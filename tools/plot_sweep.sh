@@ -5,9 +5,7 @@
 # usage: tools/plot_sweep.sh runs.csv OUT.png
 set -euo pipefail
 csv=${1:-sweep.csv} png=${2:-sweep.png}
-if ! command -v gnuplot >/dev/null; then
-  if [ "$(id -u)" = 0 ]; then apt-get install -y -q gnuplot-nox >/dev/null; else sudo apt-get install -y -q gnuplot-nox >/dev/null; fi
-fi
+source "$(dirname "$0")/ensure_gnuplot.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 plots=()

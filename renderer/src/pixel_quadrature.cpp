@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace penumbra {
 
@@ -11,28 +12,25 @@ void gauss_legendre_01(int k, std::vector<double>& nodes, std::vector<double>& w
   weights.assign(k, 0);
   // Newton's iteration on the Legendre polynomial P_k from the Chebyshev guesses; P_k and
   // its derivative by the three-term recurrence.
-  for (int i = 0; i < k; ++i) {
-    double x = std::cos(std::numbers::pi * (i + 0.75) / (k + 0.5)), dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = x;
-      for (int n = 2; n <= k; ++n) {
-        const double p2 = ((2 * n - 1) * x * p1 - (n - 1) * p0) / n;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = k * (x * p1 - p0) / (x * x - 1);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    // Recompute the derivative at the converged root for the weight 2 / ((1 − x²) P'²).
+  const auto legendre = [k](double x) {
     double p0 = 1, p1 = x;
     for (int n = 2; n <= k; ++n) {
       const double p2 = ((2 * n - 1) * x * p1 - (n - 1) * p0) / n;
       p0 = p1;
       p1 = p2;
     }
-    dp = k * (x * p1 - p0) / (x * x - 1);
+    return std::pair{p1, k * (x * p1 - p0) / (x * x - 1)};
+  };
+  for (int i = 0; i < k; ++i) {
+    double x = std::cos(std::numbers::pi * (i + 0.75) / (k + 0.5));
+    for (int it = 0; it < 100; ++it) {
+      const auto [p, dp] = legendre(x);
+      const double dx = p / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-16) break;
+    }
+    // The derivative at the converged root, for the weight 2 / ((1 − x²) P'²).
+    const double dp = legendre(x).second;
     nodes[i] = 0.5 * (1 - x);                          // ascending on [0, 1]
     weights[i] = 0.5 * 2 / ((1 - x * x) * dp * dp);
   }
