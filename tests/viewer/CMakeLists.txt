@@ -43,7 +43,7 @@ set(screenshot_cases
   ViewerCli.WithoutADisplayExitsOneWithAClearMessage
   ViewerCli.BadInputExitsWithTheToolsCodes
   ViewerWindow.OpensDrawsAndClosesCleanly
-  ViewerCache.SecondRunIsFasterAndIdenticalAndAChangedSceneRecomputes)
+  ViewerCache.SecondRunLoadsTheCacheAndIsIdenticalAndAChangedSceneRecomputes)
 foreach(case IN LISTS screenshot_cases)
   if(XVFB_RUN)
     add_test(NAME viewer.${case}

@@ -47,17 +47,14 @@ std::string slurp(const fs::path& p) {
 struct CommandResult {
   int code = -1;
   std::string out, err;
-  double seconds = 0;
 };
 
 // Runs `penumbra ARGS` in `dir` (with `prefix`, e.g. "env -u DISPLAY", before it).
 CommandResult penumbra_cmd(const fs::path& dir, const std::string& args, const std::string& prefix = "") {
   const std::string cmd = "cd '" + dir.string() + "' && " + prefix + " '" PENUMBRA_EXE "' " + args +
                           " > stdout.txt 2> stderr.txt";
-  const auto t0 = std::chrono::steady_clock::now();
   const int status = std::system(cmd.c_str());
   CommandResult r;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(dir / "stdout.txt");
   r.err = slurp(dir / "stderr.txt");
@@ -563,9 +560,9 @@ TEST(ViewerWindow, OpensDrawsAndClosesCleanly) {
   EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
 }
 
-// 4. The lit mesh cache: reused when it matches (faster, same image), recomputed when the
-// scene file changes.
-TEST(ViewerCache, SecondRunIsFasterAndIdenticalAndAChangedSceneRecomputes) {
+// 4. The lit mesh cache: reused when it matches (loaded, not recomputed; same image),
+// recomputed when the scene file changes.
+TEST(ViewerCache, SecondRunLoadsTheCacheAndIsIdenticalAndAChangedSceneRecomputes) {
   const fs::path dir = workdir("cache");
   fs::copy_file(kCornell, dir / "scene.gltf");
   const std::string args = "view scene.gltf --size 128x128 --cache lit.cache --screenshot ";
@@ -573,12 +570,16 @@ TEST(ViewerCache, SecondRunIsFasterAndIdenticalAndAChangedSceneRecomputes) {
   ASSERT_EQ(first.code, 0) << first.err;
   ASSERT_TRUE(fs::exists(dir / "lit.cache"));
   EXPECT_NE(first.err.find("wrote cache"), std::string::npos) << first.err;
+  const auto cache_written = fs::last_write_time(dir / "lit.cache");
   const CommandResult second = penumbra_cmd(dir, args + "second.png");
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.err.find("from cache"), std::string::npos) << second.err;
-  std::printf("first run %.3f s (computes the lit mesh), second run %.3f s (from the cache)\n", first.seconds,
-              second.seconds);
-  EXPECT_LT(second.seconds, first.seconds);
+  // What makes the second run cheap: the lit mesh is read, not computed (no "lit mesh:"
+  // report of a computation) and the cache is not rewritten.
+  EXPECT_NE(first.err.find("penumbra: view: lit mesh: "), std::string::npos) << first.err;
+  EXPECT_EQ(second.err.find("penumbra: view: lit mesh: "), std::string::npos) << second.err;
+  EXPECT_EQ(second.err.find("wrote cache"), std::string::npos) << second.err;
+  EXPECT_EQ(fs::last_write_time(dir / "lit.cache"), cache_written);
   const Png p1 = read_png(dir / "first.png"), p2 = read_png(dir / "second.png");
   EXPECT_EQ(p1.rgb, p2.rgb) << "the cached lit mesh draws another image";
 
