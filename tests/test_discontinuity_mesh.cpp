@@ -6,7 +6,6 @@
 // count. Plus hand-made degenerate curves on a unit square.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -431,21 +430,8 @@ TEST(DiscontinuityMesh, LocatorFindsContainingElement) {
         bad += length(q - p) > 1e-9 * diag || std::min({b[0], b[1], b[2]}) < -1e-9;
       }
     EXPECT_EQ(bad, 0) << l.name;
+    // The locator's cost per query: `bench_aspect --locate` (never timed in tests).
     if (l.name == "cornell.gltf") {
-      std::vector<std::pair<int, Vec3>> pts;
-      for (int s = 0; s < 200000; ++s) {
-        const int f = int(rng() % mesh.faces.size());
-        pts.push_back({f, random_point(mesh, f, rng)});
-      }
-      const auto t0 = std::chrono::steady_clock::now();
-      long long sum = 0;
-      for (const auto& [f, p] : pts) {
-        std::array<double, 3> b;
-        sum += loc.locate(f, p, b);
-      }
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("cornell: locate %.0f ns per point (%zu elements; checksum %lld)\n", 1e9 * s / double(pts.size()),
-                  dm.elements.size(), sum);
       // Shape: the smallest angle of each element.
       int below10 = 0, below20 = 0;
       for (const MeshElement& el : dm.elements) {

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -468,31 +467,13 @@ TEST(PathTracerThreads, ParallelCallsMatchSerial) {
   }
 }
 
-// Measures paths per second on one core, and the indirect light at floor and wall points
-// (irradiance with full paths against direct only): GI must add light everywhere.
-TEST(PathTracerCornell, ThroughputAndGlobalIlluminationContribution) {
+// The indirect light at floor and wall points (irradiance with full paths against direct
+// only): GI must add light everywhere. (The path tracer's speed: `bench_gi`, method mc.)
+TEST(PathTracerCornell, GlobalIlluminationContribution) {
   const Scene scene = load_gltf(kCornell);
   const RayTracer tracer(scene.mesh);
   const PathTracer pt(scene, tracer);
-  const PinholeCamera camera(scene.camera, 256, 256);
   Pcg32 rng(21);
-  for (int bounces : {-1, 0}) {
-    PathParams params;
-    params.max_bounces = bounces;
-    PathStats stats;
-    const int paths = 40000;
-    const auto t0 = std::chrono::steady_clock::now();
-    Rgb sum;
-    for (int i = 0; i < paths; ++i)
-      sum += pt.radiance(camera.position(), camera.direction(256 * rng.uniform(), 256 * rng.uniform()), params, rng,
-                         &stats);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  cornell (%s): %.0f paths/s on one core (%.2f vertices/path, %.0f rays + shadow rays/s), mean L %.4f\n",
-                to_string(params).c_str(), paths / secs, double(stats.vertices) / paths,
-                (stats.rays + stats.shadow_rays) / secs, (1.0 / paths) * sum.r);
-    if (bounces < 0) RecordProperty("paths_per_second", std::to_string(paths / secs));
-  }
-
   // Probe points: rays from above the short block towards floor, walls and ceiling points.
   struct Probe { const char* name; Vec3 target; };
   const Vec3 from{0.15, 0.45, 0.15};

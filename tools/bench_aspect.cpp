@@ -3,13 +3,15 @@
 // of a direct-irradiance query through the graph against the brute-force oracle and
 // Monte Carlo. Prints a table; never asserted in tests. With --traversal, instead: the
 // Gigus–Canny–Seidel retrieval of the region structures (radiosity/backprojection_traversal.hpp),
-// its time, fallbacks and storage split, per light 0.
+// its time, fallbacks and storage split, per light 0. With --locate, instead: the
+// discontinuity mesh's point locator (radiosity/discontinuity_mesh.hpp), ns per query.
 // `bench_aspect --help` lists the options.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,12 +26,15 @@
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/aspect/structure.hpp"
+#include "penumbra/radiosity/aspect_irradiance.hpp"
 #include "penumbra/radiosity/backprojection_traversal.hpp"
+#include "penumbra/radiosity/discontinuity_mesh.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
+#include "penumbra/renderer/surface_points.hpp"
 #include "penumbra/aspect/seconds_since.hpp"
 
 using namespace penumbra;
@@ -127,13 +132,51 @@ void bench_traversal(const std::string& name, const Scene& scene) {
   std::fflush(stdout);
 }
 
+// The discontinuity mesh of every light's curves (light: the luminance of the aspect
+// irradiance, at most 6000 elements, as tests/test_discontinuity_mesh.cpp builds it) and
+// the cost of MeshLocator::locate at `queries` random surface points, on one core.
+void bench_locate(const std::string& name, const Scene& scene, int queries) {
+  const AspectIrradiance aspect(scene.mesh, scene.lights);
+  std::vector<Curve> curves;
+  for (size_t k = 0; k < aspect.light_count(); ++k) {
+    const auto& c = aspect.graph(k).curves();
+    curves.insert(curves.end(), c.begin(), c.end());
+  }
+  MeshParams params;
+  params.max_elements = 6000;
+  const auto light = [&](int face, Vec3 p) {
+    const Rgb e = aspect.irradiance(p, scene.mesh.faces[face].normal, face);
+    return 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b;
+  };
+  const DiscontinuityMesh dm = build_discontinuity_mesh(scene.mesh, curves, light, params);
+  const MeshLocator loc(scene.mesh, dm);
+  SurfaceSampling sampling;
+  sampling.skip_lights = false;
+  sampling.back_sides = false;
+  const std::vector<SurfacePoint> pts = random_surface_points(scene, queries, 11, sampling);
+  const auto t0 = Clock::now();
+  long long sum = 0;  // keeps the loop from being optimised away; printed
+  size_t missed = 0;
+  for (const SurfacePoint& s : pts) {
+    std::array<double, 3> b;
+    const int e = loc.locate(s.face, s.p, b);
+    sum += e;
+    missed += e < 0;
+  }
+  const double ns = 1e9 * seconds_since(t0) / double(std::max<size_t>(pts.size(), 1));
+  std::printf("%-28s %6zu %7zu %7zu %8.0f %6zu %14lld\n", name.c_str(), curves.size(), dm.elements.size(), pts.size(), ns,
+              missed, sum);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string root = ".";
   std::vector<int> boxes = {10, 20, 40, 80, 160};
-  int queries = 2000;
+  int queries = 0;  // 0: the mode's default
   bool traversal = false;
+  bool locate = false;
   std::vector<std::string> only;  // committed scenes to run (relative to scenes/); empty: all
   CLI::App app("Prints the σ-aspect graph's counts, stage times, memory and query costs for every scene in\n"
                 "REPO_ROOT/scenes and scenes/hard and for random-box scenes. --traversal: the region\n"
@@ -143,11 +186,12 @@ int main(int argc, char** argv) {
   app.add_option("--boxes", boxes, "random-box scenes of these sizes (default 10,20,40,80,160)")
       ->delimiter(',')
       ->type_name("N,N,...");
-  app.add_option("--queries", queries, "query points per scene (default 2000)")->type_name("N")->check(CLI::PositiveNumber);
+  app.add_option("--queries", queries, "query points per scene (default 2000; --locate 200000)")->type_name("N")->check(CLI::PositiveNumber);
   app.add_option("--scenes", only, "only these committed scenes, relative to scenes/ (e.g.\nskew_bars.gltf,hard/x.gltf), or none")
       ->delimiter(',')
       ->type_name("A,B,...");
   app.add_flag("--traversal", traversal, "the region structures' retrieval by traversal instead");
+  app.add_flag("--locate", locate, "the discontinuity mesh's point locator instead (ns per query; --queries\npoints, default 200000)");
   if (const auto code = parse_command_line(app, argc, argv)) return *code;
   if (!fs::is_directory(fs::path(root) / "scenes")) {
     std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
@@ -161,6 +205,16 @@ int main(int argc, char** argv) {
         if (only.empty() || std::find(only.begin(), only.end(), rel) != only.end()) scenes.push_back(e.path().string());
       }
   std::sort(scenes.begin(), scenes.end());
+  if (locate) {
+    if (queries == 0) queries = 200000;
+    std::printf("Discontinuity mesh point location (MeshLocator::locate), one core: the mesh of every light's curves\n"
+                "(at most 6000 elements), random points on every face; ns per query; missed = no element found.\n\n");
+    std::printf("%-28s %6s %7s %7s %8s %6s %14s\n", "scene", "curves", "elems", "points", "ns", "missed", "checksum");
+    for (const auto& path : scenes) bench_locate(fs::relative(path, root).string(), load_gltf(path), queries);
+    for (int n : boxes) bench_locate("random boxes " + std::to_string(n), random_boxes(n, 42 + n), queries);
+    return 0;
+  }
+  if (queries == 0) queries = 2000;
   if (traversal) {
     std::printf("Region structures by traversal, light 0, %d cores. s = the walk and the tree, cpu s = its CPU time\n"
                 "over all threads, oracle s = the oracle's part (summed over threads); bytes per region: intervals, tree nodes, feature table, preorder index,\n"
