@@ -12,7 +12,6 @@
 // e.g. the full set: PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -46,18 +45,15 @@ TEST(RandomCrowd, GraphEqualsBruteForceOutsideTheChordBand) {
   double worst = 0;
   for (int n : sizes_from_env())
     for (int seed = 1; seed <= seeds_from_env(); ++seed) {
-      const auto t0 = std::chrono::steady_clock::now();
       const Scene scene = random_crowd(n, uint64_t(seed));
       const AspectIrradiance graph(scene.mesh, scene.lights);
-      const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::vector<CheckPoint> points;
       for (const auto& sp : penumbra::testing::random_points(scene, 1000, uint64_t(seed) * 7919 + n, true, 0.0))
         points.push_back({sp.p, sp.face});
       const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, points, 1e-9);
-      const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("crowd %3d seed %2d: %zu faces, %zu regions, %zu points, %zu in band, %zu wrong, worst %.3g, graph %.1f s, total %.1f s\n",
+      std::printf("crowd %3d seed %2d: %zu faces, %zu regions, %zu points, %zu in band, %zu wrong, worst %.3g\n",
                   n, seed, scene.mesh.faces.size(), graph.graph(0).regions().size(), c.points, c.in_band, c.over,
-                  c.worst, graph_s, total_s);
+                  c.worst);
       std::fflush(stdout);
       EXPECT_EQ(c.over, 0u) << "crowd " << n << " seed " << seed << ": worst " << c.worst << " at point "
                             << c.worst_point << " (" << points[c.worst_point].p.x << ", " << points[c.worst_point].p.y

@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -29,16 +28,12 @@ namespace {
 const std::string kScenes = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/";
 
 double luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 struct Comparison {
   int compared = 0, within = 0;  ///< points, and of them within 3σ
   double bias = 0;               ///< Σ (solve − reference) / Σ reference
   double mean_sigma = 0;         ///< mean σ / reference
   double mean_error = 0;         ///< mean |solve − reference| / reference
-  double seconds_solve = 0, seconds_reference = 0;
 };
 
 // The global illumination with `p` against the reference at 500 points, `bounces` indirect
@@ -50,9 +45,7 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
   p.progress = false;
   p.solve.bounces = bounces;
   Comparison c;
-  auto t0 = std::chrono::steady_clock::now();
   const GlobalIllumination gi(scene, tracer, direct, p);
-  c.seconds_solve = seconds_since(t0);
 
   const auto points = random_points(scene, 500, 23, true, 1e-3);
   const PathTracer pt(scene, tracer);
@@ -64,7 +57,6 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
     bool used = false;
   };
   std::vector<Result> r(points.size());
-  t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
     const auto& q = points[i];
     const Face& face = scene.mesh.faces[q.face];
@@ -74,7 +66,6 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
     const RgbEstimate est = pt.indirect_irradiance(q.p, q.n, q.face, path, 16, 64, rng);
     r[i] = {luminance(gi.indirect(q.face, q.p)), luminance(est.value), luminance(est.sigma), true};
   });
-  c.seconds_reference = seconds_since(t0);
   double sum_solve = 0, sum_reference = 0;
   for (size_t i = 0; i < r.size(); ++i) {
     if (!r[i].used || !(r[i].reference > 0)) continue;  // under a block: nothing arrives
@@ -94,10 +85,10 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
   c.mean_sigma /= std::max(c.compared, 1);
   c.mean_error /= std::max(c.compared, 1);
   std::printf("%s, %zu elements, bounces %d: %d points, within 3 sigma %d (%.1f%%), mean sigma %.2f%%, "
-              "mean |error| %.2f%%, bias %+.3f%% (its sigma ~%.3f%%); solve %.1f s, reference %.1f s\n",
+              "mean |error| %.2f%%, bias %+.3f%% (its sigma ~%.3f%%)\n",
               to_string(p.solve.solver), gi.mesh().elements.size(), bounces, c.compared, c.within,
               100.0 * c.within / c.compared, 100 * c.mean_sigma, 100 * c.mean_error, 100 * c.bias,
-              100 * c.mean_sigma / std::sqrt(std::max(c.compared, 1)), c.seconds_solve, c.seconds_reference);
+              100 * c.mean_sigma / std::sqrt(std::max(c.compared, 1)));
   return c;
 }
 
