@@ -25,8 +25,8 @@ struct LightPolygon {
   double height(Vec3 x) const { return dot(normal, x - origin); }
   Vec2 to_2d(Vec3 x) const { Vec3 d = x - origin; return {dot(d, u), dot(d, v)}; }
   Vec3 to_3d(Vec2 q) const { return origin + q.x * u + q.y * v; }
-  /// Whether a point of σ's plane frame lies inside σ (even-odd over all loops, so holes
-  /// are outside).
+  /// Whether a point of σ's plane frame lies inside σ (non-zero winding over all loops:
+  /// the outer loop runs counter-clockwise and holes clockwise, so holes are outside).
   bool contains(Vec2 q) const;
 };
 
