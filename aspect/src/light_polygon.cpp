@@ -18,6 +18,7 @@ LightPolygon make_light_polygon(const Polyhedra& mesh, int face) {
   const Vec3 helper = std::fabs(L.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   L.u = normalize(cross(helper, L.normal));
   L.v = cross(L.normal, L.u);
+  L.n = L.normal;
   std::vector<CGAL::Epick::Point_2> pts;
   for (const auto& loop : f.loops) {
     std::vector<Vec3> l3;
