@@ -232,11 +232,13 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           // one change may fit at the sample while the true one is two (the new ring can
           // miss every probe): the two-step candidates are found too, and the true
           // visibility decides between them.
-          bool fans = false;
-          for (const auto& [nb, k] : sources)
-            for (int c : crossings[k].curves)
-              if (c >= 0 && c < int(curves.size())) fans |= C.several_events(curves[c]);
-          const bool first_winner = accepted == 1 && fans;
+          auto crosses_several_events = [&] {
+            for (const auto& [nb, k] : sources)
+              for (int c : crossings[k].curves)
+                if (c >= 0 && c < int(curves.size()) && C.several_events(curves[c])) return true;
+            return false;
+          };
+          const bool first_winner = accepted == 1 && crosses_several_events();
           const Structure first = first_winner ? winner : Structure{};
           const int first_source = winner_source;
           if (accepted == 0 || first_winner) {

@@ -175,12 +175,13 @@ std::vector<Rgb> element_direct_means(const Polyhedra& polyhedra, const Disconti
   return out;
 }
 
+Vec3 element_centroid(const DiscontinuityMesh& mesh, const MeshElement& e) {
+  return (1.0 / 3) * (mesh.nodes[e.nodes[0]].position + mesh.nodes[e.nodes[1]].position + mesh.nodes[e.nodes[2]].position);
+}
+
 std::vector<Vec3> element_centroids(const DiscontinuityMesh& mesh) {
   std::vector<Vec3> c(mesh.elements.size());
-  for (size_t e = 0; e < c.size(); ++e) {
-    const auto& nd = mesh.elements[e].nodes;
-    c[e] = (1.0 / 3) * (mesh.nodes[nd[0]].position + mesh.nodes[nd[1]].position + mesh.nodes[nd[2]].position);
-  }
+  for (size_t e = 0; e < c.size(); ++e) c[e] = element_centroid(mesh, mesh.elements[e]);
   return c;
 }
 
@@ -188,8 +189,7 @@ std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   std::vector<Vec3> points(mesh.nodes.size());
   std::vector<char> done(mesh.nodes.size(), 0);
   for (const MeshElement& e : mesh.elements) {
-    const Vec3 centroid = (1.0 / 3) * (mesh.nodes[e.nodes[0]].position + mesh.nodes[e.nodes[1]].position +
-                                       mesh.nodes[e.nodes[2]].position);
+    const Vec3 centroid = element_centroid(mesh, e);
     for (int v : e.nodes) {
       if (done[v]) continue;
       done[v] = 1;

@@ -170,8 +170,7 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
     auto lum = [](Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; };
     tbb::parallel_for(size_t(0), mesh_.elements.size(), [&](size_t e) {
       const MeshElement& el = mesh_.elements[e];
-      const Vec3 c = (1.0 / 3) * (mesh_.nodes[el.nodes[0]].position + mesh_.nodes[el.nodes[1]].position +
-                                  mesh_.nodes[el.nodes[2]].position);
+      const Vec3 c = element_centroid(mesh_, el);
       const std::array<double, 3> third{1.0 / 3, 1.0 / 3, 1.0 / 3};
       const double interpolated = lum(RadiositySolution::interpolate(solution_.indirect, el, third));
       const double gathered = lum(gather_at(*hierarchical_, mesh_, int(e), c, scene.mesh.faces[el.face].normal));
@@ -220,7 +219,7 @@ Rgb GlobalIllumination::radiosity(int face, Vec3 p) const {
   Rgb out = RadiositySolution::interpolate(solution_.radiosity, el, b);
   if (!solution_.centroid_indirect.empty()) {  // B's indirect part takes the bubble too
     const Rgb rho = element_reflectance_.empty() ? face_reflectance_[face] : element_reflectance_[e];
-    out += rho * (solution_.indirect_at(el, size_t(e), b) + (-1.0) * RadiositySolution::interpolate(solution_.indirect, el, b));
+    out += rho * solution_.indirect_bubble(el, size_t(e), b);
   }
   return out;
 }

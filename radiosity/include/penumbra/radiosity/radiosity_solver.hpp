@@ -102,11 +102,13 @@ struct RadiositySolution {
   /// sign (tests/test_indirect_reference.cpp measures it).
   Rgb indirect_at(const MeshElement& e, size_t k, const std::array<double, 3>& b) const {
     Rgb out = interpolate(indirect, e, b);
-    if (!centroid_indirect.empty()) {
-      const Rgb mean = (1.0 / 3) * (indirect[e.nodes[0]] + indirect[e.nodes[1]] + indirect[e.nodes[2]]);
-      out += (27 * b[0] * b[1] * b[2]) * (centroid_indirect[k] + (-1.0) * mean);
-    }
+    if (!centroid_indirect.empty()) out += indirect_bubble(e, k, b);
     return out;
+  }
+  /// The bubble term of indirect_at alone (zero when no centroid values were gathered).
+  Rgb indirect_bubble(const MeshElement& e, size_t k, const std::array<double, 3>& b) const {
+    if (centroid_indirect.empty()) return {};
+    return (27 * b[0] * b[1] * b[2]) * (centroid_indirect[k] + (-1.0) * node_mean(indirect, e));
   }
   /// The element's mean of E_i — what it sends on (R̄) and what enters the power balance:
   /// ¼ × the nodes' mean + ¾ × the centroid's value, the triangle rule exact for quadratics
@@ -115,8 +117,12 @@ struct RadiositySolution {
   /// at 500 points −0.69% with it, −0.24% with the interpolant's own mean 0.55/0.45,
   /// −0.05% with this rule).
   Rgb indirect_mean(const MeshElement& e, size_t k) const {
-    const Rgb nodes = (1.0 / 3) * (indirect[e.nodes[0]] + indirect[e.nodes[1]] + indirect[e.nodes[2]]);
+    const Rgb nodes = node_mean(indirect, e);
     return centroid_indirect.empty() ? nodes : 0.25 * nodes + 0.75 * centroid_indirect[k];
+  }
+  /// A per-node quantity's mean over an element's three nodes.
+  static Rgb node_mean(const std::vector<Rgb>& values, const MeshElement& e) {
+    return (1.0 / 3) * (values[e.nodes[0]] + values[e.nodes[1]] + values[e.nodes[2]]);
   }
 
   /// A per-node quantity interpolated linearly at barycentric coordinates in an element.
@@ -140,6 +146,8 @@ void finish_element_means(const std::vector<SurfaceMaterial>& materials, const D
                           const std::vector<Rgb>& direct_mean, const std::vector<Rgb>& element_reflectance,
                           RadiositySolution& sol);
 
+/// The centroid of one element.
+Vec3 element_centroid(const DiscontinuityMesh& mesh, const MeshElement& e);
 /// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
 /// the way) towards the centroid of one of its elements. On a face's boundary the limit
 /// from inside differs from the value on the boundary line (a point on the line where a
