@@ -151,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                          ::testing::Values(std::tuple{10, 1, 0}, std::tuple{10, 2, 0}, std::tuple{10, 3, 0},
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 2}, std::tuple{40, 3, 2},
-                                           std::tuple{80, 1, 13}));
+                                           std::tuple{80, 1, 10}));
 
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).
@@ -170,7 +170,7 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
-                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 2}));
+                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 0}));
 
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.

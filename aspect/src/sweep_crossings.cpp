@@ -51,7 +51,8 @@ std::vector<std::vector<double>> SweepEnumerator::Impl::crossings(const std::vec
         for (double t : roots) {
           const Vec3 x = P + t * D;
           const Vec3 d = cross(n(A, x), n(B, x));
-          if (length(d) > 0 && plausible(x, d, A) && plausible(x, d, B) && plausible(x, d, C) && lands_on_sigma(x, d))
+          if (length(d) > 0 && plausible(x, d, A) && plausible(x, d, B) && plausible(x, d, C) && lands_on_sigma(x, d) &&
+              !blocked(x, d))
             out[e].push_back(t);
         }
         continue;
@@ -67,6 +68,35 @@ std::vector<std::vector<double>> SweepEnumerator::Impl::crossings(const std::vec
     }
   });
   return out;
+}
+
+bool SweepEnumerator::Impl::blocked(Vec3 x, Vec3 d) const {
+  const double nd = dot(L_.normal, d);
+  if (nd == 0) return false;
+  const Vec3 y = x - (L_.height(x) / nd) * d;  // where the line lands on σ's plane
+  const Vec3 s = y - x;
+  Box3 box;
+  box.extend(x);
+  box.extend(y);
+  const double margin = 1e-7;  // barycentric and along the segment: touching is not blocking
+  for (const Face& f : mesh_.faces) {
+    if (!f.bounds.overlaps(box)) continue;
+    for (const auto& tri : f.triangles) {
+      const Vec3 a = mesh_.vertices[tri[0]], b = mesh_.vertices[tri[1]], c = mesh_.vertices[tri[2]];
+      const Vec3 e1 = b - a, e2 = c - a, p = cross(s, e2);
+      const double det = dot(e1, p);
+      if (!(std::fabs(det) > 1e-9 * length(s) * length(e1) * length(e2))) continue;  // grazing
+      const Vec3 q = x - a;
+      const double u = dot(q, p) / det;
+      if (!(u > margin && u < 1 - margin)) continue;
+      const Vec3 r = cross(q, e1);
+      const double v = dot(s, r) / det;
+      if (!(v > margin && u + v < 1 - margin)) continue;
+      const double k = dot(e2, r) / det;
+      if (k > margin && k < 1 - margin) return true;
+    }
+  }
+  return false;
 }
 
 void SweepEnumerator::Impl::extend_by(Box3& box, const Feature& f) const {
@@ -107,7 +137,7 @@ bool SweepEnumerator::Impl::fan_line_plausible(const Curve& c, Vec3 x) const {
   if (!(L_.height(pivot) < L_.height(x))) return false;
   for (const Line3& l : edges)
     if (!plausible(x, d, l)) return false;
-  return lands_on_sigma(x, d);
+  return lands_on_sigma(x, d) && !blocked(x, d);
 }
 
 bool SweepEnumerator::Impl::fan_plane(const Curve& c, Vec3& m, Vec3& w) const {

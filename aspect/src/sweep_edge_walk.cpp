@@ -172,7 +172,57 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
   return out;
 }
 
-void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found,
+std::vector<double> SweepEnumerator::Impl::parallel_planes(Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi,
+                                                          SweepStats& st) const {
+  std::vector<double> out;
+  const Vec3 D = Q - P;
+  const std::vector<Line3>& lines = shaft.lines;
+  const size_t scene = shaft.line_edges.size();  // lines[k] for k >= scene are σ's edges
+  std::vector<double> len(lines.size());
+  for (size_t i = 0; i < lines.size(); ++i) len[i] = length(lines[i].d);
+  for (size_t i = 0; i < lines.size(); ++i)
+    for (size_t j = i + 1; j < lines.size(); ++j) {
+      if (i >= scene) break;  // two σ edges: σ's own plane
+      const Line3 &A = lines[i], &B = lines[j];
+      if (length(cross(A.d, B.d)) > 1e-9 * len[i] * len[j]) continue;
+      ++st.roots;
+      const Vec3 m = cross(A.d, B.p - A.p);  // the plane of both
+      if (!(length(m) > 1e-9 * len[i] * length(B.p - A.p))) continue;  // collinear
+      const double den = dot(m, D);
+      if (den == 0) continue;
+      const double t = dot(m, A.p - P) / den;
+      if (!(t > lo && t <= hi)) continue;
+      const Vec3 x = P + t * D;
+      // The lines through x meeting a segment's part below x reach σ's plane along one
+      // line, the plane's trace; both segments' images on it must overlap.
+      const Vec3 trace = cross(m, L_.normal);
+      if (!(length(trace) > 1e-9 * length(m))) continue;  // the plane parallel to σ's
+      const double hx = L_.height(x);
+      auto image = [&](const Line3& l, double& a0, double& a1) {
+        Vec3 p0 = l.p, p1 = l.p + l.d;
+        double h0 = L_.height(p0), h1 = L_.height(p1);
+        const double top = hx - 1e-6 * hx;  // an end level with x goes far out
+        if (h0 >= top && h1 >= top) return false;
+        if (h0 > top) { p0 = p0 + ((h0 - top) / (h0 - h1)) * (p1 - p0); h0 = top; }
+        if (h1 > top) { p1 = p1 + ((h1 - top) / (h1 - h0)) * (p0 - p1); h1 = top; }
+        a0 = dot(trace, x + (hx / (hx - h0)) * (p0 - x));
+        a1 = dot(trace, x + (hx / (hx - h1)) * (p1 - x));
+        if (a0 > a1) std::swap(a0, a1);
+        return true;
+      };
+      double a0, a1, b0, b1;
+      if (!image(A, a0, a1) || !image(B, b0, b1)) continue;
+      if (std::min(a1, b1) - std::max(a0, b0) < -1e-9 * length(trace) * sigma_size_) continue;
+      if (!silhouette(shaft.line_edges[i], x)) { ++st.culled_events; continue; }
+      if (j < scene && !silhouette(shaft.line_edges[j], x)) { ++st.culled_events; continue; }
+      out.push_back(t);
+    }
+  std::sort(out.begin(), out.end());
+  st.plane_events += long(out.size());
+  return out;
+}
+
+void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, SurfaceEnumeration& found,
                                       SweepStats& st) const {
   if (!generating_edge(e)) return;
   const Edge& E = mesh_.edges[e];
@@ -191,24 +241,36 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, 
   const std::vector<int> cand = shaft_edges(box, hq);
   st.shaft_edges += long(cand.size());
   const Shaft shaft = shaft_of(P, Q, cand);
+  // The cast surfaces' cuts and the parallel-line planes: events no B(x) shows.
+  std::vector<double> forced = parallel_planes(P, Q, shaft, t_lo, t_hi, st);
+  forced.insert(forced.end(), cuts.begin(), cuts.end());
+  std::sort(forced.begin(), forced.end());
   const double gap = 1e-12;  // events closer than this (in t ∈ [0, 1]) are one
   double opening = t_lo;     // the event the current segment starts at
   // The next event known before sampling. The first segment has no backprojection before
   // it to bound it, so its sample starts next to the edge's end.
   double closing = std::min(t_hi, t_lo + 1e-6 * (t_hi - t_lo));
-  auto& memo = segments_[e];
+  auto& memo = samples_[e];
+  // Is anything of `events` or `forced` in the open interval (from, to)?
+  auto any_in = [](const std::vector<double>& ts, double from, double to) {
+    return std::any_of(ts.begin(), ts.end(), [&](double t) { return t > from && t < to; });
+  };
   for (int segment = 0; segment < 100000; ++segment) {
-    // A segment walked in an earlier round with the same ends and no cut inside has the
-    // same sample, backprojection and own events: reuse them (its surfaces are known).
-    const auto cut_inside =
-        std::find_if(forced.begin(), forced.end(), [&](double t) { return t > opening + gap && t < closing; });
-    const auto known = memo.find({opening, closing});
+    // A sample of an earlier round inside this segment, with nothing between the opening
+    // and it, has this segment's backprojection: reuse its events (its surfaces are known).
     double ts = 0.5 * (opening + closing);
     std::vector<double> ev;
-    if (known != memo.end() && cut_inside == forced.end()) {
+    bool reused = false;
+    for (auto it = memo.upper_bound(opening + gap); it != memo.end() && it->first < closing; ++it)
+      if (it->second.lo <= opening + gap && !any_in(it->second.own_events, opening + gap, it->first) &&
+          !any_in(forced, opening + gap, it->first)) {
+        ts = it->first;
+        ev = it->second.own_events;
+        reused = true;
+        break;
+      }
+    if (reused) {
       ++st.reused_segments;
-      ts = known->second.sample;
-      ev = known->second.own_events;
     } else {
       // Sample the open segment (opening, closing); move the sample towards `opening`
       // while the backprojection found there has an event of its own before the sample.
@@ -218,20 +280,19 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& forced, 
       for (int k = 0; k < 60; ++k) {
         cycles = backprojection_at(P + ts * (Q - P), cand, st);
         own = events(P, Q, cycles, shaft, opening + gap, t_hi, st);
+        if (!any_in(own, opening + gap, ts) && !any_in(forced, opening + gap, ts)) { isolated = true; break; }
         ev = own;
         for (double t : forced)
           if (t > opening + gap && t <= t_hi) ev.push_back(t);
         std::sort(ev.begin(), ev.end());
-        const auto before = std::find_if(ev.begin(), ev.end(), [&](double t) { return t < ts; });
-        if (before == ev.end()) { isolated = true; break; }
+        const auto before = std::find_if(ev.begin(), ev.end(), [&](double t) { return t > opening + gap && t < ts; });
         ++st.refinements;
         ts = 0.5 * (opening + *before);
       }
       if (!isolated) ++st.unresolved;
       record(e, cycles, found);
-      memo[{opening, closing}] = {ts, std::move(own)};
-      ev.clear();
-      ev = memo[{opening, closing}].own_events;
+      ev = own;
+      memo[ts] = {opening + gap, std::move(own)};
     }
     for (double t : forced)
       if (t > opening + gap && t <= t_hi) ev.push_back(t);

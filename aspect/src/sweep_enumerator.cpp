@@ -14,7 +14,7 @@ namespace penumbra {
 void SweepStats::add(const SweepStats& o) {
   vertex_events += o.vertex_events; edge_walks += o.edge_walks; edge_events += o.edge_events;
   refinements += o.refinements; unresolved += o.unresolved; roots += o.roots; culled_events += o.culled_events;
-  reused_segments += o.reused_segments;
+  reused_segments += o.reused_segments; plane_events += o.plane_events;
   backprojection_vertices += o.backprojection_vertices;
   backprojection_max = std::max(backprojection_max, o.backprojection_max);
   shaft_edges += o.shaft_edges; rounds += o.rounds; forced_events += o.forced_events;
@@ -60,7 +60,7 @@ SweepEnumerator::Impl::Impl(const Polyhedra& mesh, const LightPolygon& light)
   for (int e = 0; e < int(mesh.edges.size()); ++e)
     if (inward[e].size() == 2 && mesh.edges[e].faces.size() == 2) edge_inward_.push_back(std::move(inward[e]));
     else edge_inward_.emplace_back();
-  segments_.resize(mesh.edges.size());
+  samples_.resize(mesh.edges.size());
   Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
   for (const Vec2& q : L_.hull_2d) {
     lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};

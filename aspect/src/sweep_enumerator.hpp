@@ -65,6 +65,10 @@ class SweepEnumerator::Impl {
   // pivot, meeting the fan's edges, landing on σ's box, x beyond the features? Loose: it
   // only drops crossings that cannot be.
   bool fan_line_plausible(const Curve& c, Vec3 x) const;
+  // Is the line from x with direction d properly blocked before σ's plane: through the
+  // interior of some face triangle (touching an edge or vertex, or grazing, is not)? A
+  // surface whose line through x is blocked does not reach x, so B cannot change there.
+  bool blocked(Vec3 x, Vec3 d) const;
   // The plane of an EV or D1 fan (normal m through w); false for the receiver-plane
   // horizon events (lines in a receiver's own plane, no fan).
   bool fan_plane(const Curve& c, Vec3& m, Vec3& w) const;
@@ -120,6 +124,13 @@ class SweepEnumerator::Impl {
   // for a backprojection with cycles `cycles`: sorted.
   std::vector<double> events(Vec3 P, Vec3 Q, const std::vector<Cycle>& cycles, const Shaft& shaft, double lo, double hi,
                              SweepStats& st) const;
+  // Where x(t) crosses the plane of two parallel lines of the shaft (scene edges, σ's
+  // edges), in (lo, hi], sorted: their images coincide there and part, so a sliver of σ
+  // can open between them inside the occluded part, where no vertex of B(x) shows it.
+  // Independent of B: computed once per walk and treated as cuts. Loose: only pairs
+  // whose segments both subtend lines from x on the side of σ, with scene edges on the
+  // silhouette from x, are kept.
+  std::vector<double> parallel_planes(Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi, SweepStats& st) const;
   // Walks edge e away from σ from event to event, recording what each segment's B names.
   void walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found, SweepStats& st) const;
 
@@ -158,14 +169,18 @@ class SweepEnumerator::Impl {
   // Per edge between two faces, the direction into each face across the edge (in the
   // face's plane, perpendicular to the edge); empty for other edges.
   std::vector<std::vector<Vec3>> edge_inward_;
-  // Per edge, the segments walked so far, keyed by their (opening, closing) events: the
-  // sample and the events of its backprojection. A later round re-walks an edge only to
-  // split the segments its new cuts fall in. Each edge is walked by one thread at a time.
-  struct WalkedSegment {
-    double sample = 0;
+  // Per edge, the samples whose backprojections were computed so far, by sample
+  // parameter: the events of B(x(sample)) after `lo` (its own, not the forced cuts). A
+  // later segment whose opening is at or after `lo`, with no own event and no forced cut
+  // between its opening and the sample, has that backprojection (B is constant from the
+  // opening to the sample): its surfaces are known and its events are these. So a re-walked
+  // edge computes a backprojection only on the side of a new cut that no earlier sample
+  // covers. Each edge is walked by one thread at a time.
+  struct WalkedSample {
+    double lo = 0;
     std::vector<double> own_events;
   };
-  mutable std::vector<std::map<std::pair<double, double>, WalkedSegment>> segments_;
+  mutable std::vector<std::map<double, WalkedSample>> samples_;
   Vec2 sigma_lo_, sigma_hi_;
   double sigma_size_ = 0;
 };

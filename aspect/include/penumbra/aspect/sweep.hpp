@@ -18,11 +18,17 @@
 // three occluders' images part) are where the edge crosses a surface generated nearer σ
 // (along each critical line the generator is nearer than any point of the surface): the
 // surfaces found so far are cast, where each crosses the edges is computed, and the edges
-// cut by new crossings are walked again, until no walk finds a new surface. B is computed
+// cut by new crossings are walked again, until no walk finds a new surface. A crossing
+// whose critical line through x passes through a face's interior before σ is no cut (the
+// surface does not reach x, so B cannot change there). The one hidden change no cast
+// surface need name first is a sliver opening between two parallel lines' images (σ's
+// edges and scene edges seen as parallel lines, common in axis-aligned scenes): where x
+// crosses the plane of two parallel shaft lines is a cut of every walk. B is computed
 // at each segment from scratch (the brute-force oracle, backprojection.hpp, culled to the
 // shaft by its bounding-box test) rather than carried across the event and updated; a
 // segment's sample is moved towards its opening event until none of the new
-// backprojection's own events falls before it.
+// backprojection's own events falls before it, and a sample of an earlier round with
+// nothing between the segment's opening and it stands for the segment.
 //
 // The surfaces found are cast by the reference casters (cast_ev_surfaces_listed,
 // cast_eee_surfaces_listed), so each surface's curves are bit-identical to the reference
@@ -74,6 +80,7 @@ struct SweepStats {
   long long edge_events = 0;          ///< segments sampled along edges (one backprojection each)
   long long refinements = 0;          ///< extra backprojections moving a sample towards its event
   long long reused_segments = 0;      ///< segments of a re-walked edge known from an earlier round
+  long long plane_events = 0;         ///< cuts where a walk crosses the plane of two parallel shaft lines
   long long unresolved = 0;           ///< segments whose sample could not be isolated (gave up)
   long long roots = 0;                ///< candidate event equations solved
   long long culled_events = 0;        ///< roots dropped: the edge or vertex off the silhouette
