@@ -71,6 +71,7 @@ penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGive
               HierarchicalRadiosity.RowsSumToOneAndTransportIsReciprocal=150
               HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=70)
 penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
+              IndirectReference.CornellAllPairsTopBand=300
               IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180

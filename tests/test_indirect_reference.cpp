@@ -29,16 +29,30 @@ const std::string kScenes = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/";
 
 double luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
+// Which part of the box a point is in, for the per-region breakdown: the ceiling, the walls'
+// top band (the top eighth of the box, which with the ceiling is the image's top rows), the
+// floor, and the rest (walls below the band, the blocks).
+enum BoxRegion { kCeiling, kWallTops, kFloor, kRest, kRegions };
+const char* region_name(int r) { return r == kCeiling ? "ceiling" : r == kWallTops ? "wall tops" : r == kFloor ? "floor" : "rest"; }
+BoxRegion region_of(const SurfacePoint& q) {
+  if (q.n.y < -0.999) return kCeiling;
+  if (q.n.y > 0.999 && q.p.y < 1e-6) return kFloor;
+  if (std::fabs(q.n.y) < 1e-3 && q.p.y > 0.875 * 0.5488) return kWallTops;
+  return kRest;
+}
+
 struct Comparison {
   int compared = 0, within = 0;  ///< points, and of them within 3σ
   double bias = 0;               ///< Σ (solve − reference) / Σ reference
   double mean_sigma = 0;         ///< mean σ / reference
   double mean_error = 0;         ///< mean |solve − reference| / reference
+  double region_bias[kRegions] = {}, region_bias_sigma[kRegions] = {};  ///< per region: bias and its σ
 };
 
 // The global illumination with `p` against the reference at 500 points, `bounces` indirect
-// bounces on both sides (−1: converged).
-Comparison compare(GlobalIlluminationParams p, int bounces) {
+// bounces on both sides (−1: converged); `only`, when not kRegions, keeps the first 500
+// random points in that region.
+Comparison compare(GlobalIlluminationParams p, int bounces, BoxRegion only = kRegions) {
   const Scene scene = load_gltf(kScenes + "cornell.gltf");
   const RayTracer tracer(scene.mesh);
   const AspectIrradiance direct(scene.mesh, scene.lights);
@@ -47,7 +61,11 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
   Comparison c;
   const GlobalIllumination gi(scene, tracer, direct, p);
 
-  const auto points = random_points(scene, 500, 23, true, 1e-3);
+  std::vector<SurfacePoint> points = random_points(scene, only == kRegions ? 500 : 20000, 23, true, 1e-3);
+  if (only != kRegions) {
+    std::erase_if(points, [&](const SurfacePoint& q) { return region_of(q) != only; });
+    if (points.size() > 500) points.resize(500);
+  }
   const PathTracer pt(scene, tracer);
   PathParams path;
   path.max_bounces = bounces;
@@ -67,9 +85,16 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
     r[i] = {luminance(gi.indirect(q.face, q.p)), luminance(est.value), luminance(est.sigma), true};
   });
   double sum_solve = 0, sum_reference = 0;
+  double region_solve[kRegions] = {}, region_reference[kRegions] = {}, region_sigma2[kRegions] = {};
+  int region_count[kRegions] = {};
   for (size_t i = 0; i < r.size(); ++i) {
     if (!r[i].used || !(r[i].reference > 0)) continue;  // under a block: nothing arrives
     const double d = r[i].solve - r[i].reference;
+    const int g = region_of(points[i]);
+    region_solve[g] += r[i].solve;
+    region_reference[g] += r[i].reference;
+    region_sigma2[g] += r[i].sigma * r[i].sigma;
+    ++region_count[g];
     ++c.compared;
     c.within += std::fabs(d) <= 3 * r[i].sigma;
     sum_solve += r[i].solve;
@@ -82,6 +107,14 @@ Comparison compare(GlobalIlluminationParams p, int bounces) {
                   r[i].sigma, 100 * d / r[i].reference);
   }
   c.bias = (sum_solve - sum_reference) / sum_reference;
+  for (int g = 0; g < kRegions; ++g)
+    if (region_count[g] > 0) {
+      const double b = (region_solve[g] - region_reference[g]) / region_reference[g];
+      c.region_bias[g] = b;
+      c.region_bias_sigma[g] = std::sqrt(region_sigma2[g]) / region_reference[g];
+      std::printf("  %-9s %3d points: bias %+.3f%% +- %.3f%%\n", region_name(g), region_count[g], 100 * b,
+                  100 * c.region_bias_sigma[g]);
+    }
   c.mean_sigma /= std::max(c.compared, 1);
   c.mean_error /= std::max(c.compared, 1);
   std::printf("%s, %zu elements, bounces %d: %d points, within 3 sigma %d (%.1f%%), mean sigma %.2f%%, "
@@ -102,8 +135,8 @@ GlobalIlluminationParams cornell_params(RadiositySolver solver) {
 
 }  // namespace
 
-// The all-pairs solve at 4,000 elements, converged. Measured: bias −0.05%, 482 of 495 points
-// within 3σ (97.4%), mean |error| ~1%. With the element means and the interpolant taken from
+// The all-pairs solve at 4,000 elements, converged. Measured: bias +0.04%, 459 of 472 points
+// within 3σ (97.2%), mean |error| 0.9%. With the element means and the interpolant taken from
 // the nodes alone (no centroid values) the bias was −0.69%.
 TEST(IndirectReference, CornellAllPairsPointByPoint) {
   const Comparison c = compare(cornell_params(RadiositySolver::all_pairs), -1);
@@ -114,6 +147,20 @@ TEST(IndirectReference, CornellAllPairsPointByPoint) {
 
 // One bounce on both sides: the hierarchical solve's bounce count is the path tracer's.
 // Measured: bias −0.53% (it was +50% when --bounces 1 gave two bounces).
+// The top of the box alone: 500 points on the ceiling (lit only indirectly) and 500 on the
+// walls' top eighth. Measured: ceiling −0.005% (381 of 402 points within 3σ), wall tops
+// +0.14% (470 of 500). With the nodes on the light's outline gathering 1e-6 m from it,
+// inside the band the light's back hides (indirect_evaluation_points), the ceiling was
+// −0.88% (−20% to −50% within 2 cm of the light) and 366 of 402 points were within 3σ.
+TEST(IndirectReference, CornellAllPairsTopBand) {
+  for (BoxRegion g : {kCeiling, kWallTops}) {
+    const Comparison c = compare(cornell_params(RadiositySolver::all_pairs), -1, g);
+    EXPECT_GT(c.compared, 400);
+    EXPECT_LT(std::fabs(c.bias), 0.002) << region_name(g);
+    EXPECT_GE(c.within, int(0.93 * c.compared)) << region_name(g);
+  }
+}
+
 TEST(IndirectReference, CornellHierarchicalOneBounce) {
   const Comparison c = compare(cornell_params(RadiositySolver::hierarchical), 1);
   EXPECT_GT(c.compared, 400);

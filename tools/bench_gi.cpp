@@ -21,6 +21,7 @@
 
 #include "command_line.hpp"
 #include "penumbra/renderer/camera.hpp"
+#include "penumbra/renderer/geodesic_sphere.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/image_io.hpp"
 #include "penumbra/renderer/ray_tracer.hpp"
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
                 "the bias against the reference.",
                 "bench_gi");
   app.add_option("SCENE", scenes,
-                 "scenes (default scenes/cornell.gltf, scenes/boxes_on_floor.glb,\nscenes/single_occluder.gltf)")
+                 "scenes (default scenes/cornell.gltf, scenes/boxes_on_floor.glb,\nscenes/single_occluder.gltf); geodesic:S is a geodesic sphere of 20·4^S faces on a\nfloor (renderer/geodesic_sphere.hpp)")
       ->type_name("");
   app.add_option("--size", size, "image width and height (default 64)")->type_name("N")->check(CLI::Range(8, 16384));
   app.add_option("--ref-spp", ref_spp, "paths per pixel of the global-illumination reference (default 4096)")
@@ -130,6 +131,11 @@ int main(int argc, char** argv) {
   app.add_option("--save-reference", reference_out, "write the first scene's reference to F")->type_name("F");
   app.add_option("--compare", compare, "only print IMG's errors against --reference (first scene's mask) and exit")
       ->type_name("IMG");
+  int exact_lights = -1;
+  app.add_option("--exact-lights", exact_lights,
+                 "exact and radiosity: lights through their σ-aspect graphs, the rest sampled\n"
+                 "(penumbra render's option; default all up to 64; 0: every light sampled)")
+      ->type_name("N");
   app.add_option("--max-elements", max_elements, "skip exact/radiosity settings above N elements")->type_name("N");
   app.add_option("--methods", methods,
                  "only these global-illumination rows (comma-separated: mc, exact, exact-hier,\n"
@@ -150,6 +156,17 @@ int main(int argc, char** argv) {
     const auto [mre, bias] = mean_relative_error_and_bias(img, ref, mask);
     std::printf("%s: relative RMS %.3e, mean relative error %.3f%%, bias %+.3f%%\n", compare.c_str(),
                 relative_rms(img, ref, mask), 100 * mre, 100 * bias);
+    // The bias by bands of rows (top first), over the same pixels: where in the image it is.
+    const int bands = std::min(8, ref.height);
+    for (int k = 0; k < bands; ++k) {
+      std::vector<char> band(mask.size(), 0);
+      const int y0 = k * ref.height / bands, y1 = (k + 1) * ref.height / bands;
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < ref.width; ++x) band[size_t(y) * ref.width + x] = mask[size_t(y) * ref.width + x];
+      const auto [band_mre, band_bias] = mean_relative_error_and_bias(img, ref, band);
+      std::printf("  rows %4d-%4d: mean relative error %.3f%%, bias %+.3f%%\n", y0, y1 - 1, 100 * band_mre,
+                  100 * band_bias);
+    }
     return 0;
   }
   std::ofstream out(csv);
@@ -162,7 +179,8 @@ int main(int argc, char** argv) {
   for (const std::string& path : scenes) {
     Scene scene;
     try {
-      scene = load_gltf(path);
+      // "geodesic:S": the smooth-model scene (renderer/geodesic_sphere.hpp), 20·4^S faces.
+      scene = path.rfind("geodesic:", 0) == 0 ? geodesic_sphere(std::stoi(path.substr(9))) : load_gltf(path);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bench_gi: %s\n", e.what());
       return 1;
@@ -172,6 +190,7 @@ int main(int argc, char** argv) {
     RenderParams base;
     base.width = base.height = size;
     base.progress = false;
+    base.exact_lights = exact_lights;
     auto run = [&](RenderParams p, RenderStats* st = nullptr) {
       const auto t0 = std::chrono::steady_clock::now();
       Image img = render(scene, p, st);

@@ -166,13 +166,14 @@ RadiositySolution solve_hierarchical(const Polyhedra& polyhedra, const std::vect
   for (size_t e = 0; e < M; ++e)
     for (int v : mesh.elements[e].nodes)
       if (element_of[v] < 0) element_of[v] = int(e);
+  const std::vector<Vec3> gather_points = indirect_evaluation_points(polyhedra, mesh);
   sol.indirect.assign(N, Rgb{});
   if (rounds > 0)
     tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 64), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t v = r.begin(); v < r.end(); ++v) {
         const int e = element_of[v];
         if (e < 0 || h.leaf_of_element[e] < 0) continue;
-        sol.indirect[v] = gather_at(hs, mesh, e, points[v], normal(mesh.nodes[v].face));
+        sol.indirect[v] = gather_at(hs, mesh, e, gather_points[v], normal(mesh.nodes[v].face));
       }
     });
   // No centroid values (RadiositySolution::centroid_indirect): the links' gather at a point

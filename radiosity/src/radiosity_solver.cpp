@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/aspect/seconds_since.hpp"
 
@@ -201,6 +202,50 @@ std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   return points;
 }
 
+std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh) {
+  std::vector<Vec3> points = node_evaluation_points(mesh);
+  // The contact outlines whose face hangs a positive gap h in front of the receiver, per
+  // receiving face: (outline segment, h).
+  struct Outline {
+    Vec3 a, b;
+    double gap;
+  };
+  std::vector<std::vector<Outline>> outlines(polyhedra.faces.size());
+  const double touching = 1e-9 * polyhedra.diagonal();
+  bool any = false;
+  for (const Curve& c : contact_curves(polyhedra)) {
+    const Face& recv = polyhedra.faces[c.face];
+    double gap = 0;
+    for (const auto& loop : polyhedra.faces[c.generators[0].id].loops)
+      for (int v : loop) gap = std::max(gap, std::fabs(dot(recv.normal, polyhedra.vertices[v]) - recv.offset));
+    if (gap <= touching) continue;
+    outlines[c.face].push_back({c.a, c.b, gap});
+    any = true;
+  }
+  if (!any) return points;
+  auto distance_to_segment = [](Vec3 p, Vec3 a, Vec3 b) {
+    const Vec3 ab = b - a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+    return length(p - (a + t * ab));
+  };
+  std::vector<char> done(mesh.nodes.size(), 0);
+  for (const MeshElement& e : mesh.elements) {
+    const Vec3 centroid = element_centroid(mesh, e);
+    for (int v : e.nodes) {
+      if (done[v]) continue;
+      done[v] = 1;
+      const Vec3 x = mesh.nodes[v].position;
+      double shift = 0;
+      for (const Outline& o : outlines[mesh.nodes[v].face])
+        if (distance_to_segment(x, o.a, o.b) < kGapShift * o.gap) shift = std::max(shift, kGapShift * o.gap);
+      const double to_centroid = length(centroid - x);
+      if (shift > 0 && to_centroid > 0) points[v] = x + std::min(0.5, shift / to_centroid) * (centroid - x);
+    }
+  }
+  return points;
+}
+
 double element_form_factor(Vec3 x, Vec3 n, const DiscontinuityMesh& mesh, const Polyhedra& polyhedra,
                            int element, const Visibility& visibility, int visibility_samples) {
   RowBuilder rb(x, n, mesh, polyhedra, visibility, visibility_samples, 0.0);
@@ -255,6 +300,7 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
   // Rows 0..N−1 gather at the nodes, rows N..N+M−1 at the elements' centroids (the bubble
   // term of the indirect light's interpolant, radiosity_solver.hpp).
   const std::vector<Vec3> centroids = element_centroids(mesh);
+  const std::vector<Vec3> gather_points = indirect_evaluation_points(polyhedra, mesh);
   std::vector<std::vector<std::pair<int, float>>> rows(N + M);
   std::atomic<long long> rays{0}, examined{0};
   if (params.bounces != 0)
@@ -262,7 +308,7 @@ RadiositySolution solve_radiosity(const Polyhedra& polyhedra, const std::vector<
       long long local_rays = 0, local_examined = 0;
       for (size_t v = r.begin(); v < r.end(); ++v) {
         const int face = v < N ? mesh.nodes[v].face : mesh.elements[v - N].face;
-        RowBuilder rb(v < N ? points[v] : centroids[v - N], polyhedra.faces[face].normal, mesh, polyhedra,
+        RowBuilder rb(v < N ? gather_points[v] : centroids[v - N], polyhedra.faces[face].normal, mesh, polyhedra,
                       visibility, params.visibility_samples, params.far_form_factor);
         rb.build(face, [&](int e, double fv) { rows[v].push_back({e, float(fv)}); });
         local_rays += rb.rays;
@@ -354,7 +400,7 @@ std::vector<Rgb> gather_indirect(const Polyhedra& polyhedra, const std::vector<S
     for (int v : nd) sum += solution.radiosity[v];
     element_mean[e] = (1.0 / 3) * sum + (-1.0) * emitted;  // reflected exitance only
   }
-  const std::vector<Vec3> points = node_evaluation_points(target);
+  const std::vector<Vec3> points = indirect_evaluation_points(polyhedra, target);
   std::vector<Rgb> out(target.nodes.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, target.nodes.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t v = r.begin(); v < r.end(); ++v) {

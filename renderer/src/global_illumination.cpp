@@ -133,12 +133,14 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
       if (hierarchical_) {
         // Each shading node gathers through the links of the solve mesh's element it lies in.
         const MeshLocator solve_locator(scene.mesh, solve_mesh_);
+        const std::vector<Vec3> gather_points = indirect_evaluation_points(scene.mesh, mesh_);
         fine.indirect.assign(mesh_.nodes.size(), Rgb{});
         tbb::parallel_for(size_t(0), mesh_.nodes.size(), [&](size_t v) {
           const int f = mesh_.nodes[v].face;
           std::array<double, 3> b;
-          const int e = solve_locator.locate(f, points[v], b);
-          if (e >= 0) fine.indirect[v] = gather_at(*hierarchical_, solve_mesh_, e, points[v], scene.mesh.faces[f].normal);
+          const int e = solve_locator.locate(f, gather_points[v], b);
+          if (e >= 0)
+            fine.indirect[v] = gather_at(*hierarchical_, solve_mesh_, e, gather_points[v], scene.mesh.faces[f].normal);
         });
       } else {
         fine.indirect = gather_indirect(scene.mesh, materials, solve_mesh_, solution_, mesh_, visibility, solve);

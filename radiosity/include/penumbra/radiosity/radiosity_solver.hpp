@@ -155,6 +155,20 @@ Vec3 element_centroid(const DiscontinuityMesh& mesh, const MeshElement& e);
 /// to it sees the wall with F → ½), and across a D0 curve each duplicated node takes its
 /// own side's limit.
 std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh);
+/// The points at which the nodes' indirect light is gathered: node_evaluation_points, except
+/// near the outline of a face hanging a gap h > 0 in front of another (a light under the
+/// ceiling, contact_curves.hpp). There the hanging face hides from a receiver point at
+/// distance δ from its outline the directions below elevation atan(h/δ) on its side: the
+/// indirect light dips in a band of width ~h (Cornell box, h = 1e-4 m: a node 1e-6 m off the
+/// light's outline gathers 0.08 against 0.34 a millimetre away), far narrower than any
+/// element, so a node there would pull its whole element down (the ceiling near the light
+/// −20% to −50% over 2 cm). Such a node gathers kGapShift·h further in, towards the centroid
+/// of its first element (at most half-way), where the hidden fraction is
+/// ½·h²/(h² + δ²) ≤ 1.2e-3 of the hemisphere; the band's own area is negligible.
+/// Touching contacts (h = 0, a box on the floor) keep the limit: there the dip spans the
+/// resting body's height and the mesh resolves it.
+inline constexpr double kGapShift = 20;
+std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh);
 /// Per element: its centroid.
 std::vector<Vec3> element_centroids(const DiscontinuityMesh& mesh);
 
