@@ -120,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
 // finds no surface the reference lacks, and misses at most the counts measured here
 // (the ratchet fails if it misses more; tighten it when it misses fewer).
 TEST(SweepKnownGaps, DegeneratePlanes) {
-  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 9}, {"hard/vertex_on_ev_plane.gltf", 7}}) {
+  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 8}, {"hard/vertex_on_ev_plane.gltf", 7}}) {
     const Scene scene = committed(name);
     const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
     EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
@@ -170,7 +170,7 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
-                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 0}));
+                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 2}));
 
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.

@@ -74,26 +74,37 @@ bool SweepEnumerator::Impl::blocked(Vec3 x, Vec3 d) const {
   const double nd = dot(L_.normal, d);
   if (nd == 0) return false;
   const Vec3 y = x - (L_.height(x) / nd) * d;  // where the line lands on σ's plane
-  const Vec3 s = y - x;
+  return blocked_fan(x, y, y);
+}
+
+bool SweepEnumerator::Impl::blocked_fan(Vec3 x, Vec3 y0, Vec3 y1) const {
   Box3 box;
   box.extend(x);
-  box.extend(y);
+  box.extend(y0);
+  box.extend(y1);
   const double margin = 1e-7;  // barycentric and along the segment: touching is not blocking
+  // Does triangle (a, b, c) cross the segment x → y inside, away from its edges and ends?
+  auto blocks = [&](Vec3 a, Vec3 b, Vec3 c, Vec3 y) {
+    const Vec3 s = y - x;
+    const Vec3 e1 = b - a, e2 = c - a, p = cross(s, e2);
+    const double det = dot(e1, p);
+    if (!(std::fabs(det) > 1e-9 * length(s) * length(e1) * length(e2))) return false;  // grazing
+    const Vec3 q = x - a;
+    const double u = dot(q, p) / det;
+    if (!(u > margin && u < 1 - margin)) return false;
+    const Vec3 r = cross(q, e1);
+    const double v = dot(s, r) / det;
+    if (!(v > margin && u + v < 1 - margin)) return false;
+    const double k = dot(e2, r) / det;
+    return k > margin && k < 1 - margin;
+  };
   for (const Face& f : mesh_.faces) {
     if (!f.bounds.overlaps(box)) continue;
     for (const auto& tri : f.triangles) {
       const Vec3 a = mesh_.vertices[tri[0]], b = mesh_.vertices[tri[1]], c = mesh_.vertices[tri[2]];
-      const Vec3 e1 = b - a, e2 = c - a, p = cross(s, e2);
-      const double det = dot(e1, p);
-      if (!(std::fabs(det) > 1e-9 * length(s) * length(e1) * length(e2))) continue;  // grazing
-      const Vec3 q = x - a;
-      const double u = dot(q, p) / det;
-      if (!(u > margin && u < 1 - margin)) continue;
-      const Vec3 r = cross(q, e1);
-      const double v = dot(s, r) / det;
-      if (!(v > margin && u + v < 1 - margin)) continue;
-      const double k = dot(e2, r) / det;
-      if (k > margin && k < 1 - margin) return true;
+      // A triangle meets the plane of the fan in a segment, so the lines it blocks are
+      // an interval of the fan: blocking both ends, it blocks them all.
+      if (blocks(a, b, c, y0) && (y1 == y0 || blocks(a, b, c, y1))) return true;
     }
   }
   return false;

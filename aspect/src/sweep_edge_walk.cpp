@@ -172,8 +172,8 @@ std::vector<double> SweepEnumerator::Impl::events(Vec3 P, Vec3 Q, const std::vec
   return out;
 }
 
-std::vector<double> SweepEnumerator::Impl::parallel_planes(Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi,
-                                                          SweepStats& st) const {
+std::vector<double> SweepEnumerator::Impl::parallel_planes(int e, Vec3 P, Vec3 Q, const Shaft& shaft, double lo,
+                                                          double hi, SurfaceEnumeration& found, SweepStats& st) const {
   std::vector<double> out;
   const Vec3 D = Q - P;
   const std::vector<Line3>& lines = shaft.lines;
@@ -212,10 +212,42 @@ std::vector<double> SweepEnumerator::Impl::parallel_planes(Vec3 P, Vec3 Q, const
       };
       double a0, a1, b0, b1;
       if (!image(A, a0, a1) || !image(B, b0, b1)) continue;
-      if (std::min(a1, b1) - std::max(a0, b0) < -1e-9 * length(trace) * sigma_size_) continue;
+      // Where the trace crosses σ's hull: the hull's vertices on the plane and its edges'
+      // crossings, as trace coordinates (c3 one of them in 3D, at coordinate c).
+      const Vec3 mh = m / length(m);
+      double s_lo = INFINITY, s_hi = -INFINITY, c = 0;
+      Vec3 c3;
+      const double on = 1e-9 * sigma_size_;
+      auto take = [&](Vec3 h) {
+        const double sc = dot(trace, h);
+        if (!(s_lo <= s_hi)) { c3 = h; c = sc; }
+        s_lo = std::min(s_lo, sc);
+        s_hi = std::max(s_hi, sc);
+      };
+      const size_t nh = L_.hull.size();
+      for (size_t k = 0; k < nh; ++k) {
+        const Vec3 h0 = L_.hull[k], h1 = L_.hull[(k + 1) % nh];
+        const double d0 = dot(mh, h0 - A.p), d1 = dot(mh, h1 - A.p);
+        if (std::fabs(d0) <= on) take(h0);
+        else if (std::fabs(d1) > on && (d0 < 0) != (d1 < 0)) take(h0 + (d0 / (d0 - d1)) * (h1 - h0));
+      }
+      const double lo_s = std::max({a0, b0, s_lo}), hi_s = std::min({a1, b1, s_hi});
+      const double slack = 1e-9 * length(trace) * sigma_size_;
+      if (!(hi_s - lo_s >= -slack)) continue;  // no common image inside σ (or the plane misses σ)
+      const double tt = dot(trace, trace);
+      const Vec3 y0 = c3 + ((lo_s - c) / tt) * trace, y1 = c3 + ((hi_s - c) / tt) * trace;
+      if (blocked_fan(x, y0, y1)) { ++st.culled_events; continue; }
       if (!silhouette(shaft.line_edges[i], x)) { ++st.culled_events; continue; }
       if (j < scene && !silhouette(shaft.line_edges[j], x)) { ++st.culled_events; continue; }
       out.push_back(t);
+      const int a = shaft.line_edges[i];
+      if (j < scene) {
+        std::array<int, 3> triple{e, a, shaft.line_edges[j]};
+        std::sort(triple.begin(), triple.end());
+        found.scene_triples.push_back(triple);
+      } else {
+        found.light_triples.push_back({int(j - scene), std::min(a, e), std::max(a, e)});
+      }
     }
   std::sort(out.begin(), out.end());
   st.plane_events += long(out.size());
@@ -242,7 +274,7 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, Su
   st.shaft_edges += long(cand.size());
   const Shaft shaft = shaft_of(P, Q, cand);
   // The cast surfaces' cuts and the parallel-line planes: events no B(x) shows.
-  std::vector<double> forced = parallel_planes(P, Q, shaft, t_lo, t_hi, st);
+  std::vector<double> forced = parallel_planes(e, P, Q, shaft, t_lo, t_hi, found, st);
   forced.insert(forced.end(), cuts.begin(), cuts.end());
   std::sort(forced.begin(), forced.end());
   const double gap = 1e-12;  // events closer than this (in t ∈ [0, 1]) are one

@@ -69,6 +69,9 @@ class SweepEnumerator::Impl {
   // interior of some face triangle (touching an edge or vertex, or grazing, is not)? A
   // surface whose line through x is blocked does not reach x, so B cannot change there.
   bool blocked(Vec3 x, Vec3 d) const;
+  // Does one face triangle properly block every line from x to the segment y0 y1 of σ's
+  // plane (both end lines, hence all)? Other configurations are not blocked.
+  bool blocked_fan(Vec3 x, Vec3 y0, Vec3 y1) const;
   // The plane of an EV or D1 fan (normal m through w); false for the receiver-plane
   // horizon events (lines in a receiver's own plane, no fan).
   bool fan_plane(const Curve& c, Vec3& m, Vec3& w) const;
@@ -128,9 +131,12 @@ class SweepEnumerator::Impl {
   // edges), in (lo, hi], sorted: their images coincide there and part, so a sliver of σ
   // can open between them inside the occluded part, where no vertex of B(x) shows it.
   // Independent of B: computed once per walk and treated as cuts. Loose: only pairs
-  // whose segments both subtend lines from x on the side of σ, with scene edges on the
-  // silhouette from x, are kept.
-  std::vector<double> parallel_planes(Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi, SweepStats& st) const;
+  // whose images from x overlap inside σ, with scene edges on the silhouette from x and
+  // the lines from x to the overlap not all blocked by one face triangle, are kept. Each kept crossing names the triple of the walked edge
+  // e and the pair (the D1 plane of two scene edges pierced by e, or the EEE surface of
+  // a σ edge, a scene edge parallel to it and e) in `found`.
+  std::vector<double> parallel_planes(int e, Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi,
+                                      SurfaceEnumeration& found, SweepStats& st) const;
   // Walks edge e away from σ from event to event, recording what each segment's B names.
   void walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found, SweepStats& st) const;
 
