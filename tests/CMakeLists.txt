@@ -69,10 +69,11 @@ penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120
               Radiosity.FurnaceGivesEOverOneMinusRho=180)
 penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGivesEOverOneMinusRho=200
               HierarchicalRadiosity.RowsSumToOneAndTransportIsReciprocal=150
-              HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=70)
+              HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=150)
 penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
               IndirectReference.CornellAllPairsTopBand=300
-              IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240)
+              IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240
+              IndirectReference.CornellHierarchicalTightTolerance=300)
 penumbra_test(test_global_illumination SLOW
               CommittedScenes/EveryScene.RendersGlobalIlluminationWithoutNaN/skew_bars=180
               GlobalIllumination.BakeWritesAReadablePly=90

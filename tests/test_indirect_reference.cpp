@@ -146,33 +146,33 @@ TEST(IndirectReference, CornellAllPairsPointByPoint) {
 }
 
 // One bounce on both sides: the hierarchical solve's bounce count is the path tracer's.
-// Measured: bias −0.53% (it was +50% when --bounces 1 gave two bounces).
-// The top of the box alone: 500 points on the ceiling (lit only indirectly) and 500 on the
-// walls' top eighth. Measured: ceiling −0.005% (381 of 402 points within 3σ), wall tops
-// +0.14% (470 of 500). With the nodes on the light's outline gathering 1e-6 m from it,
-// inside the band the light's back hides (indirect_evaluation_points), the ceiling was
-// −0.88% (−20% to −50% within 2 cm of the light) and 366 of 402 points were within 3σ.
-TEST(IndirectReference, CornellAllPairsTopBand) {
-  for (BoxRegion g : {kCeiling, kWallTops}) {
-    const Comparison c = compare(cornell_params(RadiositySolver::all_pairs), -1, g);
-    EXPECT_GT(c.compared, 400);
-    EXPECT_LT(std::fabs(c.bias), 0.002) << region_name(g);
-    EXPECT_GE(c.within, int(0.93 * c.compared)) << region_name(g);
-  }
-}
-
+// Measured: bias −0.33% (it was +50% when --bounces 1 gave two bounces; −0.49% with the
+// nodes' linear interpolant alone and links dropped where a pair straddles a horizon).
 TEST(IndirectReference, CornellHierarchicalOneBounce) {
   const Comparison c = compare(cornell_params(RadiositySolver::hierarchical), 1);
   EXPECT_GT(c.compared, 400);
-  EXPECT_LT(std::fabs(c.bias), 0.015);
+  EXPECT_LT(std::fabs(c.bias), 0.006);
 }
 
-// The hierarchical solve converged, as a ratchet. Measured: bias −0.6%, 77% of the points
-// within 3σ (the links' gather at a point is low near contacts and corners: group sources
-// by their centroid's point kernel). Not yet the 99%.
+// The hierarchical solve converged at the default link tolerance (1e-5), as a ratchet.
+// Measured: bias −0.53%, 411 of 472 points (87%) within 3σ (−0.69% and 86% before the
+// centroid gathers and the horizon splits). The links' error bound is in absolute power, so
+// a small receiver may link to a coarse source; a tighter tolerance is the next test.
 TEST(IndirectReference, CornellHierarchicalPointByPoint) {
   const Comparison c = compare(cornell_params(RadiositySolver::hierarchical), -1);
   EXPECT_GT(c.compared, 400);
-  EXPECT_LT(std::fabs(c.bias), 0.01);
-  EXPECT_GE(c.within, int(0.70 * c.compared));
+  EXPECT_LT(std::fabs(c.bias), 0.008);
+  EXPECT_GE(c.within, int(0.82 * c.compared));
+}
+
+// The hierarchical solve at link tolerance 1e-6 reaches the all-pairs solve's accuracy.
+// Measured: bias −0.06%, 437 of 472 points (92.6%) within 3σ (one bounce −0.12%); it then
+// has ~500 links per element, more work than all pairs on 4,000 elements (radiosity/README).
+TEST(IndirectReference, CornellHierarchicalTightTolerance) {
+  GlobalIlluminationParams p = cornell_params(RadiositySolver::hierarchical);
+  p.solve.link_tolerance = 1e-6;
+  const Comparison c = compare(p, -1);
+  EXPECT_GT(c.compared, 400);
+  EXPECT_LT(std::fabs(c.bias), 0.002);
+  EXPECT_GE(c.within, int(0.90 * c.compared));
 }

@@ -13,8 +13,10 @@
 // The mesh nodes' indirect light comes from a final gather through the links: a node x in
 // element e gathers, over the links of e's leaf and of all its ancestors, F(x → s)·V·R̄(s)
 // with F re-evaluated at x (Lambert's closed form to a leaf element, the point kernel to
-// larger sources) — so the linear interpolant gets point values rather than the leaves'
-// piecewise-constant means. `gather_at` does the same at any point (`--method radiosity`'s
+// larger sources) — so the interpolant gets point values rather than the leaves'
+// piecewise-constant means; every element's centroid gathers the same way, for the bubble
+// term of the interpolant and the element means (RadiositySolution::centroid_indirect, as
+// in the all-pairs solve). `gather_at` does the same at any point (`--method radiosity`'s
 // two-pass shading mesh, final gathers at shading points).
 #pragma once
 #include <functional>
