@@ -15,8 +15,8 @@
 // A pair is linked when ε ≤ τ and ε_V ≤ τ (τ = link_tolerance × the reflected power),
 // else the node of the larger radius is split (a leaf element never is; two leaves are
 // always linked). A pair straddling a horizon (c_r⁻ = 0 or c_s⁻ = 0 while both c⁺ > 0) whose
-// centroid sees nothing of it (F = 0) is split whatever its error: linked, it would carry
-// nothing of what the rest of the pair exchanges. Pairs on one face, and pairs facing away from each other (c_r⁺ ≤ 0
+// centroid sees nothing of it (F = 0) is split while A_r·A_s·R̄(s)·K_max > τ: linked, it
+// would carry nothing of what the rest of the pair exchanges. Pairs on one face, and pairs facing away from each other (c_r⁺ ≤ 0
 // or c_s⁺ ≤ 0), exchange nothing. The form factor of a link to a leaf element from a node on
 // one face is Lambert's closed form at the receiver's centroid (lambert.hpp); every other
 // link takes the point kernel between centroids, A_s · cos θ_r cos θ_s / (π d²), with the
