@@ -12,6 +12,8 @@ struct RayTracer::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   Vec3 center;
+  double unit = 1;  ///< the scene's diagonal: Embree sees coordinates in units of it
+  Vec3 local(Vec3 p) const { return (p - center) / unit; }
   std::vector<int> prim_face;
   std::vector<int> prim_triangle;   ///< index into its face's triangles
   ~Impl() {
@@ -24,6 +26,7 @@ RayTracer::RayTracer(const Polyhedra& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
   impl_->center = 0.5 * (mesh.bounds.lo + mesh.bounds.hi);
+  impl_->unit = mesh.diagonal() > 0 ? mesh.diagonal() : 1.0;
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -32,7 +35,7 @@ RayTracer::RayTracer(const Polyhedra& mesh) : impl_(std::make_unique<Impl>()) {
   auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vec3 p = mesh.vertices[v] - impl_->center;
+    const Vec3 p = impl_->local(mesh.vertices[v]);
     verts[3 * v] = float(p.x); verts[3 * v + 1] = float(p.y); verts[3 * v + 2] = float(p.z);
   }
   auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
@@ -56,8 +59,8 @@ RayTracer::RayTracer(const Polyhedra& mesh) : impl_(std::make_unique<Impl>()) {
 
 RayTracer::~RayTracer() = default;
 
-RayHit RayTracer::intersect(Vec3 o, Vec3 d, double tnear, double tfar) const {
-  const Vec3 lo = o - impl_->center;
+RayHit RayTracer::intersect(Vec3 o, Vec3 d_scene, double tnear, double tfar) const {
+  const Vec3 lo = impl_->local(o), d = d_scene / impl_->unit;
   RTCRayHit rh{};
   rh.ray.org_x = float(lo.x); rh.ray.org_y = float(lo.y); rh.ray.org_z = float(lo.z);
   rh.ray.dir_x = float(d.x); rh.ray.dir_y = float(d.y); rh.ray.dir_z = float(d.z);
@@ -74,12 +77,12 @@ RayHit RayTracer::intersect(Vec3 o, Vec3 d, double tnear, double tfar) const {
   hit.t = rh.ray.tfar;
   hit.face = impl_->prim_face[rh.hit.primID];
   hit.triangle = impl_->prim_triangle[rh.hit.primID];
-  hit.point = o + hit.t * d;
+  hit.point = o + hit.t * d_scene;
   return hit;
 }
 
-bool RayTracer::occluded(Vec3 o, Vec3 d, double tfar) const {
-  const Vec3 lo = o - impl_->center;
+bool RayTracer::occluded(Vec3 o, Vec3 d_scene, double tfar) const {
+  const Vec3 lo = impl_->local(o), d = d_scene / impl_->unit;
   RTCRay ray{};
   ray.org_x = float(lo.x); ray.org_y = float(lo.y); ray.org_z = float(lo.z);
   ray.dir_x = float(d.x); ray.dir_y = float(d.y); ray.dir_z = float(d.z);
@@ -93,12 +96,12 @@ bool RayTracer::occluded(Vec3 o, Vec3 d, double tfar) const {
 }
 
 void RayTracer::visible16(Vec3 origin, const Vec3* targets, int count, float* visible) const {
-  const Vec3 lo = origin - impl_->center;
+  const Vec3 lo = impl_->local(origin);
   alignas(64) RTCRay16 rays;
   alignas(64) int valid[16];
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < count ? -1 : 0;
-    const Vec3 d = i < count ? targets[i] - origin : Vec3{0, 0, 1};
+    const Vec3 d = i < count ? (targets[i] - origin) / impl_->unit : Vec3{0, 0, 1};
     rays.org_x[i] = float(lo.x); rays.org_y[i] = float(lo.y); rays.org_z[i] = float(lo.z);
     rays.dir_x[i] = float(d.x); rays.dir_y[i] = float(d.y); rays.dir_z[i] = float(d.z);
     rays.tnear[i] = 0;

@@ -1,6 +1,10 @@
-// Camera and shadow rays through Embree. The geometry is re-centred on its bounding box
-// before it is handed to Embree (which works in float), so scenes far from the origin keep
-// their precision.
+// Camera and shadow rays through Embree. The geometry is re-centred on its bounding box and
+// measured in units of the scene's diagonal before it is handed to Embree (which works in
+// float): scenes far from the origin keep their precision, and a scaled scene gives Embree
+// the same numbers. In scene units Embree's answers depended on the scale: with the Cornell
+// box ×1e-3, a 16-ray packet let through a shadow ray that a single ray found blocked at
+// t = 0.155 (a grazing line along a block's side), which moved the radiosity by up to 1e-3
+// per node. Ray parameters t are the same in both units.
 #pragma once
 #include <memory>
 #include "penumbra/aspect/polyhedra.hpp"
