@@ -18,21 +18,34 @@ constexpr int kMaxBounces = 4096;
 
 double max_component(Rgb c) { return std::max({c.r, c.g, c.b}); }
 
-/// A cosine-distributed direction about the unit normal n (pdf cos θ / π), through the
-/// branchless orthonormal basis of Duff et al. 2017.
-Vec3 cosine_direction(Vec3 n, double u1, double u2) {
-  const double sign = std::copysign(1.0, n.z);
-  const double a = -1.0 / (sign + n.z);
-  const double b = n.x * n.y * a;
-  const Vec3 t{1 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-  const Vec3 bt{b, sign + n.y * n.y * a, -n.y};
+/// A cosine-distributed direction about the unit normal n (pdf cos θ / π), in the frame
+/// (t, n × t, n) of the unit tangent t (t ⊥ n). The frame is the face's own (face_tangent),
+/// so it turns with the scene: a rotated and moved scene, given the same random numbers,
+/// traces the same paths (a frame built from n alone cannot do that for every rotation).
+Vec3 cosine_direction(Vec3 n, Vec3 t, double u1, double u2) {
+  const Vec3 bt = cross(n, t);
   const double r = std::sqrt(u1), phi = 2 * std::numbers::pi * u2;
   // u1 < 1, so the normal component is at least 2^-12: the direction leaves the surface.
   return (r * std::cos(phi)) * t + (r * std::sin(phi)) * bt + std::sqrt(1 - u1) * n;
 }
-Vec3 cosine_direction(Vec3 n, Pcg32& rng) {
+Vec3 cosine_direction(Vec3 n, Vec3 t, Pcg32& rng) {
   const double u1 = rng.uniform(), u2 = rng.uniform();
-  return cosine_direction(n, u1, u2);
+  return cosine_direction(n, t, u1, u2);
+}
+
+/// A unit vector in face f's plane: along the first edge of its first loop that is not
+/// parallel to the normal (all of them, for a planar face), made orthogonal to the normal.
+Vec3 face_tangent(const Polyhedra& mesh, int f) {
+  const Face& face = mesh.faces[f];
+  for (const auto& loop : face.loops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Vec3 e = mesh.vertices[loop[(i + 1) % loop.size()]] - mesh.vertices[loop[i]];
+      const Vec3 t = e - dot(e, face.normal) * face.normal;
+      if (length(t) > 0) return normalize(t);
+    }
+  // No edge (cannot happen for a face with area): any unit vector orthogonal to n.
+  const Vec3 n = face.normal;
+  return normalize(std::fabs(n.x) < 0.5 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
 }
 
 /// Russian roulette before bounce number bounces + 1: T already holds the new reflectance.
@@ -58,6 +71,7 @@ std::string to_string(const PathParams& p) {
 PathTracer::PathTracer(const Scene& scene, const RayTracer& tracer)
     : scene_(scene), tracer_(tracer), offset_(1e-6 * scene.mesh.diagonal()) {
   for (const AreaLight& light : scene.lights) lights_.emplace_back(light);  // area 0: degenerate, emits nothing
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) tangents_.push_back(face_tangent(scene.mesh, f));
 }
 
 double PathTracer::cosine_weight(size_t k, Vec3 from, Vec3 x, double pdf, int light_samples) const {
@@ -167,7 +181,7 @@ Rgb PathTracer::trace(Ray ray, int bounces, Rgb T, bool emission_only, const Pat
     // Cosine sampling makes ρ/π · cos / pdf = ρ: the throughput picks up the reflectance.
     T = T * rho;
     if (last ? !(max_component(T) > 0) : !survive(T, bounces, params, rng)) break;
-    ray.dir = cosine_direction(n, rng);
+    ray.dir = cosine_direction(n, tangents_[hit.face], rng);
     ray.pdf = dot(n, ray.dir) * kInvPi;
     ray.origin = o;
     ray.from = p;
@@ -211,7 +225,7 @@ RgbEstimate PathTracer::irradiance(Vec3 p, Vec3 n, int face, const PathParams& p
       ray.origin = origin;
       ray.from = p;
       ray.from_face = face;
-      ray.dir = cosine_direction(n, rng);
+      ray.dir = cosine_direction(n, tangents_[face], rng);
       ray.pdf = dot(n, ray.dir) * kInvPi;
       if (!last) local.longest = std::max(local.longest, 1);
       // π · cos/pdf = π for a cosine-sampled direction; the ray is the first bounce.
@@ -251,7 +265,7 @@ RgbEstimate PathTracer::indirect_irradiance(Vec3 p, Vec3 n, int face, const Path
         ray.origin = origin;
         ray.from = p;
         ray.from_face = face;
-        ray.dir = cosine_direction(n, u1, u2);
+        ray.dir = cosine_direction(n, tangents_[face], u1, u2);
         ray.pdf = dot(n, ray.dir) * kInvPi;
         batch += trace(ray, 1, {1, 1, 1}, false, params, rng, local);
       }

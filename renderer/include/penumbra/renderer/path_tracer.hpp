@@ -112,6 +112,7 @@ class PathTracer {
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<LightSampler> lights_;   ///< parallel to scene.lights; area 0: degenerate, skipped
+  std::vector<Vec3> tangents_;         ///< per face: the tangent of its sampling frame (face_tangent)
   double offset_;   ///< ray origins move this far off the surface (Embree works in float)
 };
 
