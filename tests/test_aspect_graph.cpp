@@ -251,6 +251,36 @@ TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {
   EXPECT_LT(a.max_error, 1e-9);
 }
 
+TEST(AspectGraph, BoxARoundingIntoTheFloorRestsOnIt) {
+  // The same box with its bottom 1e-12 under the floor (~2e-13 of the diagonal: what the
+  // roundings of a node matrix that moves a scene 1e4 away leave of a box resting on a
+  // floor). Its sides reach below the floor by less than the 1e-9 × diagonal band in which
+  // a face lies on a plane, so they rest on it: no face crossings (each would run ~1e-12
+  // from the footprint's contact curves and split the discontinuity mesh into slivers),
+  // and the graph still equals the brute force.
+  TriangleSoup s;
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, 0);  // floor, up
+  const double X = 0.3, y0 = -1e-12, y1 = 0.3;
+  auto V = [](double x, double y, double z) { return Vec3{x, y, z}; };
+  add_quad(s, V(-X, y1, -X), V(-X, y1, X), V(X, y1, X), V(X, y1, -X), 0);  // top
+  add_quad(s, V(-X, y0, -X), V(X, y0, -X), V(X, y0, X), V(-X, y0, X), 0);  // bottom
+  add_quad(s, V(-X, y0, X), V(X, y0, X), V(X, y1, X), V(-X, y1, X), 0);    // +z
+  add_quad(s, V(X, y0, -X), V(-X, y0, -X), V(-X, y1, -X), V(X, y1, -X), 0);  // -z
+  add_quad(s, V(X, y0, X), V(X, y0, -X), V(X, y1, -X), V(X, y1, X), 0);    // +x
+  add_quad(s, V(-X, y0, -X), V(-X, y0, X), V(-X, y1, X), V(-X, y1, -X), 0);  // -x
+  add_quad(s, {-0.25, 2, -0.25}, {0.25, 2, -0.25}, {0.25, 2, 0.25}, {-0.25, 2, 0.25}, 1);  // light, down
+  const Polyhedra mesh = build_polyhedra(s);
+  int light = -1;
+  for (int f = 0; f < int(mesh.faces.size()); ++f)
+    if (mesh.faces[f].normal.y < -0.5 && mesh.faces[f].offset < -1) light = f;
+  ASSERT_GE(light, 0);
+  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+  EXPECT_EQ(g.stats().cast.surfaces[int(SurfaceKind::face_crossing)], 0);
+  const Agreement a = agreement(mesh, g, 1000, 9);
+  EXPECT_EQ(a.same, a.points);
+  EXPECT_LT(a.max_error, 1e-9);
+}
+
 TEST(AspectGraph, NoSpuriousCurvesBetweenRegions) {
   // Regions on either side of an arrangement edge have different structures: a curve that
   // changes nothing would be a spurious surface (or two regions that should be one).

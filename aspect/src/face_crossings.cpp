@@ -36,10 +36,27 @@ bool on_border(const Polyhedra& mesh, const Face& face, const K::Segment_3& s) {
   return false;
 }
 
+// Whether face g reaches beyond `eps` on both sides of face f's plane. A face within eps of
+// the plane on one side rests on it: a box whose bottom lies a rounding below the floor (its
+// corners ~1e-12 of the diagonal under it after a node matrix moved the scene 1e4 away)
+// touches the floor as the exact box does (contact_curves takes the same band), and its
+// sides' sub-pixel crossings of the floor would only duplicate the contact curves.
+bool straddles(const Polyhedra& mesh, const Face& f, const Face& g, double eps) {
+  bool above = false, below = false;
+  for (const auto& loop : g.loops)
+    for (int v : loop) {
+      const double h = dot(f.normal, mesh.vertices[v]) - f.offset;
+      above |= h > eps;
+      below |= h < -eps;
+    }
+  return above && below;
+}
+
 }  // namespace
 
 std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats) {
   const int n = int(mesh.faces.size());
+  const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
   tbb::combinable<std::vector<Curve>> found;
   tbb::combinable<CastStats> local;
   // Every face's triangles, exact, once (each is tested against every face near it).
@@ -55,6 +72,7 @@ std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon
       if (g == f || g == light.face) continue;
       const Face& G = mesh.faces[g];
       if (!F.bounds.overlaps(G.bounds) || share_vertex(F, G)) continue;
+      if (!straddles(mesh, F, G, eps) || !straddles(mesh, G, F, eps)) continue;
       CastStats& st = local.local();
       ++st.candidates[int(SurfaceKind::face_crossing)];
       bool any = false;

@@ -13,9 +13,11 @@
 
 namespace penumbra {
 
-/// For every ordered pair of faces (receiver f, crossing face g) that share no vertex and
-/// cross inside both (coplanar overlaps and meetings along either face's edge are contact,
-/// not crossing): the
+/// For every ordered pair of faces (receiver f, crossing face g) that share no vertex, each
+/// reaching more than 1e-9 × the scene diagonal to both sides of the other's plane (within
+/// that band a face rests on the plane: contact, as contact_curves takes it), and cross
+/// inside both (coplanar overlaps and meetings along either face's edge are contact, not
+/// crossing): the
 /// pieces of f ∩ g on f, exact (CGAL, Epeck) and rounded once, as `face_crossing` D0 curves
 /// with generator g. σ's own face is neither receiver nor crossing face.
 std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon& light, CastStats* stats = nullptr);
