@@ -121,6 +121,16 @@ add_test(NAME Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo
 set_tests_properties(Regression.CornellDirectBruteForce Regression.CornellMonteCarloMatchesBruteForce
   Regression.CornellAspectMatchesBruteForce Regression.CornellExactGlobalIllumination
   Cli.IrradianceAspectEqualsBruteForceAndMonteCarlo PROPERTIES LABELS slow TIMEOUT 60)
+# Scale and placement invariance (issue 11): every render method on three committed scenes
+# scaled by 1e-3 and 1e3 and moved 1e4 away turned about an oblique axis; the tolerances are
+# stated and measured in the script. 40–80 s each under the shared load (20–30 s alone).
+foreach(file cornell.gltf floor_box_bar.gltf boxes_on_floor.glb)
+  get_filename_component(scene ${file} NAME_WE)
+  add_test(NAME ScaleInvariance.${scene}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_invariance.sh $<TARGET_FILE:penumbra>
+            ${PROJECT_SOURCE_DIR}/scenes/${file} ${PROJECT_BINARY_DIR}/test-scale/${scene})
+  set_tests_properties(ScaleInvariance.${scene} PROPERTIES LABELS slow TIMEOUT 240)
+endforeach()
 add_subdirectory(viewer)
 
 # Issue 11's configuration classes (scenes/hard/, scenes/open/), and the randomized

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
+#include <tuple>
 
+#include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/irradiance_check.hpp"
 #include "surface_points.hpp"
@@ -46,4 +49,65 @@ INSTANTIATE_TEST_SUITE_P(Issue11, ExactClass,
                            n = n.substr(0, n.find('.'));
                            for (char& c : n) if (c == '/') c = '_';
                            return n;
+                         });
+
+// The graph's D0 curves (where the light jumps: contacts; the radiosity mesh conforms to
+// them) do not depend on the scene's units: scaled by 1e-3 and by 1e3 (the triangle soup's
+// coordinates multiplied in double, so ×1e-3 rounds them), each committed scene's graph of
+// light 0 has the same D0 curves — per receiver face, kind and generators, counted — as the
+// original. boxes_on_floor's two boxes touching face to face, with a light edge in their
+// shared plane, got a D0 curve at 1e-3 that the original has not (ev_fan_cast.cpp, a
+// contact at the pivot vertex). D1 and D2 curves are counted and printed only: where two
+// curves coincide (an EV curve of the boxes' shared plane along a face-plane curve), which
+// of them is listed still goes by the roundings (boxes_on_floor: 250 curves, 254 at 1e-3,
+// 253 at 1e3; floor_box_bar 133, 134 at 1e3), though the regions and the light are the same.
+class ScaledGraph : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ScaledGraph, SameContactCurvesAtEveryScale) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + GetParam());
+  TriangleSoup soup;
+  for (const Face& f : scene.mesh.faces)
+    for (const auto& t : f.triangles) {
+      soup.triangles.push_back({scene.mesh.vertices[t[0]], scene.mesh.vertices[t[1]], scene.mesh.vertices[t[2]]});
+      soup.group.push_back(f.group);
+    }
+  using Key = std::tuple<int, int, int, int, int, int, int>;
+  auto curves_of = [&](double scale) {
+    TriangleSoup scaled = soup;
+    for (auto& t : scaled.triangles)
+      for (Vec3& p : t) p = scale * p;
+    const Polyhedra mesh = build_polyhedra(scaled);
+    EXPECT_EQ(mesh.faces.size(), scene.mesh.faces.size());
+    const AspectGraph g(mesh, make_light_polygon(mesh, scene.lights[0].polygon.face));
+    std::map<Key, int> count;
+    for (const Curve& c : g.curves())
+      if (c.order == Order::d0)
+        ++count[{c.face, int(c.kind), int(c.order), int(c.generators[0].type) * 1000000 + c.generators[0].id,
+               int(c.generators[1].type) * 1000000 + c.generators[1].id,
+               int(c.generators[2].type) * 1000000 + c.generators[2].id, c.generator_count}];
+    return std::make_pair(count, std::make_pair(g.curves().size(), g.regions().size()));
+  };
+  const auto [reference, n] = curves_of(1.0);
+  for (double scale : {1e-3, 1e3}) {
+    const auto [scaled, m] = curves_of(scale);
+    std::printf("%s x%g: %zu curves, %zu regions (original %zu, %zu)\n", GetParam(), scale, m.first, m.second,
+                n.first, n.second);
+    for (const auto& [key, k] : reference)
+      EXPECT_EQ(scaled.count(key) ? scaled.at(key) : 0, k)
+          << "scale " << scale << ": face " << std::get<0>(key) << " kind " << std::get<1>(key) << " order "
+          << std::get<2>(key) << " generators " << std::get<3>(key) << " " << std::get<4>(key) << " "
+          << std::get<5>(key);
+    for (const auto& [key, k] : scaled)
+      if (!reference.count(key))
+        ADD_FAILURE() << "scale " << scale << ": extra curve on face " << std::get<0>(key) << " kind "
+                      << std::get<1>(key) << " order " << std::get<2>(key) << " generators " << std::get<3>(key)
+                      << " " << std::get<4>(key) << " " << std::get<5>(key);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CommittedScenes, ScaledGraph,
+                         ::testing::Values("cornell.gltf", "floor_box_bar.gltf", "boxes_on_floor.glb"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(0, n.find('.'));
                          });

@@ -297,8 +297,17 @@ void Caster::cast(const Fan& fan, std::vector<Curve>& out, CastStats& st) {
   int run_trace = -1;
   bool run_contact = false;
   double run_start = 0, run_end = 0;
+  // Where the generator is the pivot vertex itself, a contact run's lines land on the
+  // receiver at that vertex: the curve is a point. Its end points, taken where the run's
+  // boundary lines cross the trace, are then 0/0 whenever the trace runs through the pivot
+  // (the receiver holds the vertex): a box corner on another box's side, in the plane of a
+  // light edge, got a stretch of D0 curve in whatever direction the roundings of a scaled
+  // scene pointed (boxes_on_floor ×1e-3: 4.6e-2 of the box's side). Nothing is cast there.
+  const bool generator_is_pivot = fan.source_at_pivot || fan.mode == Mode::light_edge_vertex ||
+                                  fan.mode == Mode::edge_then_vertex || fan.mode == Mode::vertex_only;
   auto flush = [&]() {
     if (run_trace < 0) return;
+    if (run_contact && generator_is_pivot) { run_trace = -1; return; }
     const Trace& tr = traces[run_trace];
     const Vec2 da{std::cos(run_start), std::sin(run_start)}, db{std::cos(run_end), std::sin(run_end)};
     const double ta = ray_line(da, tr.a, tr.b), tb = ray_line(db, tr.a, tr.b);
