@@ -146,8 +146,8 @@ TEST(IndirectReference, CornellAllPairsPointByPoint) {
 }
 
 // One bounce on both sides: the hierarchical solve's bounce count is the path tracer's.
-// Measured: bias −0.33% (it was +50% when --bounces 1 gave two bounces; −0.49% with the
-// nodes' linear interpolant alone and links dropped where a pair straddles a horizon).
+// Measured: bias −0.38% (it was +50% when --bounces 1 gave two bounces; −0.49% with the
+// nodes' linear interpolant alone, without the centroid gathers' bubble).
 TEST(IndirectReference, CornellHierarchicalOneBounce) {
   const Comparison c = compare(cornell_params(RadiositySolver::hierarchical), 1);
   EXPECT_GT(c.compared, 400);
@@ -155,8 +155,8 @@ TEST(IndirectReference, CornellHierarchicalOneBounce) {
 }
 
 // The hierarchical solve converged at the default link tolerance (1e-5), as a ratchet.
-// Measured: bias −0.53%, 411 of 472 points (87%) within 3σ (−0.69% and 86% before the
-// centroid gathers and the horizon splits). The links' error bound is in absolute power, so
+// Measured: bias −0.61%, 409 of 472 points (87%) within 3σ (−0.69% and 86% without the
+// centroid gathers). The links' error bound is in absolute power, so
 // a small receiver may link to a coarse source; a tighter tolerance is the next test.
 TEST(IndirectReference, CornellHierarchicalPointByPoint) {
   const Comparison c = compare(cornell_params(RadiositySolver::hierarchical), -1);
@@ -166,8 +166,8 @@ TEST(IndirectReference, CornellHierarchicalPointByPoint) {
 }
 
 // The hierarchical solve at link tolerance 1e-6 reaches the all-pairs solve's accuracy.
-// Measured: bias −0.06%, 437 of 472 points (92.6%) within 3σ (one bounce −0.12%); it then
-// has ~500 links per element, more work than all pairs on 4,000 elements (radiosity/README).
+// Measured: bias −0.09%, 436 of 472 points (92.4%) within 3σ, with ~490 links per element
+// and 2.6× the all-pairs CPU time at 4,000 elements (radiosity/README).
 TEST(IndirectReference, CornellHierarchicalTightTolerance) {
   GlobalIlluminationParams p = cornell_params(RadiositySolver::hierarchical);
   p.solve.link_tolerance = 1e-6;

@@ -132,6 +132,12 @@ int main(int argc, char** argv) {
   app.add_option("--compare", compare, "only print IMG's errors against --reference (first scene's mask) and exit")
       ->type_name("IMG");
   int exact_lights = -1;
+  std::vector<size_t> element_list;
+  app.add_option("--elements", element_list,
+                 "element budgets of the exact and exact-hier rows (comma-separated; default\n"
+                 "500,1000,2000,4000,8000 and 1000,4000,16000,64000)")
+      ->delimiter(',')
+      ->type_name("LIST");
   app.add_option("--exact-lights", exact_lights,
                  "exact and radiosity: lights through their σ-aspect graphs, the rest sampled\n"
                  "(penumbra render's option; default all up to 64; 0: every light sampled)")
@@ -180,7 +186,12 @@ int main(int argc, char** argv) {
     Scene scene;
     try {
       // "geodesic:S": the smooth-model scene (renderer/geodesic_sphere.hpp), 20·4^S faces.
-      scene = path.rfind("geodesic:", 0) == 0 ? geodesic_sphere(std::stoi(path.substr(9))) : load_gltf(path);
+      if (path.rfind("geodesic:", 0) == 0) {
+        scene = geodesic_sphere(std::stoi(path.substr(9)));
+        scene.camera = default_camera(scene.mesh.bounds);  // as the glTF loader gives a scene without one
+      } else {
+        scene = load_gltf(path);
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bench_gi: %s\n", e.what());
       return 1;
@@ -271,6 +282,7 @@ int main(int argc, char** argv) {
     }
     for (RadiositySolver solver : {RadiositySolver::all_pairs, RadiositySolver::hierarchical})
       for (size_t elements : quick ? std::vector<size_t>{1000}
+                             : !element_list.empty() ? element_list
                              : solver == RadiositySolver::all_pairs ? std::vector<size_t>{500, 1000, 2000, 4000, 8000}
                                                                     : std::vector<size_t>{1000, 4000, 16000, 64000}) {
         if (elements > max_elements || !wanted(solver == RadiositySolver::hierarchical ? "exact-hier" : "exact")) continue;

@@ -215,8 +215,7 @@ struct Refiner {
       // Straddling a horizon with nothing seen from the centroid: linked, it would be dropped
       // (below), losing what the rest of r sees of s — split while that could exceed τ (the
       // kernel's bound over the pair; splitting every such pair goes down to the leaves
-      // along every face's horizon line, quadratic in the elements). Cornell box, 4,000
-      // elements, τ 1e-5: one bounce −0.38% → −0.33% per point against the path tracer.
+      // along every face's horizon line, quadratic in the elements).
       if (est.straddles_horizon && !(est.form_factor > 0) && R.area * S.area * source * est.kernel_max > tau)
         return split(r, s);
       const double err = R.area * S.area * source * (est.kernel_max - est.kernel_min);
