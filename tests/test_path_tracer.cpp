@@ -187,8 +187,20 @@ TEST_P(Furnace, RadianceSeenFromInsideIsLeOverOneMinusRho) {
       acc.add(pt.radiance(o, uniform_sphere(rng), params, rng, &stats));
     }
     const double g = geometric(rho, N < 0 ? -1 : N + 1);
-    expect_within(acc.mean(), acc.sigma(), g * Le, 5,
-                  std::string(mode.name) + " rho " + std::to_string(rho) + " N " + std::to_string(N));
+    const std::string what = std::string(mode.name) + " rho " + std::to_string(rho) + " N " + std::to_string(N);
+    if (mode.mis || mode.light_samples == 0) {
+      expect_within(acc.mean(), acc.sigma(), g * Le, 5, what);
+    } else {
+      // Light sampling without MIS has infinite variance here: at a wall point d from an
+      // edge the area-sampled weight cosθ·cosθ'/r² of the adjacent wall has a second
+      // moment ~ 1/d², and ∫ dd/d² diverges. The sample σ then understates the error and
+      // the mean is usually low (on three random streams: −1.8% to +0.5% at 20,000 paths),
+      // so this mode is held to 5σ plus 3% of the exact value; the MIS modes keep 5σ.
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(channel(acc.mean(), c), g * channel(Le, c),
+                    5 * channel(acc.sigma(), c) + 0.03 * g * channel(Le, c))
+            << what << " channel " << c;
+    }
     std::printf("  furnace %-7s rho %.1f max_bounces %2d: L/Le = %.5f ± %.5f (exact %.5f), %.2f vertices/path, longest %d\n",
                 mode.name, rho, N, acc.mean().r / Le.r, acc.sigma().r / Le.r, g, double(stats.vertices) / stats.paths,
                 stats.longest);
