@@ -62,7 +62,8 @@ target_include_directories(test_traversal PRIVATE ${PROJECT_SOURCE_DIR}/radiosit
 penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByElementEdges=240
               DiscontinuityMesh.ElementsArePositiveAndCounterClockwise=240
               DiscontinuityMesh.ElementAreasSumToFaceAreaOnEveryScene=240
-              DiscontinuityMesh.LocatorFindsContainingElement=180)
+              DiscontinuityMesh.LocatorFindsContainingElement=180
+              DiscontinuityMesh.InterpolationWithinToleranceOnEveryScene=180)
 penumbra_test(test_mesh_invariance)
 penumbra_test(test_path_tracer)
 penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120

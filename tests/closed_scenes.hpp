@@ -55,6 +55,7 @@ inline Scene make_scene(const TriangleSoup& soup, std::vector<Material> material
 // midpoints; nodes shared within a face (identical midpoints from both sides).
 inline DiscontinuityMesh subdivided_mesh(const Polyhedra& mesh, int levels) {
   DiscontinuityMesh out;
+  out.diagonal = mesh.diagonal();
   out.face_elements.resize(mesh.faces.size());
   for (int f = 0; f < int(mesh.faces.size()); ++f) {
     std::map<std::tuple<double, double, double>, int> ids;

@@ -5,6 +5,7 @@
 // locator finds the element of random points, and the uniform mesh has about its target
 // count. Plus hand-made degenerate curves on a unit square.
 #include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <tuple>
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
 #include "penumbra/aspect/winding.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
@@ -135,35 +137,45 @@ bool inside_face(const Polyhedra& mesh, int f, Vec3 p) {
 }
 
 // Max and 99th-percentile relative error of linear interpolation of the light over the mesh
-// at random points (area-weighted over the whole scene), relative to the largest light value
-// met. Node values are the light at node_sample_point (a hair inside each element, so D0
-// nodes take their side's limit), which is what a solver storing the direct light per node
-// would interpolate.
+// at random points (area-weighted over the whole scene) against the brute force
+// (DirectIrradianceOracle), relative to the largest light value met. Node values are the
+// light at node_sample_point (just inside each element, so D0 nodes take their side's
+// limit), which is what a solver storing the direct light per node interpolates.
 struct InterpolationError {
   double max = 0, p99 = 0, mean = 0;
 };
 InterpolationError interpolation_error(const Lit& l, const DiscontinuityMesh& dm, int samples, uint64_t seed) {
   const Polyhedra& mesh = l.scene.mesh;
   const MeshLocator loc(mesh, dm);
+  const DirectIrradianceOracle brute(mesh, l.scene.lights);
   std::mt19937_64 rng(seed);
   std::vector<double> area_cum;
   double total = 0;
   for (const Face& f : mesh.faces) area_cum.push_back(total += f.area);
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<double> errors;
-  double scale = 0;
+  std::vector<std::pair<int, Vec3>> points;
   for (int s = 0; s < samples; ++s) {
     const int f = int(std::lower_bound(area_cum.begin(), area_cum.end(), u(rng) * total) - area_cum.begin());
-    const Vec3 p = random_point(mesh, f, rng);
+    points.push_back({f, random_point(mesh, f, rng)});
+  }
+  std::vector<double> truth(points.size(), -1), error(points.size(), 0);
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t s) {
+    const auto [f, p] = points[s];
     std::array<double, 3> b;
     const int e = loc.locate(f, p, b);
-    if (e < 0) continue;
+    if (e < 0) return;
     double interp = 0;
-    for (int i = 0; i < 3; ++i) interp += b[i] * l.light(f, node_sample_point(dm, e, i, mesh.diagonal()));
-    const double truth = l.light(f, p);
-    scale = std::max(scale, truth);
-    errors.push_back(std::fabs(interp - truth));
-  }
+    for (int i = 0; i < 3; ++i) interp += b[i] * l.light(f, node_sample_point(dm, e, i));
+    truth[s] = luminance(brute.irradiance(p, mesh.faces[f].normal, f));
+    error[s] = std::fabs(interp - truth[s]);
+  });
+  std::vector<double> errors;
+  double scale = 0;
+  for (size_t s = 0; s < points.size(); ++s)
+    if (truth[s] >= 0) {
+      scale = std::max(scale, truth[s]);
+      errors.push_back(error[s]);
+    }
   InterpolationError r;
   if (errors.empty() || scale <= 0) return r;
   for (double& e : errors) { e /= scale; r.mean += e / double(errors.size()); }
@@ -368,17 +380,19 @@ TEST(DiscontinuityMesh, NodesDuplicatedExactlyAlongD0Curves) {
 }
 
 // (5) Refinement reduces the interpolation error on the Cornell box (tolerance 0.01, errors
-// relative to the largest light met, at 4000 random points area-weighted over the scene).
-// Measured on this machine:
+// against the brute force relative to the largest light met, at 4000 random points
+// area-weighted over the scene). Measured on this machine:
 //   budget   curves: elements  max     p99      | no curves: elements  max     p99
-//   300              499       0.208   0.177    |            300       0.104   0.030
-//   1000             999       0.0097  0.0082   |            999       0.097   0.0126
-//   3000             1344      0.0097  0.0081   |            2999      0.080   0.0078
-//   16000            2576      0.0088  0.0067   |            16000     0.029   0.0068
-// With curves 300 is below the constrained triangulation itself (499 elements, no
+//   300              429       0.208   0.177    |            300       0.104   0.030
+//   1000             999       0.0098  0.0082   |            999       0.097   0.0126
+//   3000             1780      0.0136  0.0080   |            2999      0.080   0.0078
+//   16000            3419      0.0088  0.0067   |            16000     0.029   0.0068
+// With curves 300 is below the constrained triangulation itself (429 elements, no
 // refinement); from 1000 on the refinement stops by itself once every element is within
-// the tolerance or at the minimum edge. Without curves the error falls with the budget but
-// stays at shadow boundaries: at 16000 elements it is 3× the curve mesh's at 999.
+// the tolerance or at the minimum edge (estimate 0.025 from 3000 on: elements at the
+// minimum edge). Without
+// curves the error falls with the budget but stays at shadow boundaries: at 16000 elements
+// it is 3× the curve mesh's at 999.
 TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
   const Lit& l = lit(cornell());
   std::vector<InterpolationError> with, without;
@@ -405,6 +419,33 @@ TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
   EXPECT_LT(without[3].max, without[0].max);
   EXPECT_LT(without[3].p99, without[0].p99);
   EXPECT_LT(with[1].max, 0.5 * without[1].max);  // equal element count (999)
+}
+
+// (5b) On every committed scene (budget 6000, tolerance 0.02) the refinement stops by itself
+// well below the budget, its estimate is not blind (at least 0.9 × the error measured at
+// 4000 random points against the brute force: it samples three midpoints and the centroid
+// of each element, so the worst point may lie between), and that error is within the
+// tolerance. Not skew_bars: its constrained triangulation alone is over the budget (no
+// refinement step). Measured: 2670 elements at most (boxes_on_floor), max error 0.0191
+// (two_lights); estimate / measured max ≥ 0.954 (hard/receiver_coplanar_with_light). With node samples 1e-7 × diagonal towards the centroid
+// instead of off the element's edges, needles along D0 curves sampled the other side's
+// light: boxes_on_floor and hard/sliver ran into the budget (5999, 5993 elements, estimates
+// 0.37 and 1.0) and floor_box_bar's max error was 0.0209.
+TEST(DiscontinuityMesh, InterpolationWithinToleranceOnEveryScene) {
+  for (const std::string& path : scene_paths()) {
+    const Lit& l = lit(path);
+    const DiscontinuityMesh& dm = mesh_of(path);
+    if (dm.stats.refinement_steps == 0) {
+      std::printf("%-36s not refined: %zu elements from the triangulation alone\n", l.name.c_str(), dm.stats.elements);
+      continue;
+    }
+    const InterpolationError e = interpolation_error(l, dm, 4000, 7);
+    std::printf("%-36s elements %5zu estimate %.4f; at 4000 random points max %.4f p99 %.5f mean %.6f\n",
+                l.name.c_str(), dm.stats.elements, dm.stats.max_error_estimate, e.max, e.p99, e.mean);
+    EXPECT_LT(dm.stats.elements, 5000u) << l.name;
+    EXPECT_GE(dm.stats.max_error_estimate, 0.9 * e.max) << l.name;
+    EXPECT_LT(e.max, 0.02) << l.name;
+  }
 }
 
 // (6) The locator finds, for random points on every face, an element of that face whose
@@ -545,4 +586,3 @@ TEST(DiscontinuityMesh, DegenerateCurvesOnASquare) {
                 dm.stats.dropped_area, dm.stats.curves_dropped);
   }
 }
-

@@ -30,8 +30,11 @@ double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
     fm.max_value = std::max(fm.max_value, l);
     return l;
   };
+  // Samples on the boundary move just inside (discontinuity_mesh.hpp): the centroid's
+  // distance to the nearest edge is a third of the smallest altitude.
+  const double longest = std::sqrt(std::max({dist2(p[0], p[1]), dist2(p[1], p[2]), dist2(p[2], p[0])}));
+  const double t = just_inside_fraction(longest > 0 ? std::fabs(cross2(p[0], p[1], p[2])) / (3 * longest) : 0.0, fm.diagonal);
   auto inside = [&](P2 q) {
-    const double t = inward_fraction(std::sqrt(dist2(q, c)), fm.diagonal);
     return P2{q.x + t * (c.x - q.x), q.y + t * (c.y - q.y)};
   };
   double val[3];
@@ -55,11 +58,19 @@ double element_error(FaceMesher& fm, FaceH f, const LightFn& light) {
 
 }  // namespace
 
-Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal) {
+double just_inside_fraction(double centroid_to_edges, double diagonal) {
+  return centroid_to_edges > 0 ? std::clamp(1e-7 * diagonal / centroid_to_edges, 1e-4, 0.05) : 1e-4;
+}
+
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner) {
   const MeshElement& e = dmesh.elements[element];
-  const Vec3 x = dmesh.nodes[e.nodes[corner]].position;
-  const Vec3 c = (dmesh.nodes[e.nodes[0]].position + dmesh.nodes[e.nodes[1]].position + dmesh.nodes[e.nodes[2]].position) / 3.0;
-  return x + inward_fraction(length(c - x), diagonal) * (c - x);
+  const Vec3 a = dmesh.nodes[e.nodes[0]].position, b = dmesh.nodes[e.nodes[1]].position,
+             c = dmesh.nodes[e.nodes[2]].position;
+  const Vec3 centroid = (a + b + c) / 3.0, x = dmesh.nodes[e.nodes[corner]].position;
+  // The centroid's distance to the nearest edge: a third of the smallest altitude.
+  const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+  const double to_edges = longest > 0 ? length(cross(b - a, c - a)) / (3 * longest) : 0.0;
+  return x + just_inside_fraction(to_edges, dmesh.diagonal) * (centroid - x);
 }
 
 FaceFrame FaceFrame::of(const Polyhedra& mesh, int face) {

@@ -69,13 +69,6 @@ inline double seg_dist(P2 p, P2 a, P2 b) {
   return std::sqrt(dist2(p, {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}));
 }
 
-// How far towards the centroid a node's light sample moves: past the σ-aspect graph's
-// snap-rounding pixel (1e-9 × diagonal; closer to a curve its regions are unreliable), yet a
-// small part of the element.
-inline double inward_fraction(double to_centroid, double diagonal) {
-  return to_centroid > 0 ? std::clamp(1e-7 * diagonal / to_centroid, 1e-6, 0.05) : 0.0;
-}
-
 enum ConstraintKind : char { kBoundary = 0, kD0 = 1, kSmooth = 2 };
 
 // The mesher works in each face's frame in units of the scene's diagonal, every input

@@ -90,6 +90,7 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
     out.stats.dropped_elements += dropped[k];
     out.stats.dropped_area += dropped_area[k];
   }
+  out.diagonal = r.unit;
   out.stats.nodes = out.nodes.size();
   out.stats.elements = out.elements.size();
   out.stats.seconds = seconds_since(t0);

@@ -188,14 +188,12 @@ std::vector<Vec3> element_centroids(const DiscontinuityMesh& mesh) {
 std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   std::vector<Vec3> points(mesh.nodes.size());
   std::vector<char> done(mesh.nodes.size(), 0);
-  for (const MeshElement& e : mesh.elements) {
-    const Vec3 centroid = element_centroid(mesh, e);
-    for (int v : e.nodes) {
-      if (done[v]) continue;
+  for (size_t e = 0; e < mesh.elements.size(); ++e)
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.elements[e].nodes[i];
+      if (!done[v]) points[v] = node_sample_point(mesh, int(e), i);
       done[v] = 1;
-      points[v] = mesh.nodes[v].position + 1e-4 * (centroid - mesh.nodes[v].position);
     }
-  }
   for (size_t v = 0; v < points.size(); ++v)
     if (!done[v]) points[v] = mesh.nodes[v].position;
   return points;

@@ -64,6 +64,7 @@ struct DiscontinuityMesh {
   std::vector<MeshNode> nodes;
   std::vector<MeshElement> elements;
   std::vector<std::vector<int>> face_elements;   ///< per polyhedra face: its elements
+  double diagonal = 0;                            ///< the scene's bounding-box diagonal
   MeshStats stats;
 };
 
@@ -73,12 +74,31 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
                                            const std::function<double(int face, Vec3 p)>& light,
                                            const MeshParams& params);
 
-/// Where to evaluate the light for corner `corner` of `element` (diagonal: the scene's): a
-/// hair inside the element, towards its centroid (by 1e-7 × diagonal, between 1e-6 and 5% of
-/// the way). Across a D0 curve each copy of a node so gets its own side's limit, and on a face
+/// "A point just inside an element", the one rule for where the light of a point on an
+/// element's boundary (a corner, or an edge's midpoint) is evaluated — by the mesher's error
+/// estimate, for the nodes' direct light, and by the solver's gathers (node_evaluation_points):
+/// the fraction of the way from that point to the element's centroid, given `centroid_to_edges`
+/// (the centroid's distance to the element's nearest edge) and the scene's `diagonal`. The
+/// point then lies at least min(1e-7 × diagonal, 5% of centroid_to_edges) off the element's
+/// edges through it, at most 5% of the way in:
+/// - far enough from the edges, not merely from the corner: curves run along element edges,
+///   and 1e-7 × diagonal is 100 times the σ-aspect graph's snap pixel (2^-30 × diagonal;
+///   closer to a curve a region may be the neighbour's). In a needle along a D0 curve, 1e-7 ×
+///   diagonal towards the centroid moves almost along the needle, and the light sampled there
+///   is the other side's or the snap band's (measured in radiosity/README.md);
+/// - close enough to stand for the vertex's value: at most 5% of the way (the
+///   interpolation error the refinement aims at is 2%), and 1e-4 of the way wherever that is
+///   already far enough (large elements), which is where the solver's gathers are measured
+///   (test_indirect_reference.cpp; nearer, Cornell's image moves by up to 0.5% of a pixel
+///   with no gain the reference can see).
+/// Across a D0 curve each copy of a node so gets its own side's limit, and on a face's
 /// boundary the face's own light (exactly on a face's edge the light can come out as that of
 /// the grazing neighbour: 0 along the top edges of a block).
-Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner, double diagonal);
+double just_inside_fraction(double centroid_to_edges, double diagonal);
+
+/// Where to evaluate the light for corner `corner` of `element`: just_inside_fraction of the
+/// way to its centroid.
+Vec3 node_sample_point(const DiscontinuityMesh& dmesh, int element, int corner);
 
 /// A plain quality mesh (similar-size triangles, no curves, no light) with about
 /// `target_elements` elements over all faces, each face's share proportional to its area

@@ -148,8 +148,8 @@ void finish_element_means(const std::vector<SurfaceMaterial>& materials, const D
 
 /// The centroid of one element.
 Vec3 element_centroid(const DiscontinuityMesh& mesh, const MeshElement& e);
-/// The point at which node i's values are evaluated: its position moved a hair (1e-4 of
-/// the way) towards the centroid of one of its elements. On a face's boundary the limit
+/// The point at which node i's values are evaluated: its position moved just inside one of
+/// its elements (node_sample_point, discontinuity_mesh.hpp). On a face's boundary the limit
 /// from inside differs from the value on the boundary line (a point on the line where a
 /// wall meets the floor sees the wall edge-on, F = 0, while every point of the floor next
 /// to it sees the wall with F → ½), and across a D0 curve each duplicated node takes its
