@@ -9,6 +9,7 @@
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
+#include "penumbra/renderer/surface_points.hpp"
 #include "committed_scenes.hpp"
 
 using namespace penumbra;
@@ -18,39 +19,6 @@ namespace {
 
 using penumbra::testing::committed_scene_name;
 using penumbra::testing::committed_scenes;
-
-struct Sample {
-  Vec3 p;
-  int face;
-};
-
-std::vector<Sample> random_points(const Scene& scene, int count, uint64_t seed) {
-  Pcg32 rng(seed);
-  std::vector<Sample> out;
-  std::vector<std::pair<int, std::array<int, 3>>> tris;
-  std::vector<double> cdf;
-  double total = 0;
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    if (scene.face_light[f] >= 0) continue;
-    for (const auto& t : scene.mesh.faces[f].triangles) {
-      const Vec3 a = scene.mesh.vertices[t[0]], b = scene.mesh.vertices[t[1]], c = scene.mesh.vertices[t[2]];
-      total += 0.5 * length(cross(b - a, c - a));
-      tris.push_back({f, t});
-      cdf.push_back(total);
-    }
-  }
-  for (int i = 0; i < count; ++i) {
-    const size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), rng.uniform() * total) - cdf.begin()),
-                              tris.size() - 1);
-    double b1 = 0.02 + 0.96 * rng.uniform(), b2 = 0.02 + 0.96 * rng.uniform();
-    if (b1 + b2 > 0.98) { b1 = 1 - b1; b2 = 1 - b2; }
-    const auto& t = tris[k].second;
-    out.push_back({(1 - b1 - b2) * scene.mesh.vertices[t[0]] + b1 * scene.mesh.vertices[t[1]] +
-                       b2 * scene.mesh.vertices[t[2]],
-                   tris[k].first});
-  }
-  return out;
-}
 
 class StructureOnScene : public ::testing::TestWithParam<std::string> {};
 
@@ -70,7 +38,8 @@ TEST_P(StructureOnScene, InstantiatedStructureMatchesBruteForceNearby) {
   for (size_t k = 0; k < scene.lights.size(); ++k) {
     const OccluderSet occ(mesh, scene.lights[k].polygon);
     const LightPolygon& L = scene.lights[k].polygon;
-    for (const Sample& s : random_points(scene, 120, 17 + k)) {
+    // Front sides only, off the triangles' edges by 2% (barycentrics ≥ 0.02).
+    for (const SurfacePoint& s : random_surface_points(scene, 120, 17 + k, {.back_sides = false, .margin = 0.02})) {
       const Face& face = mesh.faces[s.face];
       const Vec3 n = face.normal;
       const double full = L.height(s.p) > 0 ? form_factor(s.p, n, L.loops) : 0.0;

@@ -35,7 +35,10 @@ std::set<SurfaceKey> surfaces_of(const std::vector<Curve>& curves) {
 
 std::string describe(const SurfaceKey& k) {
   std::string s = to_string(std::get<0>(k));
-  for (int i = 0; i < std::get<2>(k); ++i) s += " " + to_string(std::get<1>(k)[i]);
+  for (int i = 0; i < std::get<2>(k); ++i) {
+    s += ' ';  // appended in two steps: GCC 12 warns (-Wrestrict, falsely) on " " + std::string
+    s += to_string(std::get<1>(k)[i]);
+  }
   return s;
 }
 

@@ -183,9 +183,18 @@ int main(int argc, char** argv) {
                 "structures' retrieval by traversal instead (time, fallbacks, bytes per region).",
                 "bench_aspect");
   app.add_option("REPO_ROOT", root, "the repository root (default: the current directory)")->type_name("");
-  app.add_option("--boxes", boxes, "random-box scenes of these sizes (default 10,20,40,80,160)")
+  std::vector<std::string> box_sizes;
+  app.add_option("--boxes", box_sizes, "random-box scenes of these sizes (default 10,20,40,80,160), or none")
       ->delimiter(',')
-      ->type_name("N,N,...");
+      ->type_name("N,N,...")
+      ->check(CLI::Validator(
+          [](std::string& n) {
+            size_t used = 0;
+            int v = 0;
+            try { v = std::stoi(n, &used); } catch (const std::exception&) {}
+            return n == "none" || (used == n.size() && v > 0) ? std::string() : "not a box count: '" + n + "'";
+          },
+          "N"));
   app.add_option("--queries", queries, "query points per scene (default 2000; --locate 200000)")->type_name("N")->check(CLI::PositiveNumber);
   app.add_option("--scenes", only, "only these committed scenes, relative to scenes/ (e.g.\nskew_bars.gltf,hard/x.gltf), or none")
       ->delimiter(',')
@@ -193,6 +202,11 @@ int main(int argc, char** argv) {
   app.add_flag("--traversal", traversal, "the region structures' retrieval by traversal instead");
   app.add_flag("--locate", locate, "the discontinuity mesh's point locator instead (ns per query; --queries\npoints, default 200000)");
   if (const auto code = parse_command_line(app, argc, argv)) return *code;
+  if (!box_sizes.empty()) {
+    boxes.clear();
+    for (const std::string& n : box_sizes)
+      if (n != "none") boxes.push_back(std::stoi(n));
+  }
   if (!fs::is_directory(fs::path(root) / "scenes")) {
     std::fprintf(stderr, "bench_aspect: %s has no scenes/ directory (give the repository root)\n", root.c_str());
     return 2;
