@@ -1,6 +1,7 @@
 // A face's loops and discontinuity curves as constraints of its triangulation: end points
 // snapped together, near-collinear curves put onto one exact line, crossings made exact.
 #include "face_mesher.hpp"
+#include "penumbra/aspect/uniform_grid.hpp"
 
 #include <CGAL/intersections.h>
 #include <tbb/parallel_for.h>
@@ -47,21 +48,26 @@ void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams&
       }
     }
     // Curve end points: onto a face corner within `snap`, else onto an earlier end point
-    // within `snap` (a hash grid of snap-sized cells).
-    std::map<std::pair<long long, long long>, std::vector<P2>> grid;
-    auto cell = [&](P2 q) { return std::pair<long long, long long>(std::floor(q.x / snap), std::floor(q.y / snap)); };
+    // within `snap` (the nearest). The earlier ones are bucketed in a grid over the corners' box, about one
+    // per cell, each listed in every cell its snap square overlaps: the cell of a point
+    // lists every earlier end point within `snap` of it.
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const P2& c : corners) {
+      x0 = std::min(x0, c.x); y0 = std::min(y0, c.y);
+      x1 = std::max(x1, c.x); y1 = std::max(y1, c.y);
+    }
+    const int side = std::max(1, int(std::sqrt(2.0 * double(face_curves[f].size()))));
+    UniformGrid grid(x0, y0, std::max((x1 - x0) / side, snap), std::max((y1 - y0) / side, snap), side, side);
+    std::vector<P2> ends;
     auto snapped = [&](P2 q) {
       for (const P2& c : corners)
         if (dist2(c, q) <= snap * snap) return c;
-      const auto [cx, cy] = cell(q);
-      for (long long dx = -1; dx <= 1; ++dx)
-        for (long long dy = -1; dy <= 1; ++dy) {
-          auto it = grid.find({cx + dx, cy + dy});
-          if (it == grid.end()) continue;
-          for (const P2& e : it->second)
-            if (dist2(e, q) <= snap * snap) return e;
-        }
-      grid[cell(q)].push_back(q);
+      int nearest = -1;
+      for (int e : grid.at(q.x, q.y))
+        if (dist2(ends[e], q) <= snap * snap && (nearest < 0 || dist2(ends[e], q) < dist2(ends[nearest], q))) nearest = e;
+      if (nearest >= 0) return ends[nearest];
+      grid.insert(int(ends.size()), q.x - snap, q.y - snap, q.x + snap, q.y + snap);
+      ends.push_back(q);
       return q;
     };
     // Curves after end-point snapping; those along a boundary edge (within `snap`) are

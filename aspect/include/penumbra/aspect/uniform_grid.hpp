@@ -1,6 +1,12 @@
 // A uniform grid over a rectangle of the plane whose cells list the items whose boxes
 // overlap them, in the order they were inserted: point location by bucketing. A point or
 // box outside the rectangle is clamped to the border cells.
+// Used by the graph's point location, MeshLocator and the mesher's end-point snapping.
+// Snap rounding's hot pixels (aspect/src/snap_rounding.cpp) are a different structure: a
+// sparse set of exact integer pixels (the pixel of a point decided by exact comparisons),
+// bucketed by bit shifts of those integers into a table built once, and asked for the
+// pixels a segment meets in order along it; a double-valued grid that clamps would lose the
+// exactness the snapping relies on.
 #pragma once
 #include <algorithm>
 #include <cmath>
