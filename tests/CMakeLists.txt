@@ -126,8 +126,7 @@ add_subdirectory(viewer)
 
 # Issue 11's configuration classes (scenes/hard/, scenes/open/), and the randomized
 # regression (random crowds, test_crowd_regression.cpp). CI runs crowds of 16 boxes, seeds
-# 1-12 (each exact at 1000 points; 7 of the first 10 seeds were wrong before the traversal
-# and caster fixes for shared corners and edges; ~40 s). Larger crowds are not all exact yet
+# 1-12 (each exact at 1000 points; ~40 s). Larger crowds are not all exact yet
 # (aspect/README.md, "Configuration classes"); the full set, by hand:
 #   PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 penumbra_test(test_exact_classes)

@@ -427,10 +427,11 @@ TEST(DiscontinuityMesh, RefinementReducesInterpolationErrorOnCornell) {
 // of each element, so the worst point may lie between), and that error is within the
 // tolerance. Not skew_bars: its constrained triangulation alone is over the budget (no
 // refinement step). Measured: 2670 elements at most (boxes_on_floor), max error 0.0191
-// (two_lights); estimate / measured max ≥ 0.954 (hard/receiver_coplanar_with_light). With node samples 1e-7 × diagonal towards the centroid
-// instead of off the element's edges, needles along D0 curves sampled the other side's
-// light: boxes_on_floor and hard/sliver ran into the budget (5999, 5993 elements, estimates
-// 0.37 and 1.0) and floor_box_bar's max error was 0.0209.
+// (two_lights); estimate / measured max ≥ 0.954 (hard/receiver_coplanar_with_light). A
+// rule moving node samples 1e-7 × diagonal towards the centroid instead of off the
+// element's edges fails it: needles along D0 curves sample the other side's light, so
+// boxes_on_floor and hard/sliver run into the budget (5999, 5993 elements, estimates 0.37
+// and 1.0) and floor_box_bar's max error is 0.0209.
 TEST(DiscontinuityMesh, InterpolationWithinToleranceOnEveryScene) {
   for (const std::string& path : scene_paths()) {
     const Lit& l = lit(path);

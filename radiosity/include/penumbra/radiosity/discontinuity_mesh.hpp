@@ -85,7 +85,8 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
 ///   and 1e-7 × diagonal is 100 times the σ-aspect graph's snap pixel (2^-30 × diagonal;
 ///   closer to a curve a region may be the neighbour's). In a needle along a D0 curve, 1e-7 ×
 ///   diagonal towards the centroid moves almost along the needle, and the light sampled there
-///   is the other side's or the snap band's (measured in radiosity/README.md);
+///   is the other side's or the snap band's (DiscontinuityMesh.InterpolationWithinTolerance-
+///   OnEveryScene, test_discontinuity_mesh.cpp, fails with that rule);
 /// - close enough to stand for the vertex's value: at most 5% of the way (the
 ///   interpolation error the refinement aims at is 2%), and 1e-4 of the way wherever that is
 ///   already far enough (large elements), which is where the solver's gathers are measured
