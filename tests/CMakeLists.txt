@@ -24,7 +24,12 @@ function(penumbra_test name)
     list(GET pair 0 case)
     list(GET pair 1 seconds)
     add_test(NAME ${case} COMMAND ${name} --gtest_filter=${case})
-    set_tests_properties(${case} PROPERTIES LABELS slow TIMEOUT ${seconds})
+    # A filter that names no case runs nothing and exits 0, so a renamed or lost case would
+    # pass silently: passing needs GoogleTest's "[  PASSED  ] N test(s)" with N ≥ 1 and no
+    # "[  FAILED  ]" line.
+    set_tests_properties(${case} PROPERTIES LABELS slow TIMEOUT ${seconds}
+      PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] [1-9][0-9]* tests?\\."
+      FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]")
     list(APPEND slow_cases ${case})
   endforeach()
   if(T_UNMEASURED)
