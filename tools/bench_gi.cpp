@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_gi_error.hpp"
 #include "command_line.hpp"
 #include "penumbra/renderer/camera.hpp"
 #include "penumbra/renderer/geodesic_sphere.hpp"
@@ -98,7 +99,7 @@ Image average(const Image& a, const Image& b) {
 int main(int argc, char** argv) {
   int size = 64, ref_spp = 4096, spp = 256;
   bool quick = false, direct_only = false, gi_only = false;
-  std::string csv = "speed_error.csv", reference_in, reference_out, compare;
+  std::string csv = "speed_error.csv", reference_in, reference_b, reference_out, compare;
   size_t max_elements = 1000000;
   std::string methods = "mc,exact,exact-hier,radiosity,radiosity-uniform,radiosity-hier";
   std::vector<std::string> scenes;
@@ -131,6 +132,12 @@ int main(int argc, char** argv) {
   app.add_option("--save-reference", reference_out, "write the first scene's reference to F")->type_name("F");
   app.add_option("--compare", compare, "only print IMG's errors against --reference (first scene's mask) and exit")
       ->type_name("IMG");
+  app.add_option("--reference-b", reference_b,
+                 "with --compare: a second reference, independent of --reference (another seed, the\n"
+                 "same paths per pixel); the two are averaged and their difference removes the\n"
+                 "reference's noise from the errors (noise-corrected relative RMS, bias and mean\n"
+                 "relative error, each with its standard error; radiosity/README.md)")
+      ->type_name("F");
   int exact_lights = -1;
   std::vector<size_t> element_list;
   app.add_option("--elements", element_list,
@@ -156,9 +163,31 @@ int main(int argc, char** argv) {
   if (!compare.empty()) {
     if (reference_in.empty()) { std::fprintf(stderr, "bench_gi: --compare needs --reference\n"); return 2; }
     const Scene scene = load_gltf(scenes.front());
-    const Image img = read_image(compare), ref = read_image(reference_in);
-    if (img.width != ref.width || img.height != ref.height) { std::fprintf(stderr, "bench_gi: sizes differ\n"); return 1; }
+    const Image img = read_image(compare), ref_a = read_image(reference_in);
+    if (img.width != ref_a.width || img.height != ref_a.height) {
+      std::fprintf(stderr, "bench_gi: %s and %s differ in size\n", compare.c_str(), reference_in.c_str());
+      return 1;
+    }
+    const Image ref_b = reference_b.empty() ? ref_a : read_image(reference_b);
+    if (ref_b.width != ref_a.width || ref_b.height != ref_a.height) {
+      std::fprintf(stderr, "bench_gi: %s and %s differ in size\n", reference_b.c_str(), reference_in.c_str());
+      return 1;
+    }
+    const Image ref = reference_b.empty() ? ref_a : average(ref_a, ref_b);
     const std::vector<char> mask = interior_mask(scene, ref.width, ref.height);
+    if (!reference_b.empty()) {
+      const NoiseCorrectedError c = noise_corrected_error(img, ref_a, ref_b, mask);
+      std::printf("%s against the mean of %s and %s, %ld pixels (relative to the render, per pixel):\n",
+                  compare.c_str(), reference_in.c_str(), reference_b.c_str(), c.pixels);
+      std::printf("  reference noise %.3f%%; raw: relative RMS %.3f%%, mean relative error %.3f%%\n",
+                  100 * c.reference_noise, 100 * c.raw_relative_rms, 100 * c.raw_mean_relative);
+      std::printf("  noise-corrected: relative MSE %.3e ± %.1e, relative RMS %.3f%% ± %.3f%%, bias %+.3f%% ± %.3f%%\n",
+                  c.relative_mse, c.relative_mse_se, 100 * c.relative_rms, 100 * c.relative_rms_se, 100 * c.bias,
+                  100 * c.bias_se);
+      std::printf("  mean relative error ≤ %.3f%% ± %.3f%% (≤ RMS); %.3f%% ± %.3f%% if the errors are Gaussian\n",
+                  100 * c.relative_rms, 100 * c.relative_rms_se, 100 * c.mean_relative_gaussian,
+                  100 * c.mean_relative_gaussian_se);
+    }
     const auto [mre, bias] = mean_relative_error_and_bias(img, ref, mask);
     std::printf("%s: relative RMS %.3e, mean relative error %.3f%%, bias %+.3f%%\n", compare.c_str(),
                 relative_rms(img, ref, mask), 100 * mre, 100 * bias);
@@ -170,8 +199,14 @@ int main(int argc, char** argv) {
       for (int y = y0; y < y1; ++y)
         for (int x = 0; x < ref.width; ++x) band[size_t(y) * ref.width + x] = mask[size_t(y) * ref.width + x];
       const auto [band_mre, band_bias] = mean_relative_error_and_bias(img, ref, band);
-      std::printf("  rows %4d-%4d: mean relative error %.3f%%, bias %+.3f%%\n", y0, y1 - 1, 100 * band_mre,
+      std::printf("  rows %4d-%4d: mean relative error %.3f%%, bias %+.3f%%", y0, y1 - 1, 100 * band_mre,
                   100 * band_bias);
+      if (!reference_b.empty()) {
+        const NoiseCorrectedError c = noise_corrected_error(img, ref_a, ref_b, band);
+        std::printf("; corrected relative RMS %.3f%% ± %.3f%%, per-pixel bias %+.3f%% ± %.3f%%", 100 * c.relative_rms,
+                    100 * c.relative_rms_se, 100 * c.bias, 100 * c.bias_se);
+      }
+      std::printf("\n");
     }
     return 0;
   }
