@@ -10,6 +10,7 @@
 // below it are not resolved). tools/plot_speed_error.sh draws the CSV.
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -187,6 +188,28 @@ int main(int argc, char** argv) {
       std::printf("  mean relative error ≤ %.3f%% ± %.3f%% (≤ RMS); %.3f%% ± %.3f%% if the errors are Gaussian\n",
                   100 * c.relative_rms, 100 * c.relative_rms_se, 100 * c.mean_relative_gaussian,
                   100 * c.mean_relative_gaussian_se);
+      // Where the error is: the pixels whose corrected squared error e is largest (noisy one
+      // by one, but a cluster of them names a place).
+      std::vector<std::pair<double, size_t>> worst;
+      for (size_t i = 0; i < mask.size(); ++i) {
+        if (!mask[i]) continue;
+        const double la = pixel_luminance(&img.rgb[3 * i]);
+        if (!(la > 0)) continue;
+        const double l1 = pixel_luminance(&ref_a.rgb[3 * i]), l2 = pixel_luminance(&ref_b.rgb[3 * i]);
+        const double d = la - 0.5 * (l1 + l2);
+        worst.push_back({(d * d - 0.25 * (l1 - l2) * (l1 - l2)) / (la * la), i});
+      }
+      std::sort(worst.rbegin(), worst.rend());
+      double top = 0;
+      for (size_t k = 0; k < worst.size() / 100; ++k) top += worst[k].first;
+      std::printf("  the worst 1%% of the pixels hold %.0f%% of the corrected MSE; the worst:", 
+                  c.relative_mse > 0 ? 100 * top / (c.relative_mse * c.pixels) : 0.0);
+      for (size_t k = 0; k < std::min<size_t>(8, worst.size()); ++k)
+        std::printf(" (%zu,%zu) %+.1f%%", worst[k].second % ref.width, worst[k].second / ref.width,
+                    100 * (pixel_luminance(&img.rgb[3 * worst[k].second]) -
+                           pixel_luminance(&ref.rgb[3 * worst[k].second])) /
+                        pixel_luminance(&img.rgb[3 * worst[k].second]));
+      std::printf("\n");
     }
     const auto [mre, bias] = mean_relative_error_and_bias(img, ref, mask);
     std::printf("%s: relative RMS %.3e, mean relative error %.3f%%, bias %+.3f%%\n", compare.c_str(),

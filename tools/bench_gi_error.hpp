@@ -8,11 +8,13 @@
 //   E[(a − r)²] = (a − t)² + σ²,   E[(r1 − r2)²/4] = σ²,
 // so e = ((a − r)² − (r1 − r2)²/4) / a² is an unbiased estimate of ((a − t)/a)². Dividing by
 // the render a (not by the noisy r) keeps it unbiased: a does not depend on the reference. The
-// mean of e over the pixels is the corrected relative MSE; its standard error follows from
-// the noise alone (the render is fixed): under Gaussian pixel noise (a − r and r1 − r2 are
-// then independent, and (r1 − r2)²/4 = σ²χ²₁)
-//   Var(e) = (4(a − t)²σ² + 4σ⁴)/a⁴,  estimated without bias by (4((a − r)² − v)v + 4v²/3)/a⁴
-// with v = (r1 − r2)²/4. The mean relative error E|a − t|/a is not identified pixel by pixel
+// mean of e over the pixels is the corrected relative MSE. Its standard error is the spread
+// of e over the pixels / √n: the e are independent (the render is fixed, the reference's
+// pixels are independent), and their spread holds each one's noise plus the variation of
+// the true error from pixel to pixel, so this over-states the error of the mean a little,
+// for any noise distribution (path-traced noise has heavy tails: no Gaussian formula). The
+// bias's standard error is √(Σ v/a²)/n, v = (r1 − r2)²/4 (E v = σ² for any distribution).
+// The mean relative error E|a − t|/a is not identified pixel by pixel
 // (the noise is larger than the error), so two numbers stand for it: the bound
 // mean |x| ≤ √(mean x²) (Cauchy–Schwarz, for any distribution of the errors), and the value
 // for errors x = (a − t)/a Gaussian over the pixels with mean b and variance s² = MSE − b²:
@@ -50,7 +52,7 @@ inline double folded_normal_mean(double b, double s) {
 inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1, const Image& r2,
                                                  const std::vector<char>& mask) {
   NoiseCorrectedError out;
-  double sum_e = 0, var_e = 0, sum_x = 0, sum_v = 0, raw_se = 0, raw_abs = 0;
+  double sum_e = 0, sum_e2 = 0, sum_x = 0, sum_v = 0, raw_se = 0, raw_abs = 0;
   for (size_t i = 0; i < mask.size(); ++i) {
     if (!mask[i]) continue;
     const double la = pixel_luminance(&a.rgb[3 * i]);
@@ -59,7 +61,7 @@ inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1
     const double r = 0.5 * (l1 + l2), v = 0.25 * (l1 - l2) * (l1 - l2), d = la - r, a2 = la * la;
     const double e = (d * d - v) / a2;
     sum_e += e;
-    var_e += (4 * (d * d - v) * v + 4 * v * v / 3) / (a2 * a2);
+    sum_e2 += e * e;
     sum_x += d / la;
     sum_v += v / a2;
     raw_se += d * d / a2;
@@ -72,7 +74,7 @@ inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1
   out.raw_mean_relative = raw_abs / n;
   out.reference_noise = std::sqrt(sum_v / n);
   out.relative_mse = sum_e / n;
-  out.relative_mse_se = std::sqrt(std::max(var_e, 0.0)) / n;
+  out.relative_mse_se = n > 1 ? std::sqrt(std::max(sum_e2 - sum_e * sum_e / n, 0.0) / (n - 1) / n) : 0;
   out.relative_rms = std::sqrt(std::max(out.relative_mse, 0.0));
   // First order: d√m = dm / (2√m); at m ≈ 0 the interval is [0, √(m + 2·se)] instead.
   out.relative_rms_se = out.relative_rms > 0 ? out.relative_mse_se / (2 * out.relative_rms)
