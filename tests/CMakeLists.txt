@@ -70,6 +70,7 @@ penumbra_test(test_radiosity SLOW Radiosity.ClosedRoomAbsorbsWhatItEmits=120
 penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGivesEOverOneMinusRho=200
               HierarchicalRadiosity.RowsSumToOneAndTransportIsReciprocal=150
               HierarchicalRadiosity.ClosedRoomAbsorbsWhatItEmits=40 HierarchicalRadiosity.LinksGrowLinearly=150)
+penumbra_test(test_bench_gi_error)
 penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
               IndirectReference.CornellAllPairsTopBand=300
               IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240
