@@ -145,6 +145,20 @@ TEST(IndirectReference, CornellAllPairsPointByPoint) {
   EXPECT_GE(c.within, int(0.95 * c.compared));
 }
 
+// The top of the box alone: 500 points on the ceiling (lit only indirectly) and 500 on the
+// walls' top eighth. Measured: ceiling −0.005% (381 of 402 points within 3σ), wall tops
+// +0.14% (470 of 500). With the nodes on the light's outline gathering 1e-6 m from it,
+// inside the band the light's back hides (indirect_evaluation_points), the ceiling was
+// −0.88% (−20% to −50% within 2 cm of the light) and 366 of 402 points were within 3σ.
+TEST(IndirectReference, CornellAllPairsTopBand) {
+  for (BoxRegion g : {kCeiling, kWallTops}) {
+    const Comparison c = compare(cornell_params(RadiositySolver::all_pairs), -1, g);
+    EXPECT_GT(c.compared, 400);
+    EXPECT_LT(std::fabs(c.bias), 0.002) << region_name(g);
+    EXPECT_GE(c.within, int(0.93 * c.compared)) << region_name(g);
+  }
+}
+
 // One bounce on both sides: the hierarchical solve's bounce count is the path tracer's.
 // Measured: bias −0.38% (it was +50% when --bounces 1 gave two bounces; −0.49% with the
 // nodes' linear interpolant alone, without the centroid gathers' bubble).
