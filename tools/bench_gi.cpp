@@ -7,7 +7,9 @@
 // neighbourhood sees one face (geometric edges are left out: there the camera's
 // anti-aliasing samples, not the light, decide). Writes a CSV and prints a table; the
 // reference's own noise is estimated from two independent halves and printed (errors
-// below it are not resolved). tools/plot_speed_error.sh draws the CSV.
+// below it are not resolved). tools/plot_speed_error.sh draws the CSV. `--compare IMG
+// --reference R1 --reference-b R2` measures one image against two independent reference
+// halves with their noise removed (bench_gi_error.hpp).
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -185,6 +187,7 @@ int main(int argc, char** argv) {
       std::printf("  noise-corrected: relative MSE %.3e ± %.1e, relative RMS %.3f%% ± %.3f%%, bias %+.3f%% ± %.3f%%\n",
                   c.relative_mse, c.relative_mse_se, 100 * c.relative_rms, 100 * c.relative_rms_se, 100 * c.bias,
                   100 * c.bias_se);
+      std::printf("  total bias Σ(a − r)/Σr %+.3f%% ± %.3f%%\n", 100 * c.total_bias, 100 * c.total_bias_se);
       std::printf("  mean relative error ≤ %.3f%% ± %.3f%% (≤ RMS); %.3f%% ± %.3f%% if the errors are Gaussian\n",
                   100 * c.relative_rms, 100 * c.relative_rms_se, 100 * c.mean_relative_gaussian,
                   100 * c.mean_relative_gaussian_se);
@@ -200,10 +203,7 @@ int main(int argc, char** argv) {
         worst.push_back({(d * d - 0.25 * (l1 - l2) * (l1 - l2)) / (la * la), i});
       }
       std::sort(worst.rbegin(), worst.rend());
-      double top = 0;
-      for (size_t k = 0; k < worst.size() / 100; ++k) top += worst[k].first;
-      std::printf("  the worst 1%% of the pixels hold %.0f%% of the corrected MSE; the worst:", 
-                  c.relative_mse > 0 ? 100 * top / (c.relative_mse * c.pixels) : 0.0);
+      std::printf("  largest corrected errors (x,y) (a − r)/a:");
       for (size_t k = 0; k < std::min<size_t>(8, worst.size()); ++k)
         std::printf(" (%zu,%zu) %+.1f%%", worst[k].second % ref.width, worst[k].second / ref.width,
                     100 * (pixel_luminance(&img.rgb[3 * worst[k].second]) -

@@ -39,6 +39,7 @@ struct NoiseCorrectedError {
   double relative_mse = 0, relative_mse_se = 0;  // mean e and its standard error
   double relative_rms = 0, relative_rms_se = 0;  // √max(MSE, 0), its standard error (first order)
   double bias = 0, bias_se = 0;                  // mean (a − r)/a: the mean relative error, signed
+  double total_bias = 0, total_bias_se = 0;      // Σ(a − r)/Σr (the bench's bias column), se √(Σv)/Σr
   double mean_relative_gaussian = 0, mean_relative_gaussian_se = 0;  // the Gaussian-model E|x|
 };
 
@@ -52,7 +53,7 @@ inline double folded_normal_mean(double b, double s) {
 inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1, const Image& r2,
                                                  const std::vector<char>& mask) {
   NoiseCorrectedError out;
-  double sum_e = 0, sum_e2 = 0, sum_x = 0, sum_v = 0, raw_se = 0, raw_abs = 0;
+  double sum_e = 0, sum_e2 = 0, sum_x = 0, sum_v = 0, raw_se = 0, raw_abs = 0, sum_d = 0, sum_r = 0, sum_v_abs = 0;
   for (size_t i = 0; i < mask.size(); ++i) {
     if (!mask[i]) continue;
     const double la = pixel_luminance(&a.rgb[3 * i]);
@@ -66,6 +67,9 @@ inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1
     sum_v += v / a2;
     raw_se += d * d / a2;
     raw_abs += std::fabs(d) / la;
+    sum_d += d;
+    sum_r += r;
+    sum_v_abs += v;
     ++out.pixels;
   }
   if (out.pixels == 0) return out;
@@ -81,6 +85,10 @@ inline NoiseCorrectedError noise_corrected_error(const Image& a, const Image& r1
                                              : std::sqrt(2 * out.relative_mse_se);
   out.bias = sum_x / n;
   out.bias_se = std::sqrt(sum_v) / n;
+  if (sum_r > 0) {
+    out.total_bias = sum_d / sum_r;
+    out.total_bias_se = std::sqrt(sum_v_abs) / sum_r;
+  }
   auto gaussian = [&](double mse) {
     return folded_normal_mean(out.bias, std::sqrt(std::max(mse - out.bias * out.bias, 0.0)));
   };
