@@ -163,15 +163,27 @@ int main(int argc, char** argv) {
   auto wanted = [&](const std::string& m) { return methods.find("," + m + ",") != std::string::npos; };
   if (scenes.empty())
     scenes = {"scenes/cornell.gltf", "scenes/boxes_on_floor.glb", "scenes/single_occluder.gltf"};
+  if (!reference_b.empty() && compare.empty()) {
+    std::fprintf(stderr, "bench_gi: --reference-b is for --compare\n");
+    return 2;
+  }
   if (!compare.empty()) {
     if (reference_in.empty()) { std::fprintf(stderr, "bench_gi: --compare needs --reference\n"); return 2; }
-    const Scene scene = load_gltf(scenes.front());
-    const Image img = read_image(compare), ref_a = read_image(reference_in);
+    Scene scene;
+    Image img, ref_a, ref_b;
+    try {
+      scene = load_gltf(scenes.front());
+      img = read_image(compare);
+      ref_a = read_image(reference_in);
+      ref_b = reference_b.empty() ? ref_a : read_image(reference_b);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_gi: %s\n", e.what());
+      return 1;
+    }
     if (img.width != ref_a.width || img.height != ref_a.height) {
       std::fprintf(stderr, "bench_gi: %s and %s differ in size\n", compare.c_str(), reference_in.c_str());
       return 1;
     }
-    const Image ref_b = reference_b.empty() ? ref_a : read_image(reference_b);
     if (ref_b.width != ref_a.width || ref_b.height != ref_a.height) {
       std::fprintf(stderr, "bench_gi: %s and %s differ in size\n", reference_b.c_str(), reference_in.c_str());
       return 1;
