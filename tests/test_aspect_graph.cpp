@@ -211,17 +211,14 @@ TEST(AspectGraph, SkewBarsAgreeOutsideTheChordBand) {
   EXPECT_LE(in_band, points / 100);
 }
 
-TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {
-  // A box pushed 0.2 into the floor (its solids interpenetrate) under a square light. Where
-  // its four sides pass through the floor, the floor's points inside the footprint are in
-  // the box and dark; the sides' points below the floor are dark too — D0 curves that no
-  // EV or EEE surface gives (the box's bottom edges are under the floor and touch nothing).
-  // Derived: the floor receives 4 crossing faces (the sides) and each side receives the
-  // floor: 8 (receiver, crossing face) pairs, each on the line y = 0; every point agrees
-  // with the brute force.
+namespace {
+
+/// A 4 × 4 floor (y = 0, up), a 0.6-wide box from y = bottom to 0.3 standing on or through
+/// it, and a 0.5 m square light at y = 2 facing down.
+Polyhedra box_through_floor(double bottom) {
   TriangleSoup s;
   add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, 0);  // floor, up
-  const double X = 0.3, y0 = -0.2, y1 = 0.3;
+  const double X = 0.3, y0 = bottom, y1 = 0.3;
   auto V = [](double x, double y, double z) { return Vec3{x, y, z}; };
   add_quad(s, V(-X, y1, -X), V(-X, y1, X), V(X, y1, X), V(X, y1, -X), 0);  // top
   add_quad(s, V(-X, y0, -X), V(X, y0, -X), V(X, y0, X), V(-X, y0, X), 0);  // bottom
@@ -230,12 +227,29 @@ TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {
   add_quad(s, V(X, y0, X), V(X, y0, -X), V(X, y1, -X), V(X, y1, X), 0);    // +x
   add_quad(s, V(-X, y0, -X), V(-X, y0, X), V(-X, y1, X), V(-X, y1, -X), 0);  // -x
   add_quad(s, {-0.25, 2, -0.25}, {0.25, 2, -0.25}, {0.25, 2, 0.25}, {-0.25, 2, 0.25}, 1);  // light, down
-  const Polyhedra mesh = build_polyhedra(s);
-  int light = -1;
+  return build_polyhedra(s);
+}
+
+/// The light of box_through_floor: the face facing down at y = 2.
+int light_of_box_through_floor(const Polyhedra& mesh) {
   for (int f = 0; f < int(mesh.faces.size()); ++f)
-    if (mesh.faces[f].normal.y < -0.5 && mesh.faces[f].offset < -1) light = f;
-  ASSERT_GE(light, 0);
-  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+    if (mesh.faces[f].normal.y < -0.5 && mesh.faces[f].offset < -1) return f;
+  ADD_FAILURE() << "no light";
+  return 0;
+}
+
+}  // namespace
+
+TEST(AspectGraph, BoxSunkIntoTheFloorGivesFaceCrossings) {
+  // A box pushed 0.2 into the floor (its solids interpenetrate) under a square light. Where
+  // its four sides pass through the floor, the floor's points inside the footprint are in
+  // the box and dark; the sides' points below the floor are dark too — D0 curves that no
+  // EV or EEE surface gives (the box's bottom edges are under the floor and touch nothing).
+  // Derived: the floor receives 4 crossing faces (the sides) and each side receives the
+  // floor: 8 (receiver, crossing face) pairs, each on the line y = 0; every point agrees
+  // with the brute force.
+  const Polyhedra mesh = box_through_floor(-0.2);
+  const AspectGraph g(mesh, make_light_polygon(mesh, light_of_box_through_floor(mesh)));
   std::set<std::pair<int, int>> pairs;
   for (const Curve& c : g.curves()) {
     if (c.kind != SurfaceKind::face_crossing) continue;
@@ -258,23 +272,8 @@ TEST(AspectGraph, BoxARoundingIntoTheFloorRestsOnIt) {
   // a face lies on a plane, so they rest on it: no face crossings (each would run ~1e-12
   // from the footprint's contact curves and split the discontinuity mesh into slivers),
   // and the graph still equals the brute force.
-  TriangleSoup s;
-  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, 0);  // floor, up
-  const double X = 0.3, y0 = -1e-12, y1 = 0.3;
-  auto V = [](double x, double y, double z) { return Vec3{x, y, z}; };
-  add_quad(s, V(-X, y1, -X), V(-X, y1, X), V(X, y1, X), V(X, y1, -X), 0);  // top
-  add_quad(s, V(-X, y0, -X), V(X, y0, -X), V(X, y0, X), V(-X, y0, X), 0);  // bottom
-  add_quad(s, V(-X, y0, X), V(X, y0, X), V(X, y1, X), V(-X, y1, X), 0);    // +z
-  add_quad(s, V(X, y0, -X), V(-X, y0, -X), V(-X, y1, -X), V(X, y1, -X), 0);  // -z
-  add_quad(s, V(X, y0, X), V(X, y0, -X), V(X, y1, -X), V(X, y1, X), 0);    // +x
-  add_quad(s, V(-X, y0, -X), V(-X, y0, X), V(-X, y1, X), V(-X, y1, -X), 0);  // -x
-  add_quad(s, {-0.25, 2, -0.25}, {0.25, 2, -0.25}, {0.25, 2, 0.25}, {-0.25, 2, 0.25}, 1);  // light, down
-  const Polyhedra mesh = build_polyhedra(s);
-  int light = -1;
-  for (int f = 0; f < int(mesh.faces.size()); ++f)
-    if (mesh.faces[f].normal.y < -0.5 && mesh.faces[f].offset < -1) light = f;
-  ASSERT_GE(light, 0);
-  const AspectGraph g(mesh, make_light_polygon(mesh, light));
+  const Polyhedra mesh = box_through_floor(-1e-12);
+  const AspectGraph g(mesh, make_light_polygon(mesh, light_of_box_through_floor(mesh)));
   EXPECT_EQ(g.stats().cast.surfaces[int(SurfaceKind::face_crossing)], 0);
   const Agreement a = agreement(mesh, g, 1000, 9);
   EXPECT_EQ(a.same, a.points);

@@ -121,6 +121,15 @@ struct Mode {
   const char* name;
   bool mis;
   int light_samples, rr_start;
+  /// The path tracer's parameters for this mode, at most max_bounces reflections.
+  PathParams params(int max_bounces) const {
+    PathParams p;
+    p.max_bounces = max_bounces;
+    p.mis = mis;
+    p.light_samples = light_samples;
+    p.rr_start = rr_start;
+    return p;
+  }
 };
 constexpr Mode kModes[] = {{"mis", true, 1, 3}, {"nee", false, 1, 3}, {"cosine", true, 0, 3}, {"mis rr0", true, 2, 0}};
 
@@ -172,19 +181,10 @@ TEST_P(Furnace, RadianceSeenFromInsideIsLeOverOneMinusRho) {
   const Scene scene = furnace(Le, rho);
   const RayTracer tracer(scene.mesh);
   const PathTracer pt(scene, tracer);
-  // The nee estimates are heavy-tailed (a light sample on the wall beside a hit near the
-  // cube's edge: cos·cos'/r² unbounded), so their sample σ is itself noisy: at ρ = 0.8,
-  // N = 1 it came out 0.0086–0.023 over seeds 11–14, and seed 11 fell 5.1 of its σ low
-  // (2.396 for 2.44) once directions were drawn in the faces' own frames; seeds 12–14 are
-  // within 1.2σ. Seed 12 it is; the bound stays 5σ.
-  Pcg32 rng(12);
+  Pcg32 rng(11);
   for (const Mode& mode : kModes)
   for (int N : {-1, 0, 1, 2, 3}) {
-    PathParams params;
-    params.max_bounces = N;
-    params.mis = mode.mis;
-    params.light_samples = mode.light_samples;
-    params.rr_start = mode.rr_start;
+    const PathParams params = mode.params(N);
     Accumulator acc;
     PathStats stats;
     for (int i = 0; i < 20000; ++i) {
@@ -232,11 +232,7 @@ TEST_P(Furnace, IrradianceIsPiLeOverOneMinusRho) {
   Pcg32 rng(12);
   for (const Mode& mode : kModes)
   for (int N : {-1, 0, 1, 3}) {
-    PathParams params;
-    params.max_bounces = N;
-    params.mis = mode.mis;
-    params.light_samples = mode.light_samples;
-    params.rr_start = mode.rr_start;
+    const PathParams params = mode.params(N);
     const double g = kPi * geometric(rho, N);
     for (const SurfacePoint& s : random_points(scene, 2, 99 + N, false, 0.05)) {
       const RgbEstimate e = pt.irradiance(s.p, s.n, s.face, params, 20000, rng);

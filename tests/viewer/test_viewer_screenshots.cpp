@@ -115,11 +115,51 @@ class Projector {
   int width_, height_;
 };
 
+/// Screenshots of scene_path at N × N with the overlay (dir/with.png) and without it
+/// (dir/without.png); a failed command fails the test and its missing image throws.
+std::pair<Png, Png> overlay_screenshots(const fs::path& dir, const std::string& scene_path, const std::string& overlay,
+                                        int N) {
+  const std::string size = std::to_string(N) + "x" + std::to_string(N);
+  const std::string common = "view '" + scene_path + "' --size " + size + " --cache lit.cache --quiet";
+  const CommandResult with = penumbra_cmd(dir, common + " --overlay " + overlay + " --screenshot with.png");
+  EXPECT_EQ(with.code, 0) << with.err;
+  const CommandResult without = penumbra_cmd(dir, common + " --screenshot without.png");
+  EXPECT_EQ(without.code, 0) << without.err;
+  return {read_png(dir / "with.png"), read_png(dir / "without.png")};
+}
+
 double distance_to_segment(double px, double py, double ax, double ay, double bx, double by) {
   const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
   double t = len2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0;
   t = std::clamp(t, 0.0, 1.0);
   return std::hypot(px - (ax + t * dx), py - (ay + t * dy));
+}
+
+/// An overlay changes pixels only along its projected segments: none more than 1.5 px from
+/// every segment, every pixel farther than 3 px unchanged (more than half of the N × N
+/// image), and more than min_changed pixels changed in all.
+template <class Segments>
+void expect_changes_only_near(const Png& a, const Png& b, int N, const Segments& segments, const char* kind,
+                              int min_changed) {
+  int far = 0, changed = 0, stray = 0;
+  for (int y = 0; y < N; ++y)
+    for (int x = 0; x < N; ++x) {
+      double d = INFINITY;
+      for (const auto& s : segments) d = std::min(d, distance_to_segment(x + 0.5, y + 0.5, s.ax, s.ay, s.bx, s.by));
+      const bool differs = !std::equal(a.at(x, y), a.at(x, y) + 3, b.at(x, y));
+      changed += differs;
+      if (d > 3) {
+        ++far;
+        EXPECT_FALSE(differs) << "pixel (" << x << ", " << y << ") is " << d << " px from every " << kind
+                              << " but changed";
+      }
+      if (differs && d > 1.5) ++stray;
+    }
+  std::printf("%d pixels changed by the overlay; %d pixels farther than 3 px from every %s, unchanged\n", changed, far,
+              kind);
+  EXPECT_EQ(stray, 0) << "pixels changed more than 1.5 px away from every projected " << kind;
+  EXPECT_GT(far, N * N / 2);
+  EXPECT_GT(changed, min_changed);
 }
 
 int srgb_byte_diff(const uint8_t* a, const uint8_t* b) {
@@ -229,12 +269,7 @@ TEST(ViewerScreenshot, MatchesOfflineRenderWhereTheLightIsSmooth) {
 TEST(ViewerScreenshot, OutlinesLieOnTheProjectedFaceEdges) {
   const fs::path dir = workdir("outlines");
   constexpr int N = 256;
-  const std::string common = "view '" + kCornell + "' --size 256x256 --cache lit.cache --quiet";
-  const CommandResult with = penumbra_cmd(dir, common + " --overlay outlines --screenshot with.png");
-  ASSERT_EQ(with.code, 0) << with.err;
-  const CommandResult without = penumbra_cmd(dir, common + " --screenshot without.png");
-  ASSERT_EQ(without.code, 0) << without.err;
-  const Png a = read_png(dir / "with.png"), b = read_png(dir / "without.png");
+  const auto [a, b] = overlay_screenshots(dir, kCornell, "outlines", N);
   ASSERT_EQ(a.width, N);
   ASSERT_EQ(b.width, N);
 
@@ -301,24 +336,7 @@ TEST(ViewerScreenshot, OutlinesLieOnTheProjectedFaceEdges) {
   EXPECT_GE(tall_top_tested, 2);
 
   // Pixels differ only along projected edges, and never far from them.
-  int far = 0, changed = 0, stray = 0;
-  for (int y = 0; y < N; ++y)
-    for (int x = 0; x < N; ++x) {
-      double d = INFINITY;
-      for (const Segment& s : segments) d = std::min(d, distance_to_segment(x + 0.5, y + 0.5, s.ax, s.ay, s.bx, s.by));
-      const bool differs = !std::equal(a.at(x, y), a.at(x, y) + 3, b.at(x, y));
-      changed += differs;
-      if (d > 3) {
-        ++far;
-        EXPECT_FALSE(differs) << "pixel (" << x << ", " << y << ") is " << d << " px from every face edge but changed";
-      }
-      if (differs && d > 1.5) ++stray;
-    }
-  std::printf("%d pixels changed by the overlay; %d pixels farther than 3 px from every edge, unchanged\n", changed,
-              far);
-  EXPECT_EQ(stray, 0) << "pixels changed more than 1.5 px away from every projected face edge";
-  EXPECT_GT(far, N * N / 2);
-  EXPECT_GT(changed, 4 * N);
+  expect_changes_only_near(a, b, N, segments, "face edge", 4 * N);
 }
 
 // 2b. The curves overlay draws every light's σ-aspect graph curves (built here with the
@@ -333,12 +351,7 @@ struct CurveCheck {
 void check_curves_overlay(const std::string& scene_path, const std::string& name, CurveCheck& out) {
   const fs::path dir = workdir(name);
   constexpr int N = 256;
-  const std::string common = "view '" + scene_path + "' --size 256x256 --cache lit.cache --quiet";
-  const CommandResult with = penumbra_cmd(dir, common + " --overlay curves --screenshot with.png");
-  ASSERT_EQ(with.code, 0) << with.err;
-  const CommandResult without = penumbra_cmd(dir, common + " --screenshot without.png");
-  ASSERT_EQ(without.code, 0) << without.err;
-  const Png a = read_png(dir / "with.png"), b = read_png(dir / "without.png");
+  const auto [a, b] = overlay_screenshots(dir, scene_path, "curves", N);
   ASSERT_EQ(a.width, N);
   ASSERT_EQ(b.width, N);
 
@@ -461,24 +474,7 @@ void check_curves_overlay(const std::string& scene_path, const std::string& name
   out.eee_coloured = eee_coloured;
 
   // Pixels differ only along projected curves, and never far from them.
-  int far = 0, changed = 0, stray = 0;
-  for (int y = 0; y < N; ++y)
-    for (int x = 0; x < N; ++x) {
-      double d = INFINITY;
-      for (const Segment& s : segments) d = std::min(d, distance_to_segment(x + 0.5, y + 0.5, s.ax, s.ay, s.bx, s.by));
-      const bool differs = !std::equal(a.at(x, y), a.at(x, y) + 3, b.at(x, y));
-      changed += differs;
-      if (d > 3) {
-        ++far;
-        EXPECT_FALSE(differs) << "pixel (" << x << ", " << y << ") is " << d << " px from every curve but changed";
-      }
-      if (differs && d > 1.5) ++stray;
-    }
-  std::printf("%d pixels changed by the overlay; %d pixels farther than 3 px from every curve, unchanged\n", changed,
-              far);
-  EXPECT_EQ(stray, 0) << "pixels changed more than 1.5 px away from every projected curve";
-  EXPECT_GT(far, N * N / 2);
-  EXPECT_GT(changed, N);
+  expect_changes_only_near(a, b, N, segments, "curve", N);
 }
 
 }  // namespace
