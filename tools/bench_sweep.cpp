@@ -4,7 +4,7 @@
 // stacks (layers of k × k boxes above a floor), random boxes and geodesic spheres on a
 // floor, light 0. Prints a table; never asserted in tests.
 //
-// usage: bench_sweep [--stacks 10,16,20,24] [--layers 2] [--boxes 20,40,80] [--seed S]
+// usage: bench_sweep [--stacks 10] [--layers 2] [--boxes 20,40,80] [--seed S]
 //                    [--spheres 2,3]
 //                    [--reference-faces N]   (the reference too up to N faces; default 1300)
 //                    [--no-reference] [--csv RUNS.csv]   (--help lists them)
@@ -85,6 +85,8 @@ void csv_line(const std::string& name, const Scene& scene, const char* construct
 }
 
 void row(const std::string& name, const Scene& scene, bool reference) {
+  std::fprintf(stderr, "bench_sweep: %s, %zu faces: the sweep%s ...\n", name.c_str(), scene.mesh.faces.size(),
+               reference ? ", then the reference" : "");
   const Run s = build(scene, Construction::sweep);
   const SweepStats& sw = s.stats.sweep;
   const double per_feature = 1e6 * s.total / double(std::max<size_t>(1, s.curves + s.regions));
@@ -113,14 +115,14 @@ void row(const std::string& name, const Scene& scene, bool reference) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> stacks = {10, 16, 20, 24}, boxes = {20, 40, 80}, spheres = {};
+  std::vector<int> stacks = {10}, boxes = {20, 40, 80}, spheres = {};
   int layers = 2, reference_faces = 1300;
   uint64_t seed = 1;
   bool no_reference = false;
   CLI::App app("bench_sweep: the σ-aspect graph by the sweep against the reference construction, complete "
                "(curves, arrangements, structures by the traversal), light 0; prints a Markdown table",
                "bench_sweep");
-  app.add_option("--stacks", stacks, "box stacks: k × k boxes per layer")->delimiter(',');
+  app.add_option("--stacks", stacks, "box stacks: k × k boxes per layer (the 1,202 / 3,074 / 4,802 / 6,914-face series is 10,16,20,24: 16 alone took 406 CPU s, docs/sweep.md; 20 and 24 are not measured)")->delimiter(',');
   app.add_option("--layers", layers, "layers of each box stack")->check(CLI::Range(1, 100));
   app.add_option("--boxes", boxes, "random-box scenes (renderer/random_boxes.hpp)")->delimiter(',');
   app.add_option("--spheres", spheres, "geodesic spheres on a floor: subdivisions (2: 320, 3: 1,280, 4: 5,120 triangles)")
