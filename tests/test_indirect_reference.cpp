@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/path_tracer.hpp"
@@ -189,4 +190,78 @@ TEST(IndirectReference, CornellHierarchicalTightTolerance) {
   EXPECT_GT(c.compared, 400);
   EXPECT_LT(std::fabs(c.bias), 0.002);
   EXPECT_GE(c.within, int(0.90 * c.compared));
+}
+
+// The floor around the blocks' corners (the ends of the touching contact outlines), where the
+// indirect light's limit at the corner depends on the direction of approach (the block hides
+// a share of the sky set by the angle to its faces alone): points 10% and 30% of the way from
+// each corner node to the centroids of its elements that open at least 20° there.
+// indirect_evaluation_points gathers such a node along the mean direction to its elements'
+// centroids. Measured (4,000 elements): 80 points, bias +2.70% ± 0.16%, lowest −26.2%, 30
+// points off by more than 10% both ways (one value per corner node cannot follow an
+// angle-dependent limit over 20–40 mm elements). Gathering just inside the node's first
+// element instead (at the short block's corner (0.13, 0, 0.065) a sliver along the block's
+// dark face: 0.024 against 0.05–0.06 in the other four elements) gave bias +3.30%, lowest
+// −56.9%. A ratchet on the lowest point.
+TEST(IndirectReference, CornellContactCorners) {
+  const Scene scene = load_gltf(kScenes + "cornell.gltf");
+  const RayTracer tracer(scene.mesh);
+  const AspectIrradiance direct(scene.mesh, scene.lights);
+  GlobalIlluminationParams p = cornell_params(RadiositySolver::all_pairs);
+  p.progress = false;
+  const GlobalIllumination gi(scene, tracer, direct, p);
+  const DiscontinuityMesh& dm = gi.mesh();
+  const double touching = 1e-9 * scene.mesh.diagonal();
+  std::vector<std::pair<Vec3, int>> ends;  // (corner, receiving face) of the touching outlines
+  for (const Curve& c : contact_curves(scene.mesh)) {
+    const Face& recv = scene.mesh.faces[c.face];
+    double gap = 0;
+    for (const auto& loop : scene.mesh.faces[c.generators[0].id].loops)
+      for (int v : loop) gap = std::max(gap, std::fabs(dot(recv.normal, scene.mesh.vertices[v]) - recv.offset));
+    if (gap > touching) continue;
+    ends.push_back({c.a, c.face});
+    ends.push_back({c.b, c.face});
+  }
+  std::vector<SurfacePoint> points;
+  for (const MeshElement& e : dm.elements)
+    for (int k = 0; k < 3; ++k) {
+      const MeshNode& node = dm.nodes[e.nodes[k]];
+      bool corner = false;
+      for (const auto& [a, f] : ends) corner = corner || (f == node.face && length(node.position - a) <= touching);
+      if (!corner || !(luminance(gi.solution().indirect[e.nodes[k]]) > 0)) continue;  // under the block
+      const Vec3 x = node.position, u = dm.nodes[e.nodes[(k + 1) % 3]].position - x,
+                 w = dm.nodes[e.nodes[(k + 2) % 3]].position - x;
+      if (std::acos(std::clamp(dot(normalize(u), normalize(w)), -1.0, 1.0)) < 20 * M_PI / 180) continue;
+      const Vec3 centroid = (1.0 / 3) * (3 * x + u + w);
+      for (double t : {0.1, 0.3})
+        points.push_back({x + t * (centroid - x), scene.mesh.faces[e.face].normal, e.face});
+    }
+  ASSERT_GE(points.size(), 20u);
+  const PathTracer pt(scene, tracer);
+  PathParams path;
+  path.max_bounces = -1;
+  std::vector<double> solve(points.size()), reference(points.size()), sigma(points.size());
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+    Pcg32 rng(5000 + i);
+    const RgbEstimate est = pt.indirect_irradiance(points[i].p, points[i].n, points[i].face, path, 16, 32, rng);
+    solve[i] = luminance(gi.indirect(points[i].face, points[i].p));
+    reference[i] = luminance(est.value);
+    sigma[i] = luminance(est.sigma);
+  });
+  double sum_solve = 0, sum_reference = 0, sum_sigma2 = 0, worst = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    sum_solve += solve[i];
+    sum_reference += reference[i];
+    sum_sigma2 += sigma[i] * sigma[i];
+    worst = std::min(worst, (solve[i] - reference[i]) / reference[i]);
+    if (std::fabs(solve[i] - reference[i]) > 0.1 * reference[i])
+      std::printf("  face %d (%.4f %.4f %.4f): solve %.4g, reference %.4g +- %.2g (%+.1f%%)\n", points[i].face,
+                  points[i].p.x, points[i].p.y, points[i].p.z, solve[i], reference[i], sigma[i],
+                  100 * (solve[i] - reference[i]) / reference[i]);
+  }
+  const double bias = (sum_solve - sum_reference) / sum_reference;
+  std::printf("%zu points near %zu contact corners: bias %+.2f%% +- %.2f%%, lowest point %+.1f%%\n", points.size(),
+              ends.size(), 100 * bias, 100 * std::sqrt(sum_sigma2) / sum_reference, 100 * worst);
+  EXPECT_LT(std::fabs(bias), 0.035);
+  EXPECT_GT(worst, -0.35);
 }
