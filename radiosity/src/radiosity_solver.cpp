@@ -200,22 +200,39 @@ std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh) {
   return points;
 }
 
+// A contact outline (contact_curves) with the gap h its face hangs in front of the
+// receiver: the largest distance of the face's vertices from the receiver's plane.
+struct ContactOutline {
+  int face;  // the receiver
+  Vec3 a, b;
+  double gap;
+};
+
+static std::vector<ContactOutline> contact_outlines(const Polyhedra& polyhedra) {
+  std::vector<ContactOutline> out;
+  for (const Curve& c : contact_curves(polyhedra)) {
+    const Face& recv = polyhedra.faces[c.face];
+    double gap = 0;
+    for (const auto& loop : polyhedra.faces[c.generators[0].id].loops)
+      for (int v : loop) gap = std::max(gap, std::fabs(dot(recv.normal, polyhedra.vertices[v]) - recv.offset));
+    out.push_back({c.face, c.a, c.b, gap});
+  }
+  return out;
+}
+
 // A node at an end of a touching contact outline (a resting box's corner on the floor):
 // there the indirect light's limit depends on the direction of approach (the box hides a
 // share of the hemisphere that depends only on the angle to its faces), so the value just
 // inside the node's first element, often a sliver along the box's face, stands for none of
 // the others. Such a node gathers the same distance away along the mean direction to its
 // elements' centroids (the middle of the free wedge).
-static void corner_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh, std::vector<Vec3>& points) {
+static void corner_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
+                                     const std::vector<ContactOutline>& contacts, std::vector<Vec3>& points) {
   const double touching = 1e-9 * polyhedra.diagonal();
   std::vector<std::vector<Vec3>> ends(polyhedra.faces.size());
   bool any = false;
-  for (const Curve& c : contact_curves(polyhedra)) {
-    const Face& recv = polyhedra.faces[c.face];
-    double gap = 0;
-    for (const auto& loop : polyhedra.faces[c.generators[0].id].loops)
-      for (int v : loop) gap = std::max(gap, std::fabs(dot(recv.normal, polyhedra.vertices[v]) - recv.offset));
-    if (gap > touching) continue;
+  for (const ContactOutline& c : contacts) {
+    if (c.gap > touching) continue;
     ends[c.face].push_back(c.a);
     ends[c.face].push_back(c.b);
     any = true;
@@ -245,23 +262,16 @@ static void corner_evaluation_points(const Polyhedra& polyhedra, const Discontin
 
 std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh) {
   std::vector<Vec3> points = node_evaluation_points(mesh);
-  corner_evaluation_points(polyhedra, mesh, points);
+  const std::vector<ContactOutline> contacts = contact_outlines(polyhedra);
+  corner_evaluation_points(polyhedra, mesh, contacts, points);
   // The contact outlines whose face hangs a positive gap h in front of the receiver, per
-  // receiving face: (outline segment, h).
-  struct Outline {
-    Vec3 a, b;
-    double gap;
-  };
-  std::vector<std::vector<Outline>> outlines(polyhedra.faces.size());
+  // receiving face.
+  std::vector<std::vector<ContactOutline>> outlines(polyhedra.faces.size());
   const double touching = 1e-9 * polyhedra.diagonal();
   bool any = false;
-  for (const Curve& c : contact_curves(polyhedra)) {
-    const Face& recv = polyhedra.faces[c.face];
-    double gap = 0;
-    for (const auto& loop : polyhedra.faces[c.generators[0].id].loops)
-      for (int v : loop) gap = std::max(gap, std::fabs(dot(recv.normal, polyhedra.vertices[v]) - recv.offset));
-    if (gap <= touching) continue;
-    outlines[c.face].push_back({c.a, c.b, gap});
+  for (const ContactOutline& c : contacts) {
+    if (c.gap <= touching) continue;
+    outlines[c.face].push_back(c);
     any = true;
   }
   if (!any) return points;
@@ -279,7 +289,7 @@ std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const D
       done[v] = 1;
       const Vec3 x = mesh.nodes[v].position;
       double shift = 0;
-      for (const Outline& o : outlines[mesh.nodes[v].face])
+      for (const ContactOutline& o : outlines[mesh.nodes[v].face])
         if (distance_to_segment(x, o.a, o.b) < kGapShift * o.gap) shift = std::max(shift, kGapShift * o.gap);
       const double to_centroid = length(centroid - x);
       if (shift > 0 && to_centroid > 0) points[v] = x + std::min(0.5, shift / to_centroid) * (centroid - x);
