@@ -111,3 +111,27 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, ScaledGraph,
                            std::string n = info.param;
                            return n.substr(0, n.find('.'));
                          });
+
+// hard/face_edge_on_hole.gltf: four rotated boxes of a random crowd (40 boxes, seed 5) leave
+// a small hole of light on the floor; across the plane of one box's face the hole's side
+// passes from one of that face's edges to the opposite, parallel one. The D1 plane of the
+// two edges, fanned from where another box's edge pierces it, must be cast although the
+// face's normal is at 90° to the plane's lines only up to rounding (ev_fan_cast.cpp,
+// edge_tangent_in_plane), and on the box faces the walk must not carry "nothing" out of a
+// solid across a face crossing (backprojection_traversal.cpp). Checked at 201 points on a
+// floor segment across the face's plane, through the hole, and at 4000 random points.
+TEST(ExactClass, FaceEdgeOnHole) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_hole.gltf");
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  std::vector<CheckPoint> across;
+  const Vec3 a{1.8894338064684959, 0, -0.12245773776063773}, b{1.8302868604660034, 0, -0.23607337474822998};
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
+  const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
+  std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
+  EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph
+                        << ", brute force " << c.worst_bruteforce;
+  const IrradianceCheck r = check_irradiance(scene.mesh, scene.lights, graph, points_on(scene, 4000, 7919), 1e-9);
+  std::printf("random: %zu points, %zu in the chord band, %zu wrong, worst %.3g\n", r.points, r.in_band, r.over, r.worst);
+  EXPECT_EQ(r.over, 0u) << "worst " << r.worst << " at point " << r.worst_point << ": graph " << r.worst_graph
+                        << ", brute force " << r.worst_bruteforce;
+}

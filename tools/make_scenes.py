@@ -894,6 +894,53 @@ def scene_shared_edge_boxes():
     return s
 
 
+def scene_face_edge_on_hole():
+    """Four rotated boxes of a random crowd whose shadows leave a small hole of light; one box's face turns edge-on across the hole, so the hole's side passes from one of that face's edges to the opposite, parallel one.
+
+    Tests: the D1 plane of two parallel edges of one face (the face's own
+    plane), fanned from where another box's edge pierces it: the hole's
+    corner on that edge jumps from one edge's line to the other's.  The
+    boxes are boxes 13, 22, 29 and 35 of renderer/random_crowd.cpp's crowd
+    of 40 (seed 5), each the local box [0, w] x [0, h] x [0, d] placed by
+    its frame as a node matrix (rotation columns, origin), over the crowd's
+    6 x 6 m floor and 1.6 m square light at y = 2.6.  The face's plane
+    holds both edges, and the test that a line of that plane crossing an
+    edge does not enter its box sees the face's normal at 90 degrees to the
+    line but for rounding.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((1.2961046695709229, 0.92608232498168952, -0.14559626579284668),
+         (-0.67221394414459601, 0.73759620294875794, 0.063876871347464947),
+         (0.2647148677188611, 0.32002900450061655, -0.90967437860309663),
+         (-0.69141481912535818, -0.59458664437903319, -0.41038064064954299),
+         (0, 0.16082701683044434, 0, 0.15891814231872559, 0, 0.42287003993988037)),
+        ((0.51610350608825684, 1.3555764198303224, -0.38616347312927246),
+         (0.78121900158343904, -0.24420814522786655, -0.5745078357771457),
+         (0.30216806325267415, 0.95323766407553268, 0.0056936225682646252),
+         (0.54625207836227274, -0.17804588619843814, 0.81847927847484958),
+         (0, 0.48379411697387698, 0, 0.23764379024505616, 0, 0.2977857828140259)),
+        ((1.2442417144775391, 1.0290569305419923, -0.12481236457824707),
+         (-0.8764984434685128, 0.19972885011529196, 0.4380169688823683),
+         (-0.06472091982680718, 0.85272282748349337, -0.51833867502370334),
+         (-0.47703425572389069, -0.48267190297362411, -0.73448359610393898),
+         (0, 0.47700812816619875, 0, 0.20188181400299074, 0, 0.24268486499786379)),
+        ((0.79743766784667969, 0.74947271347045907, -0.40798640251159668),
+         (-0.38767351668340932, 0.57138821738092849, 0.72334276073004522),
+         (0.66079460502096798, -0.37485340589409688, 0.65025795963200517),
+         (0.64269723388038746, 0.73006878383330454, -0.23224951331414734),
+         (0, 0.37472071647644045, 0, 0.27912027835845948, 0, 0.18733704090118408)),
+    ]
+    s = Scene("face_edge_on_hole")
+    white = s.material("white", WHITE)
+    s.obj("floor", [rect_y(-3.0, 3.0, -3.0, 3.0, 0.0, UP)], white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.6, 1.6, 2.6), light)
+    for i, (origin, ex, ey, ez, extents) in enumerate(frames):
+        rows = [[ex[r], ey[r], ez[r], origin[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
+        s.obj("box%d" % i, box(*extents), white, matrix=matrix_column_major(rows))
+    return s
+
+
 # (relative path, builder, format); format is "gltf", "gltf+bin" or "glb".
 
 # ---------------------------------------------------------------------------
@@ -1204,6 +1251,7 @@ SCENES = [
     ("hard/receiver_coplanar_with_light.gltf", scene_receiver_coplanar_with_light, "gltf"),
     ("hard/t_junctions.gltf", scene_t_junctions, "gltf"),
     ("hard/tilted_light.gltf", scene_tilted_light, "gltf"),
+    ("hard/face_edge_on_hole.gltf", scene_face_edge_on_hole, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]

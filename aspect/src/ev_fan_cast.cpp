@@ -20,14 +20,21 @@ bool Caster::front_edge(int e, Vec3& a, Vec3& b) const {
 }
 
 // Can a line of plane Π (normal m) cross edge e without entering its solid? The answer is
-// the same for every such line (n_i·d depends only on d's component across e).
+// the same for every such line (n_i·d depends only on d's component across e). A face lying
+// in Π (n_i·w zero but for rounding, |n_i·w| ≤ 1e-9 |w|: Π is that face's plane, e.g. the
+// D1 plane of two opposite edges of one face) counts as 0: the lines graze it; its rounding
+// sign would otherwise drop the surface at one of the two edges at random.
 bool Caster::edge_tangent_in_plane(int e, Vec3 m, Vec3 edge_dir) const {
   const Edge& E = mesh_.edges[e];
   if (E.faces.size() != 2) return true;  // a sheet's border, or non-manifold: keep
   if (!edge_convex_[e]) return false;     // a line through a reflex edge enters one side
   const Vec3 w = cross(m, edge_dir);
-  const double s1 = dot(mesh_.faces[E.faces[0]].normal, w), s2 = dot(mesh_.faces[E.faces[1]].normal, w);
-  return s1 * s2 <= 0;
+  const double in_plane = 1e-9 * length(w);
+  auto side = [&](int f) {
+    const double s = dot(mesh_.faces[f].normal, w);
+    return std::fabs(s) <= in_plane ? 0.0 : s;
+  };
+  return side(E.faces[0]) * side(E.faces[1]) <= 0;
 }
 
 // Π (unit normal, through point) must reach σ: σ's hull on both sides of (or touching) Π.

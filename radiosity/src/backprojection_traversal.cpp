@@ -55,6 +55,12 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // Per crossing: the generators each of its curves involves (distinct sets), and their union.
   std::vector<std::vector<std::vector<Generator>>> crossing_generators(crossings.size());
   std::vector<std::vector<Generator>> crossing_union(crossings.size());
+  // Crossings along a face crossing (a face passing through the receiver, D0): on its far
+  // side the receiver is inside that face's solid and sees nothing, for a reason the near
+  // side does not share, so what the near side sees is no change away from nothing (an
+  // empty neighbour there is no source; rays at σ's probes cannot refute nothing when the
+  // part of σ seen is small).
+  std::vector<char> along_face_crossing(crossings.size(), 0);
   for (size_t k = 0; k < crossings.size(); ++k) {
     adjacent[crossings[k].a].push_back({crossings[k].b, int(k)});
     adjacent[crossings[k].b].push_back({crossings[k].a, int(k)});
@@ -63,6 +69,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     auto& U = crossing_union[k];
     for (int c : crossings[k].curves) {
       if (c < 0 || c >= int(curves.size())) continue;
+      along_face_crossing[k] |= curves[c].kind == SurfaceKind::face_crossing;
       std::vector<Generator> G{{Kind::horizon, 0}};
       C.generators_of(curves[c], G);
       std::sort(G.begin(), G.end());
@@ -196,6 +203,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         };
         for (const auto& [nb, k] : adjacent[id]) {
           if (!resolved[nb - lo]) continue;
+          if (along_face_crossing[k] && materialized_[nb].empty()) continue;
           sources.push_back({nb, k});
           for (const Cycle& c : materialized_[nb])
             for (const Generator& g : c) {
