@@ -6,6 +6,7 @@
 // of the unoccluded form factor outside the chord band (renderer/irradiance_check.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <tuple>
@@ -126,6 +127,38 @@ TEST(ExactClass, FaceEdgeOnHole) {
   std::vector<CheckPoint> across;
   const Vec3 a{1.8894338064684959, 0, -0.12245773776063773}, b{1.8302868604660034, 0, -0.23607337474822998};
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
+  const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
+  std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
+  EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph
+                        << ", brute force " << c.worst_bruteforce;
+  const IrradianceCheck r = check_irradiance(scene.mesh, scene.lights, graph, points_on(scene, 4000, 7919), 1e-9);
+  std::printf("random: %zu points, %zu in the chord band, %zu wrong, worst %.3g\n", r.points, r.in_band, r.over, r.worst);
+  EXPECT_EQ(r.over, 0u) << "worst " << r.worst << " at point " << r.worst_point << ": graph " << r.worst_graph
+                        << ", brute force " << r.worst_bruteforce;
+}
+
+// hard/face_edge_on_corner.gltf: four rotated boxes of a random crowd (160 boxes, seed 1).
+// Seen from a point of one box's face plane, that face is edge-on, and the corner where
+// another box's edge crosses the face's line passes from one of its edges to the adjacent
+// one; the lines of the face's plane through where that edge pierces it
+// (ev_degenerate_families.cpp, scene_point_face) bound where. Checked at 201 points on a
+// segment across that plane on box 141's side face, and at 4000 random points.
+TEST(ExactClass, FaceEdgeOnCorner) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_corner.gltf");
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  const Vec3 a{1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
+      b{1.8506875820751665, 0.5562479752037357, 0.98548007574671392};
+  int face = -1;  // the face holding the segment (box 141's side): the only one whose plane does
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+    const Face& F = scene.mesh.faces[f];
+    if (std::fabs(dot(F.normal, a) - F.offset) < 1e-7 && std::fabs(dot(F.normal, b) - F.offset) < 1e-7) {
+      ASSERT_EQ(face, -1);
+      face = f;
+    }
+  }
+  ASSERT_GE(face, 0);
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
   const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
   std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
   EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph

@@ -941,6 +941,52 @@ def scene_face_edge_on_hole():
     return s
 
 
+def scene_face_edge_on_corner():
+    """Four rotated boxes of a random crowd; seen from a point of one box's face plane, that face is edge-on and the corner where another box's edge crosses its line passes from one of its edges to the adjacent one.
+
+    Tests: the lines of a convex face's plane through the point where a
+    scene edge pierces it, grazing across the face (the degenerate EEE
+    surface of that edge and two edges of the face meeting at a vertex,
+    whose other part is the EV plane of the edge and the vertex).  The
+    boxes are boxes 32, 92, 114 and 141 of renderer/random_crowd.cpp's crowd
+    of 160 (seed 1), each the local box [x0, x1] x [y0, y1] x [z0, z1] placed
+    by its frame as a node matrix (rotation columns, origin), over the
+    crowd's 6 x 6 m floor and 1.6 m square light at y = 2.6; the corner lies
+    on box 141's side face.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((1.8481268882751465, 1.4178163528442385, 1.0207338333129883),
+         (0.47559200046252043, 0.8697992661239019, 0.1313829735786945),
+         (-0.075226110282247238, 0.18902325692497596, -0.97908694234642812),
+         (-0.87644354149475112, 0.45576248747762954, 0.15532956441174467),
+         (-0.36052529811859135, 0, 0, 0.29950454235076907, 0, 0.38770413398742676)),
+        ((1.6262087821960449, 0.44466505050659183, 0.40271639823913574),
+         (-0.78037940799587024, -0.28747529746040845, -0.55530706183702072),
+         (-0.26234546513965196, 0.95663831491600337, -0.126562203502188),
+         (0.56761151899576057, 0.046915751989276347, -0.82195868248872828),
+         (-0.49170718193054197, 0, 0, 0.19816718101501465, -0.34331881999969482, 0)),
+        ((1.0259895324707031, 0.87509136199951176, 0.19945335388183594),
+         (0.92459239915391533, 0.065907368505844527, -0.37521342487102155),
+         (0.069409541135883712, 0.93929139262751604, 0.33602677770553885),
+         (0.37458138104571209, -0.33673119622704456, 0.86388708200863296),
+         (0, 0.42944633960723877, 0, 0.32530906200408938, 0, 0.47881743907928465)),
+        ((1.7431752681732178, 0.67589263916015629, 1.0468475818634033),
+         (0.60023818612582325, -0.72982174804596656, -0.32722215083259765),
+         (0.48591549118903327, 0.65770975027225886, -0.57559014916807227),
+         (0.63529540793154027, 0.18648887493878211, 0.74941420068288356),
+         (0, 0.3342317581176758, 0, 0.22068595886230469, 0, 0.21690616607666016)),
+    ]
+    s = Scene("face_edge_on_corner")
+    white = s.material("white", WHITE)
+    s.obj("floor", [rect_y(-3.0, 3.0, -3.0, 3.0, 0.0, UP)], white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.6, 1.6, 2.6), light)
+    for i, (origin, ex, ey, ez, extents) in enumerate(frames):
+        rows = [[ex[r], ey[r], ez[r], origin[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
+        s.obj("box%d" % i, box(*extents), white, matrix=matrix_column_major(rows))
+    return s
+
+
 # (relative path, builder, format); format is "gltf", "gltf+bin" or "glb".
 
 # ---------------------------------------------------------------------------
@@ -1252,6 +1298,7 @@ SCENES = [
     ("hard/t_junctions.gltf", scene_t_junctions, "gltf"),
     ("hard/tilted_light.gltf", scene_tilted_light, "gltf"),
     ("hard/face_edge_on_hole.gltf", scene_face_edge_on_hole, "gltf"),
+    ("hard/face_edge_on_corner.gltf", scene_face_edge_on_corner, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]

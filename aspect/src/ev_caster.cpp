@@ -87,6 +87,7 @@ void Caster::run_listed(const EvSurfaceList& list, std::vector<Curve>& out, Cast
         for (int e2 = e1 + 1; e2 < ne; ++e2) parallel_pair(e1, e2, curves.local(), local_stats.local());
       });
     tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { light_point_face(f, curves.local(), local_stats.local()); });
+    tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { scene_point_face(f, curves.local(), local_stats.local()); });
     tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { horizon_events(f, curves.local(), local_stats.local()); });
     tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) {
       for (const auto& loop : mesh_.faces[f].loops)

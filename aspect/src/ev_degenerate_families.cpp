@@ -233,6 +233,73 @@ void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
   }
 }
 
+// The same grazing lines from where a scene edge e3 pierces a convex face's plane. Seen
+// from a point of that plane the face is edge-on, and the corner of e3's image on the face's
+// line passes from one of the face's edges to another (from the face's edge to the opposite
+// edge of its box, or between two edges of the face meeting at a vertex): the degenerate
+// ⟨e3, e1, e2⟩ of two edges of one face, which splits into the EV plane of e3 and their
+// common vertex and this fan of the face's own plane. (For two parallel edges of the face
+// parallel_pair's fans are the same lines.) Only directions from σ's chords through the
+// pivot that cross the face are cast.
+void Caster::scene_point_face(int f, std::vector<Curve>& out, CastStats& st) {
+  if (f == L_.face) return;
+  const Face& face = mesh_.faces[f];
+  if (!face.convex) return;
+  std::vector<Vec3> pts;
+  for (int v : face.loops[0]) pts.push_back(mesh_.vertices[v]);
+  for (const Vec3& p : pts)
+    if (L_.height(p) <= eps_) return;
+  if (!plane_reaches_sigma(face.normal, pts[0])) return;
+  for (int e3 = 0; e3 < int(mesh_.edges.size()); ++e3) {
+    const Edge& E3 = mesh_.edges[e3];
+    if (E3.flat || !edge_convex_[e3]) continue;
+    if (std::find(E3.faces.begin(), E3.faces.end(), f) != E3.faces.end()) continue;
+    const Vec3 p = mesh_.vertices[E3.v0], q = mesh_.vertices[E3.v1];
+    const double s0 = dot(face.normal, p) - face.offset, s1 = dot(face.normal, q) - face.offset;
+    if (!((s0 > eps_ && s1 < -eps_) || (s0 < -eps_ && s1 > eps_))) continue;
+    const Vec3 P = p + (s0 / (s0 - s1)) * (q - p);
+    if (L_.height(P) <= eps_) continue;
+    Fan fan;
+    fan.mode = Mode::scene_point_face;
+    fan.frame = Frame::through(P, face.normal, pts[0] - P);
+    for (const Vec3& x : pts) fan.polygon.push_back(fan.frame.to2(x));
+    // Directions from P over the polygon: the arc between its extreme vertices.
+    double lo = INFINITY, hi = -INFINITY;
+    const double ref = std::atan2(fan.polygon[0].y, fan.polygon[0].x);
+    for (const Vec2& x : fan.polygon) {
+      double a = std::atan2(x.y, x.x) - ref;
+      while (a > kPi) a -= 2 * kPi;
+      while (a < -kPi) a += 2 * kPi;
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    if (!(hi - lo < kPi)) continue;  // P inside or on the face's outline: e3 passes through it
+    const std::pair<double, double> beyond{ref + lo, ref + hi}, before{ref + lo + kPi, ref + hi + kPi};
+    const auto chords = sigma_chords(fan.frame);
+    ++st.candidates[int(SurfaceKind::ev_scene)];
+    fan.edge = e3;
+    fan.excluded_faces = {f};
+    for (int v : face.loops[0])
+      fan.excluded_faces.insert(fan.excluded_faces.end(), vertex_faces_[v].begin(), vertex_faces_[v].end());
+    fan.excluded_faces.insert(fan.excluded_faces.end(), E3.faces.begin(), E3.faces.end());
+    fan.prototype.kind = SurfaceKind::ev_scene;
+    fan.prototype.generators = {Feature{Feature::Type::scene_edge, e3}, Feature{Feature::Type::scene_face, f}, Feature{}};
+    fan.prototype.generator_count = 2;
+    fan.prototype.order = Order::d2;
+    for (const auto& [c0, c1] : chords) {
+      // Lines from the chord through P, directed away from σ, that also cross the face.
+      const auto from_sigma = arc_of({-c0.x, -c0.y}, {-c1.x, -c1.y});
+      for (const auto& side : {beyond, before})
+        if (const auto both = intersect_arcs(from_sigma, side)) {
+          Fan fc = fan;
+          std::tie(fc.phi0, fc.phi1) = *both;
+          fc.chords = {{c0, c1}};
+          cast(fc, out, st);
+        }
+    }
+  }
+}
+
 void Caster::face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st) {
   if (f == L_.face) return;
   const Face& face = mesh_.faces[f];

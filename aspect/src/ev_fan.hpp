@@ -94,6 +94,9 @@ enum class Mode {
                        // the line leaves σ, then meets e1, e2 and the pivot in height order
   light_point_face,    // ⟨g, face⟩: pivot = where σ's edge g pierces a face's plane (on σ); the
                        // line grazes across the (convex) face; generator = where it leaves it
+  scene_point_face,    // ⟨e3, face⟩: pivot = where scene edge e3 pierces a face's plane; the
+                       // line leaves σ, then meets the pivot and grazes across the (convex)
+                       // face in height order; generator = the farther of the two
 };
 
 struct Fan {
@@ -105,7 +108,7 @@ struct Fan {
   int edge = -1;      // scene edge whose tangency is tested, or -1
   bool source_at_pivot = false;  // vertex_only with the vertex on σ itself
   std::vector<std::pair<Vec2, Vec2>> chords;  // σ ∩ Π, for breakpoints (scene_point_pair)
-  std::vector<Vec2> polygon;                  // the grazed face (light_point_face), CCW
+  std::vector<Vec2> polygon;                  // the grazed face (light_point_face, scene_point_face), CCW
   std::vector<int> excluded_faces;
   int vertex = -1;    // the scene vertex every line passes through (the pivot), or -1
   Curve prototype;
@@ -128,6 +131,7 @@ class Caster {
   void parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& st);
   void horizon_events(int f, std::vector<Curve>& out, CastStats& st);
   void light_point_face(int f, std::vector<Curve>& out, CastStats& st);
+  void scene_point_face(int f, std::vector<Curve>& out, CastStats& st);
   void face_plane_vertex(int f, int v, std::vector<Curve>& out, CastStats& st);
 
   // Culling tests the families share (ev_fan_cast.cpp).

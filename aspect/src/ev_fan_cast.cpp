@@ -179,6 +179,31 @@ Caster::Evaluation Caster::evaluate(const Fan& fan, const std::vector<Trace>& tr
       t_gen = t_out;
       break;
     }
+    case Mode::scene_point_face: {
+      const double nd = dot(L_.normal, d3);
+      if (!(nd > 0)) return ev;
+      double t_in = -INFINITY, t_out = INFINITY;
+      const size_t m = fan.polygon.size();
+      for (size_t k = 0; k < m; ++k) {
+        const Vec2 a = fan.polygon[k], b = fan.polygon[(k + 1) % m];
+        const Vec2 e = b - a;
+        const double s0 = cross(e, -a), sd = cross(e, d);
+        if (sd == 0) { if (s0 < 0) return ev; continue; }
+        const double t = -s0 / sd;
+        if (sd > 0) t_in = std::max(t_in, t); else t_out = std::min(t_out, t);
+      }
+      if (!(t_out > t_in + eps_)) return ev;
+      if (!(t_in > eps_ || t_out < -eps_)) return ev;  // the pivot on the face's span
+      t_src = -L_.height(fan.frame.origin) / nd;
+      if (!(t_src < std::min(t_in, 0.0) - eps_)) return ev;
+      if (!L_.contains(L_.to_2d(fan.frame.origin + t_src * d3))) return ev;
+      const Edge& E3 = mesh_.edges[fan.edge];  // tangent where the line crosses e3
+      if (E3.faces.size() == 2 &&
+          dot(mesh_.faces[E3.faces[0]].normal, d3) * dot(mesh_.faces[E3.faces[1]].normal, d3) > 0)
+        return ev;
+      t_gen = std::max(t_out, 0.0);
+      break;
+    }
     case Mode::light_point_pair: {
       double t1, t2;
       if (!ray_segment(d, fan.ea, fan.eb, t1) || !ray_segment(d, fan.ga, fan.gb, t2)) return ev;
