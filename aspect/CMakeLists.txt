@@ -18,6 +18,7 @@ add_library(penumbra_aspect
   src/sweep_edge_walk.cpp
   src/sweep_crossings.cpp
   src/sweep_cast.cpp
+  src/sweep_degenerate_planes.cpp
 )
 target_include_directories(penumbra_aspect PUBLIC include)
 target_link_libraries(penumbra_aspect PUBLIC CGAL::CGAL TBB::tbb)

@@ -82,6 +82,19 @@ Comparison compare(const Polyhedra& mesh, const LightPolygon& light) {
     if (!a.count(k)) { ++c.extra; if (shown++ < 10) os << "  extra " << describe(k) << "\n"; }
   c.identical_curves = ref.size() == swept.size();
   for (size_t i = 0; c.identical_curves && i < ref.size(); ++i) c.identical_curves = same_curve(ref[i], swept[i]);
+  if (!c.identical_curves) {
+    size_t i = 0;
+    while (i < std::min(ref.size(), swept.size()) && same_curve(ref[i], swept[i])) ++i;
+    os << "  curves: reference " << ref.size() << ", swept " << swept.size() << "; first difference at " << i;
+    for (const auto* list : {&ref, &swept})
+      if (i < list->size()) {
+        const Curve& x = (*list)[i];
+        os << (list == &ref ? "\n  reference: " : "\n  swept: ") << describe({x.kind, x.generators, x.generator_count})
+           << " face " << x.face << " (" << x.a.x << " " << x.a.y << " " << x.a.z << ")-(" << x.b.x << " " << x.b.y << " "
+           << x.b.z << ")";
+      }
+    os << "\n";
+  }
   c.detail = os.str();
   return c;
 }
@@ -92,7 +105,7 @@ void expect_identical(const Scene& scene, const std::string& name) {
     EXPECT_EQ(c.missing, 0u) << name << " light " << k << ": " << c.reference << " surfaces, " << c.swept << " swept\n"
                              << c.detail;
     EXPECT_EQ(c.extra, 0u) << name << " light " << k << "\n" << c.detail;
-    EXPECT_TRUE(c.identical_curves) << name << " light " << k;
+    EXPECT_TRUE(c.identical_curves) << name << " light " << k << "\n" << c.detail;
   }
 }
 
@@ -106,31 +119,18 @@ TEST_P(SweepCommitted, SameSurfacesAndCurvesAsReference) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                          ::testing::Values("cornell.gltf", "single_occluder.gltf", "boxes_on_floor.glb", "two_lights.gltf",
-                                           "skew_bars.gltf", "hard/edge_in_light_plane.gltf", "hard/offset_1e4.gltf",
+                                           "skew_bars.gltf", "floor_box_bar.gltf", "hard/edge_in_light_plane.gltf",
+                                           "hard/offset_1e4.gltf", "hard/parallel_edges.gltf",
                                            "hard/receiver_coplanar_with_light.gltf", "hard/sliver.gltf",
-                                           "hard/t_junctions.gltf", "hard/touching_light_plane.gltf"),
+                                           "hard/t_junctions.gltf", "hard/tilted_light.gltf",
+                                           "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf",
+                                           "open/flap_on_light.gltf", "open/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string s = info.param;
                            for (char& ch : s)
                              if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return s;
                          });
-
-// Where the sweep does not yet reproduce the reference: two hard scenes built around
-// degenerate planes (parallel edges whose D1 planes hold further edges and σ's vertices;
-// a vertex on an EV plane), where surfaces exist only along lines that graze several
-// features at once and no backprojection sampled off those planes names them. The sweep
-// finds no surface the reference lacks, and misses at most the counts measured here
-// (the ratchet fails if it misses more; tighten it when it misses fewer).
-TEST(SweepKnownGaps, DegeneratePlanes) {
-  for (const auto& [name, bound] : {std::pair{"hard/parallel_edges.gltf", 8}, {"hard/vertex_on_ev_plane.gltf", 7}}) {
-    const Scene scene = committed(name);
-    const Comparison c = compare(scene.mesh, scene.lights[0].polygon);
-    EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
-    EXPECT_LE(c.missing, size_t(bound)) << name << "\n" << c.detail;
-    EXPECT_GT(c.swept, c.reference * 9 / 10) << name;
-  }
-}
 
 // (boxes, seed, surfaces the sweep is known to miss): 0 means identical to the reference,
 // curves bit for bit; otherwise a ratchet (no extra surface, at most that many missing —
@@ -153,8 +153,8 @@ TEST_P(SweepRandomBoxes, SameSurfacesAsReference) {
 INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                          ::testing::Values(std::tuple{10, 1, 0}, std::tuple{10, 2, 0}, std::tuple{10, 3, 0},
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
-                                           std::tuple{40, 1, 0}, std::tuple{40, 2, 2}, std::tuple{40, 3, 2},
-                                           std::tuple{80, 1, 10}));
+                                           std::tuple{40, 1, 0}, std::tuple{40, 2, 0}, std::tuple{40, 3, 0},
+                                           std::tuple{80, 1, 1}));
 
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).
@@ -168,12 +168,12 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
   EXPECT_EQ(c.extra, 0u) << name << "\n" << c.detail;
   EXPECT_LE(c.missing, size_t(known_missing)) << name << ": " << c.reference << " surfaces\n" << c.detail;
   if (known_missing == 0) {
-    EXPECT_TRUE(c.identical_curves) << name;
+    EXPECT_TRUE(c.identical_curves) << name << "\n" << c.detail;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
-                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 2}));
+                         ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 0}));
 
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
@@ -210,3 +210,5 @@ TEST(SweepGraph, RegionsAndIrradiance) {
     EXPECT_EQ(within, counted) << name;
   }
 }
+
+

@@ -102,8 +102,11 @@ std::vector<Curve> cast_face_crossings(const Polyhedra& mesh, const LightPolygon
   });
   std::vector<Curve> out;
   found.combine_each([&](const std::vector<Curve>& c) { out.insert(out.end(), c.begin(), c.end()); });
+  // By both ends: two triangles of g can cut f along pieces that share an end, and the
+  // threads' order must not decide theirs.
   std::sort(out.begin(), out.end(), [](const Curve& x, const Curve& y) {
-    return std::tie(x.face, x.generators, x.a.x, x.a.y, x.a.z) < std::tie(y.face, y.generators, y.a.x, y.a.y, y.a.z);
+    return std::tie(x.face, x.generators, x.a.x, x.a.y, x.a.z, x.b.x, x.b.y, x.b.z) <
+           std::tie(y.face, y.generators, y.a.x, y.a.y, y.a.z, y.b.x, y.b.y, y.b.z);
   });
   if (stats) local.combine_each([&](const CastStats& s) { stats->add(s); });
   return out;

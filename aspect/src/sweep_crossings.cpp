@@ -26,6 +26,10 @@ std::vector<std::vector<double>> SweepEnumerator::Impl::crossings(const std::vec
       ++j;
     }
     for (int k = 0; k < curves[i].generator_count; ++k) extend_by(sf.box, curves[i].generators[k]);
+    // Grown by eps_: a curve ending on an edge (a box's base edge on the floor) has its
+    // end point rounded off the edge's box by an ulp or two.
+    sf.box.lo = sf.box.lo - Vec3{eps_, eps_, eps_};
+    sf.box.hi = sf.box.hi + Vec3{eps_, eps_, eps_};
     surfaces.push_back(sf);
     i = j;
   }

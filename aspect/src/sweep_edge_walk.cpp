@@ -254,6 +254,41 @@ std::vector<double> SweepEnumerator::Impl::parallel_planes(int e, Vec3 P, Vec3 Q
   return out;
 }
 
+std::vector<double> SweepEnumerator::Impl::face_piercings(int e, Vec3 P, Vec3 Q, double lo, double hi) const {
+  std::vector<double> out;
+  const Edge& E = mesh_.edges[e];
+  const Vec3 D = Q - P;
+  Box3 box = edge_bounds_[e];
+  box.lo = box.lo - Vec3{eps_, eps_, eps_};
+  box.hi = box.hi + Vec3{eps_, eps_, eps_};
+  for (int f = 0; f < int(mesh_.faces.size()); ++f) {
+    if (f == L_.face || !mesh_.faces[f].bounds.overlaps(box)) continue;
+    const Face& face = mesh_.faces[f];
+    // A face of e (or one through an end of e) holds the walk or touches it at an end.
+    if (std::find(E.faces.begin(), E.faces.end(), f) != E.faces.end()) continue;
+    const double dn = dot(face.normal, D);
+    if (!(std::fabs(dn) > 1e-12 * length(D))) continue;  // parallel: no single crossing
+    const double t = (face.offset - dot(face.normal, P)) / dn;
+    if (!(t > lo && t < hi)) continue;
+    const Vec3 x = P + t * D;
+    // Inside (or on the boundary of) one of the face's triangles: barycentric in its plane.
+    for (const auto& tri : face.triangles) {
+      const Vec3 a = mesh_.vertices[tri[0]], b = mesh_.vertices[tri[1]], c = mesh_.vertices[tri[2]];
+      const Vec3 n = cross(b - a, c - a);
+      const double nn = dot(n, n);
+      if (!(nn > 0)) continue;
+      const double u = dot(cross(c - b, x - b), n) / nn, v = dot(cross(a - c, x - c), n) / nn;
+      const double tol = 1e-9;
+      if (u >= -tol && v >= -tol && u + v <= 1 + tol) {
+        out.push_back(t);
+        break;
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, SurfaceEnumeration& found,
                                       SweepStats& st) const {
   if (!generating_edge(e)) return;
@@ -275,13 +310,19 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, Su
   const Shaft shaft = shaft_of(P, Q, cand);
   // The cast surfaces' cuts and the parallel-line planes: events no B(x) shows.
   std::vector<double> forced = parallel_planes(e, P, Q, shaft, t_lo, t_hi, found, st);
+  const std::vector<double> pierced = face_piercings(e, P, Q, t_lo, t_hi);
+  forced.insert(forced.end(), pierced.begin(), pierced.end());
+  st.piercing_events += long(pierced.size());
   forced.insert(forced.end(), cuts.begin(), cuts.end());
   std::sort(forced.begin(), forced.end());
   const double gap = 1e-12;  // events closer than this (in t ∈ [0, 1]) are one
   double opening = t_lo;     // the event the current segment starts at
   // The next event known before sampling. The first segment has no backprojection before
-  // it to bound it, so its sample starts next to the edge's end.
-  double closing = std::min(t_hi, t_lo + 1e-6 * (t_hi - t_lo));
+  // it to bound it: its sample starts mid-edge and moves towards the end while its B(x)
+  // has events (or cuts) before it. (A sample next to the end would see a ring born at
+  // the end vertex — growing linearly from nothing — below the Booleans' resolution, and
+  // read an empty B with no events.)
+  double closing = t_hi;
   auto& memo = samples_[e];
   // Is anything of `events` or `forced` in the open interval (from, to)?
   auto any_in = [](const std::vector<double>& ts, double from, double to) {

@@ -14,7 +14,7 @@ namespace penumbra {
 void SweepStats::add(const SweepStats& o) {
   vertex_events += o.vertex_events; edge_walks += o.edge_walks; edge_events += o.edge_events;
   refinements += o.refinements; unresolved += o.unresolved; roots += o.roots; culled_events += o.culled_events;
-  reused_segments += o.reused_segments; plane_events += o.plane_events;
+  reused_segments += o.reused_segments; plane_events += o.plane_events; piercing_events += o.piercing_events;
   backprojection_vertices += o.backprojection_vertices;
   backprojection_max = std::max(backprojection_max, o.backprojection_max);
   shaft_edges += o.shaft_edges; rounds += o.rounds; forced_events += o.forced_events;
@@ -82,6 +82,9 @@ SurfaceEnumeration SweepEnumerator::Impl::vertices(SweepStats& stats) const {
   auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(0, int(order.size()), [&](int i) { vertex_event(order[i], found.local(), local.local()); });
   tbb::parallel_for(0, int(mesh_.faces.size()), [&](int f) { face_plane_fans(f, found.local()); });
+  tbb::parallel_for(0, int(light_edges_.size()), [&](int g) { light_edge_planes(g, found.local()); });
+  const std::vector<std::vector<int>> shared = shared_face_planes();
+  tbb::parallel_for(0, int(shared.size()), [&](int i) { shared_plane_fans(shared[i], found.local()); });
   // ⟨g, v⟩ and ⟨s, e⟩ are O(n) candidates (σ has a few features): every one is named, so
   // that those a degenerate B(v) or walk does not show (v on another surface's plane, lines
   // grazing several features at once) are cast too. The caster decides which exist.
@@ -128,6 +131,7 @@ SurfaceEnumeration SweepEnumerator::Impl::combine(tbb::combinable<SurfaceEnumera
     out.scene_edge_vertex.insert(out.scene_edge_vertex.end(), s.scene_edge_vertex.begin(), s.scene_edge_vertex.end());
     out.light_triples.insert(out.light_triples.end(), s.light_triples.begin(), s.light_triples.end());
     out.scene_triples.insert(out.scene_triples.end(), s.scene_triples.begin(), s.scene_triples.end());
+    out.parallel_pairs.insert(out.parallel_pairs.end(), s.parallel_pairs.begin(), s.parallel_pairs.end());
   });
   local.combine_each([&](const SweepStats& s) { stats.add(s); });
   auto unique = [](auto& v) {

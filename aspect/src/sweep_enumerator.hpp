@@ -97,6 +97,18 @@ class SweepEnumerator::Impl {
   // ⟨s, e⟩ for a σ vertex in the plane of a face of e, ⟨g, v⟩ for a σ edge in the plane of
   // a face of v. O(face size²) per face: enumerated outright.
   void face_plane_fans(int f, SurfaceEnumeration& found) const;
+  // Fans in a plane through σ's edge g holding a scene edge: ⟨e, v⟩ for the scene edges
+  // and vertices in the plane, and the D1 planes of parallel pairs in it. Their lines
+  // graze σ (they reach it on g only), so no backprojection has area along them
+  // (sweep_degenerate_planes.cpp).
+  void light_edge_planes(int g, SurfaceEnumeration& found) const;
+  // Faces of several solids in one plane (exactly), each group of two or more faces.
+  std::vector<std::vector<int>> shared_face_planes() const;
+  // ⟨e, v⟩ and D1 pairs among the features of one such group, where its plane reaches σ.
+  void shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const;
+  // ⟨e, v⟩ for e in `edges` and v in `verts` (not e's ends), and every parallel pair of
+  // `edges` with no common vertex, as D1 planes: the fans of one plane holding them all.
+  void plane_fans(const std::vector<int>& edges, const std::vector<int>& verts, SurfaceEnumeration& found) const;
   // The surfaces named by the vertices of B(x), x on edge e.
   void record(int e, const std::vector<Cycle>& cycles, SurfaceEnumeration& found) const;
   // Does the line through x with direction d pass segment l (when l is a segment) and meet
@@ -137,6 +149,11 @@ class SweepEnumerator::Impl {
   // a σ edge, a scene edge parallel to it and e) in `found`.
   std::vector<double> parallel_planes(int e, Vec3 P, Vec3 Q, const Shaft& shaft, double lo, double hi,
                                       SurfaceEnumeration& found, SweepStats& st) const;
+  // Where edge e, walked from P to Q, passes through the interior or boundary of a face
+  // not its own, in (lo, hi), sorted: interpenetrating solids. x enters (or leaves) a
+  // solid there and B(x) changes at once (empty inside), with no vertex of B(x) before
+  // it meeting anything: cuts of the walk, as forced as a cast surface's crossing.
+  std::vector<double> face_piercings(int e, Vec3 P, Vec3 Q, double lo, double hi) const;
   // Walks edge e away from σ from event to event, recording what each segment's B names.
   void walk_edge(int e, const std::vector<double>& forced, SurfaceEnumeration& found, SweepStats& st) const;
 

@@ -81,6 +81,7 @@ struct SweepStats {
   long long refinements = 0;          ///< extra backprojections moving a sample towards its event
   long long reused_segments = 0;      ///< segments of a re-walked edge known from an earlier round
   long long plane_events = 0;         ///< cuts where a walk crosses the plane of two parallel shaft lines
+  long long piercing_events = 0;      ///< cuts where a walked edge passes through another face
   long long unresolved = 0;           ///< segments whose sample could not be isolated (gave up)
   long long roots = 0;                ///< candidate event equations solved
   long long culled_events = 0;        ///< roots dropped: the edge or vertex off the silhouette

@@ -1,0 +1,180 @@
+// Planes holding several features at once (sweep.hpp), where lines grazing them are
+// critical lines that no backprojection shows with area:
+// - a plane Π through σ's edge g that holds a scene edge e: EV fans ⟨e, v⟩ for the scene
+//   vertices v in Π, and the D1 fans of parallel edge pairs in Π. Every line of such a
+//   fan lies in Π and reaches σ only on g, σ's boundary: B(x) for x in Π is bounded by g's
+//   image, or empty where the fan's own features cover σ;
+// - a plane shared by faces of several solids (boxes side by side, one resting against
+//   another): ⟨e, v⟩ and D1 pairs among the features of all of them, as face_plane_fans
+//   gives them for one face. Their lines run along the faces (grazing both), so B has no
+//   area there either.
+// Lemmas 1 and 2 read nothing there; the fans are enumerated from the configuration itself
+// (the casters decide which exist). Coplanarity is decided by CGAL's exact orientation on
+// the input coordinates: four doubles are coplanar or they are not, no tolerance makes a
+// near-plane a plane.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+#include "sweep_enumerator.hpp"
+
+namespace penumbra {
+
+void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) const {
+  using K = CGAL::Epick;
+  const Vec3 a = light_edges_[g].first, b = light_edges_[g].second;
+  const Vec3 u = b - a;
+  const double ul = length(u);
+  if (!(ul > 0)) return;
+  // A frame perpendicular to g: each vertex's angle about g's line names its plane.
+  const Vec3 w0 = normalize(std::fabs(u.x) < 0.9 * ul ? cross(u, Vec3{1, 0, 0}) : cross(u, Vec3{0, 1, 0}));
+  const Vec3 w1 = normalize(cross(u, w0));
+  const double close = 1e-7;  // radians: exactly coplanar vertices differ by rounding only
+  struct Item {
+    double angle;
+    int v;
+  };
+  std::vector<Item> items;
+  for (int v = 0; v < int(mesh_.vertices.size()); ++v) {
+    if (vertex_edges_[v].empty()) continue;
+    const Vec3 r = mesh_.vertices[v] - a;
+    const Vec3 perp = r - (dot(r, u) / (ul * ul)) * u;
+    if (!(length(perp) > eps_)) continue;  // on g's line: in every plane through g
+    // A plane through g is two opposite half-planes: angles modulo π, the ones just
+    // below π moved next to 0 so that a plane at the wrap is one run.
+    double angle = std::atan2(dot(perp, w1), dot(perp, w0));
+    if (angle < 0) angle += M_PI;
+    if (angle >= M_PI - close) angle -= M_PI;
+    items.push_back({angle, v});
+  }
+  std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.angle < y.angle; });
+  const K::Point_3 A(a.x, a.y, a.z), B(b.x, b.y, b.z);
+  auto point = [&](int v) {
+    const Vec3 p = mesh_.vertices[v];
+    return K::Point_3(p.x, p.y, p.z);
+  };
+  // Runs of nearly equal angle, split into exact planes.
+  std::vector<char> in_plane(mesh_.vertices.size(), 0);
+  size_t i = 0;
+  while (i < items.size()) {
+    size_t j = i + 1;
+    while (j < items.size() && items[j].angle - items[j - 1].angle <= close) ++j;
+    std::vector<int> run;
+    for (size_t k = i; k < j; ++k) run.push_back(items[k].v);
+    i = j;
+    while (run.size() >= 2) {
+      std::vector<int> plane{run[0]}, rest;
+      for (size_t k = 1; k < run.size(); ++k)
+        (CGAL::orientation(A, B, point(run[0]), point(run[k])) == CGAL::COPLANAR ? plane : rest).push_back(run[k]);
+      run = std::move(rest);
+      if (plane.size() < 2) continue;
+      for (int v : plane) in_plane[v] = 1;
+      std::vector<int> edges;
+      for (int v : plane)
+        for (int e : vertex_edges_[v]) {
+          const Edge& E = mesh_.edges[e];
+          if ((E.v0 == v && in_plane[E.v1]) || (E.v1 == v && in_plane[E.v0])) edges.push_back(e);
+        }
+      for (int v : plane) in_plane[v] = 0;
+      std::sort(edges.begin(), edges.end());
+      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+      plane_fans(edges, plane, found);
+    }
+  }
+}
+
+void SweepEnumerator::Impl::plane_fans(const std::vector<int>& edges, const std::vector<int>& verts,
+                                       SurfaceEnumeration& found) const {
+  for (int e : edges) {
+    if (!generating_edge(e)) continue;
+    for (int v : verts)
+      if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1) found.scene_edge_vertex.push_back({e, v});
+  }
+  for (size_t p = 0; p < edges.size(); ++p)
+    for (size_t q = p + 1; q < edges.size(); ++q) {
+      const Edge &Ep = mesh_.edges[edges[p]], &Eq = mesh_.edges[edges[q]];
+      const Vec3 dp = mesh_.vertices[Ep.v1] - mesh_.vertices[Ep.v0], dq = mesh_.vertices[Eq.v1] - mesh_.vertices[Eq.v0];
+      if (length(cross(dp, dq)) <= 1e-9 * length(dp) * length(dq) && shared_vertex(edges[p], edges[q]) < 0)
+        found.parallel_pairs.push_back({std::min(edges[p], edges[q]), std::max(edges[p], edges[q])});
+    }
+}
+
+std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const {
+  using K = CGAL::Epick;
+  auto point = [&](int v) {
+    const Vec3 p = mesh_.vertices[v];
+    return K::Point_3(p.x, p.y, p.z);
+  };
+  // Buckets by the plane rounded (normal up to sign, offset), then exact planes in each.
+  const double diag = std::max(mesh_.diagonal(), 1e-300);
+  std::map<std::tuple<long long, long long, long long, long long>, std::vector<int>> buckets;
+  for (int f = 0; f < int(mesh_.faces.size()); ++f) {
+    if (f == L_.face || mesh_.faces[f].loops.empty()) continue;
+    Vec3 n = mesh_.faces[f].normal;
+    double d = mesh_.faces[f].offset;
+    const double big = std::fabs(n.x) >= std::fabs(n.y) && std::fabs(n.x) >= std::fabs(n.z) ? n.x
+                       : std::fabs(n.y) >= std::fabs(n.z)                                  ? n.y
+                                                                                           : n.z;
+    if (big < 0) { n = -1.0 * n; d = -d; }
+    buckets[{std::llround(n.x * 1e6), std::llround(n.y * 1e6), std::llround(n.z * 1e6), std::llround(d / diag * 1e6)}]
+        .push_back(f);
+  }
+  std::vector<std::vector<int>> out;
+  for (auto& [key, faces] : buckets) {
+    std::vector<int> run = faces;
+    while (run.size() >= 2) {
+      // Three corners of run[0] not on a line span its plane.
+      const Face& F = mesh_.faces[run[0]];
+      const auto& loop = F.loops[0];
+      int a = loop[0], b = -1, c = -1;
+      for (size_t i = 1; i < loop.size() && c < 0; ++i) {
+        if (b < 0) { if (!(mesh_.vertices[loop[i]] == mesh_.vertices[a])) b = loop[i]; continue; }
+        if (!CGAL::collinear(point(a), point(b), point(loop[i]))) c = loop[i];
+      }
+      std::vector<int> plane{run[0]}, rest;
+      for (size_t k = 1; k < run.size(); ++k) {
+        bool on = c >= 0;
+        for (const auto& l : mesh_.faces[run[k]].loops)
+          for (int v : l) on = on && CGAL::orientation(point(a), point(b), point(c), point(v)) == CGAL::COPLANAR;
+        (on ? plane : rest).push_back(run[k]);
+      }
+      run = std::move(rest);
+      if (plane.size() >= 2) out.push_back(std::move(plane));
+    }
+  }
+  return out;
+}
+
+void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const {
+  // Only a plane that reaches σ has fans (as face_plane_fans requires).
+  const Face& F = mesh_.faces[faces[0]];
+  bool pos = false, neg = false;
+  for (const Vec3& h : L_.hull) {
+    const double d = dot(F.normal, h) - F.offset;
+    pos |= d >= -eps_;
+    neg |= d <= eps_;
+  }
+  if (!(pos && neg)) return;
+  std::vector<int> verts, edges;
+  for (int f : faces)
+    for (const auto& loop : mesh_.faces[f].loops)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        verts.push_back(loop[i]);
+        const int next = loop[(i + 1) % loop.size()];
+        for (int e : vertex_edges_[loop[i]])
+          if (mesh_.edges[e].v0 == next || mesh_.edges[e].v1 == next) edges.push_back(e);
+      }
+  auto unique = [](std::vector<int>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  unique(verts);
+  unique(edges);
+  plane_fans(edges, verts, found);
+}
+
+}  // namespace penumbra
