@@ -9,11 +9,10 @@
 //   gives them for one face. Their lines run along the faces (grazing both), so B has no
 //   area there either.
 // Lemmas 1 and 2 read nothing there; the fans are enumerated from the configuration itself
-// (the casters decide which exist). Coplanarity is decided by CGAL's exact orientation on
-// the input coordinates: four doubles are coplanar or they are not, no tolerance makes a
-// near-plane a plane.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
+// (the casters decide which exist). Coplanarity is the casters' own: within eps_ (1e-9 of
+// the scene's diagonal) of the plane. An exact orientation test would split planes that
+// decimal coordinates (0.4, 0.7, ...) rounded to doubles leave a few ulps apart, which the
+// casters, and so the reference, treat as one plane.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -25,7 +24,6 @@
 namespace penumbra {
 
 void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) const {
-  using K = CGAL::Epick;
   const Vec3 a = light_edges_[g].first, b = light_edges_[g].second;
   const Vec3 u = b - a;
   const double ul = length(u);
@@ -33,7 +31,7 @@ void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) 
   // A frame perpendicular to g: each vertex's angle about g's line names its plane.
   const Vec3 w0 = normalize(std::fabs(u.x) < 0.9 * ul ? cross(u, Vec3{1, 0, 0}) : cross(u, Vec3{0, 1, 0}));
   const Vec3 w1 = normalize(cross(u, w0));
-  const double close = 1e-7;  // radians: exactly coplanar vertices differ by rounding only
+  const double close = 1e-7;  // radians: vertices within eps_ of one plane (and ≥ 0.01 diagonal off g) differ less
   struct Item {
     double angle;
     int v;
@@ -52,12 +50,7 @@ void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) 
     items.push_back({angle, v});
   }
   std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.angle < y.angle; });
-  const K::Point_3 A(a.x, a.y, a.z), B(b.x, b.y, b.z);
-  auto point = [&](int v) {
-    const Vec3 p = mesh_.vertices[v];
-    return K::Point_3(p.x, p.y, p.z);
-  };
-  // Runs of nearly equal angle, split into exact planes.
+  // Runs of nearly equal angle, split into planes (within eps_ of the first one's).
   std::vector<char> in_plane(mesh_.vertices.size(), 0);
   size_t i = 0;
   while (i < items.size()) {
@@ -67,9 +60,10 @@ void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) 
     for (size_t k = i; k < j; ++k) run.push_back(items[k].v);
     i = j;
     while (run.size() >= 2) {
+      const Vec3 m = normalize(cross(u, mesh_.vertices[run[0]] - a));
       std::vector<int> plane{run[0]}, rest;
       for (size_t k = 1; k < run.size(); ++k)
-        (CGAL::orientation(A, B, point(run[0]), point(run[k])) == CGAL::COPLANAR ? plane : rest).push_back(run[k]);
+        (std::fabs(dot(m, mesh_.vertices[run[k]] - a)) <= eps_ ? plane : rest).push_back(run[k]);
       run = std::move(rest);
       if (plane.size() < 2) continue;
       for (int v : plane) in_plane[v] = 1;
@@ -104,12 +98,8 @@ void SweepEnumerator::Impl::plane_fans(const std::vector<int>& edges, const std:
 }
 
 std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const {
-  using K = CGAL::Epick;
-  auto point = [&](int v) {
-    const Vec3 p = mesh_.vertices[v];
-    return K::Point_3(p.x, p.y, p.z);
-  };
-  // Buckets by the plane rounded (normal up to sign, offset), then exact planes in each.
+  // Buckets by the plane rounded (normal up to sign, offset), then planes within eps_ in
+  // each: every corner of a face within eps_ of the first face's plane.
   const double diag = std::max(mesh_.diagonal(), 1e-300);
   std::map<std::tuple<long long, long long, long long, long long>, std::vector<int>> buckets;
   for (int f = 0; f < int(mesh_.faces.size()); ++f) {
@@ -127,19 +117,12 @@ std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const 
   for (auto& [key, faces] : buckets) {
     std::vector<int> run = faces;
     while (run.size() >= 2) {
-      // Three corners of run[0] not on a line span its plane.
       const Face& F = mesh_.faces[run[0]];
-      const auto& loop = F.loops[0];
-      int a = loop[0], b = -1, c = -1;
-      for (size_t i = 1; i < loop.size() && c < 0; ++i) {
-        if (b < 0) { if (!(mesh_.vertices[loop[i]] == mesh_.vertices[a])) b = loop[i]; continue; }
-        if (!CGAL::collinear(point(a), point(b), point(loop[i]))) c = loop[i];
-      }
       std::vector<int> plane{run[0]}, rest;
       for (size_t k = 1; k < run.size(); ++k) {
-        bool on = c >= 0;
+        bool on = true;
         for (const auto& l : mesh_.faces[run[k]].loops)
-          for (int v : l) on = on && CGAL::orientation(point(a), point(b), point(c), point(v)) == CGAL::COPLANAR;
+          for (int v : l) on = on && std::fabs(dot(F.normal, mesh_.vertices[v]) - F.offset) <= eps_;
         (on ? plane : rest).push_back(run[k]);
       }
       run = std::move(rest);
