@@ -47,6 +47,8 @@ struct Comparison {
   double bias = 0;               ///< Σ (solve − reference) / Σ reference
   double mean_sigma = 0;         ///< mean σ / reference
   double mean_error = 0;         ///< mean |solve − reference| / reference
+  double corrected_mse = 0;      ///< mean ((solve − reference)² − σ²) / reference²: the solve's own
+                                 ///< squared relative error, the reference's noise removed
   double region_bias[kRegions] = {}, region_bias_sigma[kRegions] = {};  ///< per region: bias and its σ
 };
 
@@ -102,6 +104,7 @@ Comparison compare(GlobalIlluminationParams p, int bounces, BoxRegion only = kRe
     sum_reference += r[i].reference;
     c.mean_sigma += r[i].sigma / r[i].reference;
     c.mean_error += std::fabs(d) / r[i].reference;
+    c.corrected_mse += (d * d - r[i].sigma * r[i].sigma) / (r[i].reference * r[i].reference);
     if (std::fabs(d) > 3 * r[i].sigma)
       std::printf("  outside 3 sigma: point %zu face %d (%.4f %.4f %.4f): solve %.5g, reference %.5g +- %.2g (%+.2f%%)\n",
                   i, points[i].face, points[i].p.x, points[i].p.y, points[i].p.z, r[i].solve, r[i].reference,
@@ -118,10 +121,12 @@ Comparison compare(GlobalIlluminationParams p, int bounces, BoxRegion only = kRe
     }
   c.mean_sigma /= std::max(c.compared, 1);
   c.mean_error /= std::max(c.compared, 1);
+  c.corrected_mse /= std::max(c.compared, 1);
   std::printf("%s, %zu elements, bounces %d: %d points, within 3 sigma %d (%.1f%%), mean sigma %.2f%%, "
-              "mean |error| %.2f%%, bias %+.3f%% (its sigma ~%.3f%%)\n",
+              "mean |error| %.2f%%, noise-corrected relative RMS error %.2f%%, bias %+.3f%% (its sigma ~%.3f%%)\n",
               to_string(p.solve.solver), gi.mesh().elements.size(), bounces, c.compared, c.within,
-              100.0 * c.within / c.compared, 100 * c.mean_sigma, 100 * c.mean_error, 100 * c.bias,
+              100.0 * c.within / c.compared, 100 * c.mean_sigma, 100 * c.mean_error,
+              100 * std::sqrt(std::max(c.corrected_mse, 0.0)), 100 * c.bias,
               100 * c.mean_sigma / std::sqrt(std::max(c.compared, 1)));
   return c;
 }
@@ -195,14 +200,13 @@ TEST(IndirectReference, CornellHierarchicalTightTolerance) {
 // The floor around the blocks' corners (the ends of the touching contact outlines), where the
 // indirect light's limit at the corner depends on the direction of approach (the block hides
 // a share of the sky set by the angle to its faces alone): points 10% and 30% of the way from
-// each corner node to the centroids of its elements that open at least 20° there.
-// indirect_evaluation_points gathers such a node along the mean direction to its elements'
-// centroids. Measured (4,000 elements): 80 points, bias +2.70% ± 0.16%, lowest −26.2%, 30
-// points off by more than 10% both ways (one value per corner node cannot follow an
-// angle-dependent limit over 20–40 mm elements). Gathering just inside the node's first
-// element instead (at the short block's corner (0.13, 0, 0.065) a sliver along the block's
-// dark face: 0.024 against 0.05–0.06 in the other four elements) gave bias +3.30%, lowest
-// −56.9%. A ratchet on the lowest point.
+// each corner node to the centroids of its elements that open at least 20° there; points
+// under a block (nothing arrives) are left out. Every element has its own node at such a
+// corner (node_splitting.cpp). Measured (4,000 elements): 78 points, bias +0.30% ± 0.16%,
+// lowest −4.8%, none off by more than 10%. With one node per fan, its value taken along the
+// mean direction to its elements' centroids: +2.69%, lowest −26.2%, 28 points off by more
+// than 10% (with the value just inside the node's first element, a sliver along the short
+// block's dark face: +3.30%, lowest −56.9%).
 TEST(IndirectReference, CornellContactCorners) {
   const Scene scene = load_gltf(kScenes + "cornell.gltf");
   const RayTracer tracer(scene.mesh);
@@ -249,7 +253,11 @@ TEST(IndirectReference, CornellContactCorners) {
     sigma[i] = luminance(est.sigma);
   });
   double sum_solve = 0, sum_reference = 0, sum_sigma2 = 0, worst = 0;
+  int compared = 0, off = 0;  // points compared, and of them off by more than 10%
   for (size_t i = 0; i < points.size(); ++i) {
+    if (!(reference[i] > 0)) continue;  // under a block: nothing arrives
+    ++compared;
+    off += std::fabs(solve[i] - reference[i]) > 0.1 * reference[i];
     sum_solve += solve[i];
     sum_reference += reference[i];
     sum_sigma2 += sigma[i] * sigma[i];
@@ -260,8 +268,11 @@ TEST(IndirectReference, CornellContactCorners) {
                   100 * (solve[i] - reference[i]) / reference[i]);
   }
   const double bias = (sum_solve - sum_reference) / sum_reference;
-  std::printf("%zu points near %zu contact corners: bias %+.2f%% +- %.2f%%, lowest point %+.1f%%\n", points.size(),
-              ends.size(), 100 * bias, 100 * std::sqrt(sum_sigma2) / sum_reference, 100 * worst);
-  EXPECT_LT(std::fabs(bias), 0.035);
-  EXPECT_GT(worst, -0.35);
+  std::printf("%d points near %zu contact corners: bias %+.2f%% +- %.2f%%, lowest point %+.1f%%, %d off by more "
+              "than 10%%\n", compared, ends.size(), 100 * bias, 100 * std::sqrt(sum_sigma2) / sum_reference, 100 * worst,
+              off);
+  ASSERT_GE(compared, 20);
+  EXPECT_LT(std::fabs(bias), 0.01);
+  EXPECT_GT(worst, -0.10);
+  EXPECT_EQ(off, 0);
 }

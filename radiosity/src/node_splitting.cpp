@@ -1,10 +1,33 @@
 // The mesh from the refined triangulations: one node per fan of elements between D0 curves
-// around each vertex (the light jumps across D0 curves, so each side gets its own copy).
+// around each vertex (the light jumps across D0 curves, so each side gets its own copy), and
+// one node per element at a corner of the D0 curves (see d0_corner).
 #include "face_mesher.hpp"
 
 #include <tbb/parallel_for.h>
 
+#include <cmath>
+
 namespace penumbra::mesher {
+namespace {
+
+// At a corner of the D0 curves — two D0 edges meeting at an angle, or three or more meeting
+// (a box's footprint corner on the floor, boxes touching) — the light's limit at the vertex
+// depends on the direction of approach: the body resting there hides a share of the
+// hemisphere set by the angle to its faces alone, however close the point. One value per
+// fan stands for none of its elements (on the Cornell box's floor, beside the short block's
+// dark face, the node's value was three times the light's limit along that face), so there
+// every element gets its own node, each taking the limit inside its element.
+// `d0_directions` holds the directions of the D0 edges at the vertex.
+bool d0_corner(const std::vector<P2>& d0_directions) {
+  if (d0_directions.size() < 2) return false;  // inside a fan, or a D0 curve's free end
+  if (d0_directions.size() > 2) return true;
+  const P2 a = d0_directions[0], b = d0_directions[1];
+  const double la = std::hypot(a.x, a.y), lb = std::hypot(b.x, b.y);
+  // Straight on within 1e-6 rad: the two pieces of one D0 line.
+  return !(la > 0 && lb > 0) || (a.x * b.x + a.y * b.y) / (la * lb) > -1 + 5e-13;
+}
+
+}  // namespace
 
 DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0) {
   DiscontinuityMesh out;
@@ -28,15 +51,22 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
       const size_t m = around.size();
       std::vector<char> cut(m, 0);   // cut[j]: a separator between around[j] and around[j+1]
       bool any_cut = false, any_in = false;
+      std::vector<P2> d0_directions;
       for (size_t j = 0; j < m; ++j) {
         FaceH a = around[j], b = around[(j + 1) % m];
         any_in |= a->info().in_domain();
         if (!a->info().in_domain() || !b->info().in_domain()) { cut[j] = 1; any_cut = true; continue; }
         const int iv = a->index(v);
         const int e = a->neighbor(CDTP::ccw(iv)) == b ? CDTP::ccw(iv) : CDTP::cw(iv);
-        if (fm.is_d0(a, e)) { cut[j] = 1; any_cut = true; }
+        if (fm.is_d0(a, e)) {
+          cut[j] = 1;
+          any_cut = true;
+          const P2 w = fm.pt(a, 3 - e - iv), o = approx(v->point());
+          d0_directions.push_back({w.x - o.x, w.y - o.y});
+        }
       }
       if (!any_in) continue;
+      const bool corner = v->info().on_d0 && d0_corner(d0_directions);
       size_t start = 0;
       if (any_cut) while (!cut[(start + m - 1) % m]) ++start;  // begin right after a cut
       int node = -1, fans_with_nodes = 0;
@@ -61,7 +91,7 @@ DiscontinuityMesh assemble(Refiner& r, std::chrono::steady_clock::time_point t0)
           }
           a->info().node[a->index(v)] = node;
         }
-        if (cut[j]) node = -1;
+        if (cut[j] || corner) node = -1;
       }
       if (v->info().on_d0 && fans_with_nodes > 1) duplicated[k] += fans_with_nodes - 1;
     }

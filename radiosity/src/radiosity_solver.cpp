@@ -220,50 +220,11 @@ static std::vector<ContactOutline> contact_outlines(const Polyhedra& polyhedra) 
   return out;
 }
 
-// A node at an end of a touching contact outline (a resting box's corner on the floor):
-// there the indirect light's limit depends on the direction of approach (the box hides a
-// share of the hemisphere that depends only on the angle to its faces), so the value just
-// inside the node's first element, often a sliver along the box's face, stands for none of
-// the others. Such a node gathers the same distance away along the mean direction to its
-// elements' centroids (the middle of the free wedge).
-static void corner_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh,
-                                     const std::vector<ContactOutline>& contacts, std::vector<Vec3>& points) {
-  const double touching = 1e-9 * polyhedra.diagonal();
-  std::vector<std::vector<Vec3>> ends(polyhedra.faces.size());
-  bool any = false;
-  for (const ContactOutline& c : contacts) {
-    if (c.gap > touching) continue;
-    ends[c.face].push_back(c.a);
-    ends[c.face].push_back(c.b);
-    any = true;
-  }
-  if (!any) return;
-  std::vector<Vec3> direction(mesh.nodes.size());
-  std::vector<char> corner(mesh.nodes.size(), 0);
-  for (const MeshElement& e : mesh.elements) {
-    const Vec3 centroid = element_centroid(mesh, e);
-    for (int v : e.nodes) {
-      const Vec3 x = mesh.nodes[v].position;
-      bool at_end = false;
-      for (const Vec3& a : ends[mesh.nodes[v].face]) at_end = at_end || length(x - a) <= touching;
-      if (!at_end) continue;
-      corner[v] = 1;
-      const double l = length(centroid - x);
-      if (l > 0) direction[v] += (1.0 / l) * (centroid - x);
-    }
-  }
-  for (size_t v = 0; v < points.size(); ++v) {
-    const double l = length(direction[v]);
-    if (!corner[v] || !(l > 0)) continue;
-    const Vec3 x = mesh.nodes[v].position;
-    points[v] = x + (length(points[v] - x) / l) * direction[v];
-  }
-}
-
 std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh) {
+  // (At the ends of touching contact outlines every element has its own node, node_splitting.cpp,
+  // so node_evaluation_points already takes each element's own limit there.)
   std::vector<Vec3> points = node_evaluation_points(mesh);
   const std::vector<ContactOutline> contacts = contact_outlines(polyhedra);
-  corner_evaluation_points(polyhedra, mesh, contacts, points);
   // The contact outlines whose face hangs a positive gap h in front of the receiver, per
   // receiving face.
   std::vector<std::vector<ContactOutline>> outlines(polyhedra.faces.size());

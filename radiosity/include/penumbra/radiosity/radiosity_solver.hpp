@@ -166,11 +166,9 @@ std::vector<Vec3> node_evaluation_points(const DiscontinuityMesh& mesh);
 /// of its first element (at most half-way), where the hidden fraction is
 /// ½·h²/(h² + δ²) ≤ 1.2e-3 of the hemisphere; the band's own area is negligible.
 /// Touching contacts (h = 0, a box on the floor) keep the limit: there the dip spans the
-/// resting body's height and the mesh resolves it. At an end of a touching outline (the
-/// box's corner) the limit depends on the direction of approach, so a node there gathers
-/// along the mean direction to its elements' centroids instead of inside its first element
-/// (which may be a sliver along the box's face: the short Cornell block's corner node
-/// gathered 0.024 against 0.05–0.06 in its other elements).
+/// resting body's height and the mesh resolves it. At a corner of the D0 curves (the box's
+/// footprint corner) the limit depends on the direction of approach; there every element
+/// has its own node (node_splitting.cpp), so each takes its own element's limit.
 inline constexpr double kGapShift = 20;
 std::vector<Vec3> indirect_evaluation_points(const Polyhedra& polyhedra, const DiscontinuityMesh& mesh);
 /// Per element: its centroid.
