@@ -2,9 +2,13 @@
 // estimate: the path tracer's indirect_irradiance (stratified cosine directions, pure
 // next-event estimation beyond the first hit; path_tracer.hpp) at 500 random points of the
 // Cornell box, each with its own standard error σ from 64 independent batches of 16×16
-// stratified paths (σ ≈ 0.9% of the indirect light per point; the 0.1% would take
-// ~80× the paths, about an hour on 2 cores). Points under the blocks (nothing reaches them)
-// and in the light's footprint are left out.
+// stratified paths (σ ≈ 0.9% of the indirect light per point). Points under the blocks
+// (nothing reaches them) and in the light's footprint are left out.
+// The σ of 0.1% takes ~80× the paths (1.3 M a point): a 300 s test could afford
+// ~60–90 points, but the solve's own per-point error (noise-corrected relative RMS 0.77% at
+// 4,000 elements, printed below) puts, were its errors Gaussian, only ~30% of the points
+// within 3 × 0.1%, so such a test could only be a ratchet on a failing criterion; the
+// criterion is checked at σ ≈ 0.9%.
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
@@ -141,8 +145,8 @@ GlobalIlluminationParams cornell_params(RadiositySolver solver) {
 
 }  // namespace
 
-// The all-pairs solve at 4,000 elements, converged. Measured: bias +0.04%, 459 of 472 points
-// within 3σ (97.2%), mean |error| 0.9%. With the element means and the interpolant taken from
+// The all-pairs solve at 4,000 elements, converged. Measured: bias −0.034%, 458 of 472 points
+// within 3σ (97.0%), mean |error| 0.9% (noise-corrected 0.77% RMS). With the element means and the interpolant taken from
 // the nodes alone (no centroid values) the bias was −0.69%.
 TEST(IndirectReference, CornellAllPairsPointByPoint) {
   const Comparison c = compare(cornell_params(RadiositySolver::all_pairs), -1);
@@ -152,8 +156,8 @@ TEST(IndirectReference, CornellAllPairsPointByPoint) {
 }
 
 // The top of the box alone: 500 points on the ceiling (lit only indirectly) and 500 on the
-// walls' top eighth. Measured: ceiling −0.005% (381 of 402 points within 3σ), wall tops
-// +0.14% (470 of 500). With the nodes on the light's outline gathering 1e-6 m from it,
+// walls' top eighth. Measured: ceiling +0.033% (384 of 402 points within 3σ), wall tops
+// +0.12% (478 of 500). With the nodes on the light's outline gathering 1e-6 m from it,
 // inside the band the light's back hides (indirect_evaluation_points), the ceiling was
 // −0.88% (−20% to −50% within 2 cm of the light) and 366 of 402 points were within 3σ.
 TEST(IndirectReference, CornellAllPairsTopBand) {
@@ -175,7 +179,7 @@ TEST(IndirectReference, CornellHierarchicalOneBounce) {
 }
 
 // The hierarchical solve converged at the default link tolerance (1e-5), as a ratchet.
-// Measured: bias −0.61%, 409 of 472 points (87%) within 3σ (−0.69% and 86% without the
+// Measured: bias −0.67%, 411 of 472 points (87%) within 3σ (−0.69% and 86% without the
 // centroid gathers). The links' error bound is in absolute power, so
 // a small receiver may link to a coarse source; a tighter tolerance is the next test.
 TEST(IndirectReference, CornellHierarchicalPointByPoint) {
@@ -185,8 +189,8 @@ TEST(IndirectReference, CornellHierarchicalPointByPoint) {
   EXPECT_GE(c.within, int(0.82 * c.compared));
 }
 
-// The hierarchical solve at link tolerance 1e-6 reaches the all-pairs solve's accuracy.
-// Measured: bias −0.09%, 436 of 472 points (92.4%) within 3σ, with ~490 links per element
+// The hierarchical solve at link tolerance 1e-6 comes near the all-pairs solve's accuracy.
+// Measured: bias −0.15%, 434 of 472 points (91.9%) within 3σ, with ~490 links per element
 // and 2.6× the all-pairs CPU time at 4,000 elements (radiosity/README).
 TEST(IndirectReference, CornellHierarchicalTightTolerance) {
   GlobalIlluminationParams p = cornell_params(RadiositySolver::hierarchical);
