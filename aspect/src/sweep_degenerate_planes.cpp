@@ -4,10 +4,10 @@
 //   vertices v in Π, and the D1 fans of parallel edge pairs in Π. Every line of such a
 //   fan lies in Π and reaches σ only on g, σ's boundary: B(x) for x in Π is bounded by g's
 //   image, or empty where the fan's own features cover σ;
-// - a plane shared by faces of several solids (boxes side by side, one resting against
-//   another): ⟨e, v⟩ and D1 pairs among the features of all of them, as face_plane_fans
-//   gives them for one face. Their lines run along the faces (grazing both), so B has no
-//   area there either.
+// - a plane shared by touching faces of several solids (one box resting against another):
+//   ⟨e, v⟩ and D1 pairs among the features of all of them, as face_plane_fans gives them
+//   for one face. Their lines run along the faces, grazing both at the contact, so B has
+//   no area there either.
 // Lemmas 1 and 2 read nothing there; the fans are enumerated from the configuration itself
 // (the casters decide which exist). Coplanarity is the casters' own: within eps_ (1e-9 of
 // the scene's diagonal) of the plane. An exact orientation test would split planes that
@@ -76,17 +76,46 @@ void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) 
       for (int v : plane) in_plane[v] = 0;
       std::sort(edges.begin(), edges.end());
       edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-      plane_fans(edges, plane, found);
+      plane_fans(edges, plane, a, b, found);
     }
   }
 }
 
-void SweepEnumerator::Impl::plane_fans(const std::vector<int>& edges, const std::vector<int>& verts,
+bool SweepEnumerator::Impl::fan_lands_on(int e, int v, Vec3 y0, Vec3 y1) const {
+  const Vec3 V = mesh_.vertices[v];
+  const double hv = L_.height(V);
+  const Vec3 p0 = mesh_.vertices[mesh_.edges[e].v0], p1 = mesh_.vertices[mesh_.edges[e].v1];
+  const double d0 = L_.height(p0) - hv, d1 = L_.height(p1) - hv;
+  // A line through v and e is tangent to e's solid only where e is on the silhouette seen
+  // from v (both faces of e on one side of the plane through v and e, or in it): else it
+  // passes into the solid at e and no part beyond both generators is unblocked.
+  if (!silhouette(e, V)) return false;
+  // v on or behind σ's plane, or e reaching v's height: the lines' landing is unbounded.
+  if (!(hv > eps_) || !(std::fabs(d0) > eps_) || !(std::fabs(d1) > eps_) || (d0 > 0) != (d1 > 0)) return true;
+  // The line through v and a point p of e meets σ's plane at v + (p − v)·hv/(hv − h(p)); over
+  // e that point runs along the segment between the ends' landings.
+  const Vec3 l0 = V + (-hv / d0) * (p0 - V), l1 = V + (-hv / d1) * (p1 - V);
+  const Vec3 u = y1 - y0;
+  const double uu = dot(u, u);
+  if (!(uu > 0)) return true;
+  double s0 = dot(l0 - y0, u) / uu, s1 = dot(l1 - y0, u) / uu;
+  if (s0 > s1) std::swap(s0, s1);
+  const double slack = 1e-9;
+  if (!(s1 >= -slack && s0 <= 1 + slack)) return false;
+  // Every line runs from v to its landing unblocked if it is critical; one face triangle
+  // properly blocking all of them (lines in the fan's plane only graze the faces in it)
+  // leaves none.
+  const double a = std::max(s0, 0.0), b = std::min(s1, 1.0);
+  return !blocked_fan(V, y0 + a * u, y0 + b * u);
+}
+
+void SweepEnumerator::Impl::plane_fans(const std::vector<int>& edges, const std::vector<int>& verts, Vec3 y0, Vec3 y1,
                                        SurfaceEnumeration& found) const {
   for (int e : edges) {
     if (!generating_edge(e)) continue;
     for (int v : verts)
-      if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1) found.scene_edge_vertex.push_back({e, v});
+      if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1 && fan_lands_on(e, v, y0, y1))
+        found.scene_edge_vertex.push_back({e, v});
   }
   for (size_t p = 0; p < edges.size(); ++p)
     for (size_t q = p + 1; q < edges.size(); ++q) {
@@ -126,7 +155,24 @@ std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const 
         (on ? plane : rest).push_back(run[k]);
       }
       run = std::move(rest);
-      if (plane.size() >= 2) out.push_back(std::move(plane));
+      // Only faces that touch (their boxes overlap within eps_), in connected groups: where
+      // separate faces share a plane, B at points of the plane shows their collinear
+      // images along one edge of B (Cycle::also) and the walks name those fans; where they
+      // touch, the lines along the plane graze both at the contact and B has no area.
+      std::vector<int> comp(plane.size());
+      std::iota(comp.begin(), comp.end(), 0);
+      auto root = [&](int i) { while (comp[i] != i) i = comp[i] = comp[comp[i]]; return i; };
+      for (size_t p = 0; p < plane.size(); ++p) {
+        Box3 bp = mesh_.faces[plane[p]].bounds;
+        bp.lo = bp.lo - Vec3{eps_, eps_, eps_};
+        bp.hi = bp.hi + Vec3{eps_, eps_, eps_};
+        for (size_t q = p + 1; q < plane.size(); ++q)
+          if (bp.overlaps(mesh_.faces[plane[q]].bounds)) comp[root(int(p))] = root(int(q));
+      }
+      std::map<int, std::vector<int>> groups;
+      for (size_t p = 0; p < plane.size(); ++p) groups[root(int(p))].push_back(plane[p]);
+      for (auto& [r, g] : groups)
+        if (g.size() >= 2) out.push_back(std::move(g));
     }
   }
   return out;
@@ -142,6 +188,23 @@ void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, Sur
     neg |= d <= eps_;
   }
   if (!(pos && neg)) return;
+  // The chord of σ's hull in the plane: where its lines can land.
+  Vec3 y0, y1;
+  bool any = false;
+  const Vec3 trace = cross(F.normal, L_.normal);
+  auto take = [&](Vec3 y) {
+    if (!any) { y0 = y1 = y; any = true; return; }
+    if (dot(y - y0, trace) < 0) y0 = y;
+    if (dot(y - y1, trace) > 0) y1 = y;
+  };
+  const size_t nh = L_.hull.size();
+  for (size_t k = 0; k < nh; ++k) {
+    const Vec3 h0 = L_.hull[k], h1 = L_.hull[(k + 1) % nh];
+    const double d0 = dot(F.normal, h0) - F.offset, d1 = dot(F.normal, h1) - F.offset;
+    if (std::fabs(d0) <= eps_) take(h0);
+    else if (std::fabs(d1) > eps_ && (d0 < 0) != (d1 < 0)) take(h0 + (d0 / (d0 - d1)) * (h1 - h0));
+  }
+  if (!any) return;
   std::vector<int> verts, edges;
   for (int f : faces)
     for (const auto& loop : mesh_.faces[f].loops)
@@ -157,7 +220,7 @@ void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, Sur
   };
   unique(verts);
   unique(edges);
-  plane_fans(edges, verts, found);
+  plane_fans(edges, verts, y0, y1, found);
 }
 
 }  // namespace penumbra

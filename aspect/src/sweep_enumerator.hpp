@@ -102,13 +102,21 @@ class SweepEnumerator::Impl {
   // graze σ (they reach it on g only), so no backprojection has area along them
   // (sweep_degenerate_planes.cpp).
   void light_edge_planes(int g, SurfaceEnumeration& found) const;
-  // Faces of several solids in one plane (exactly), each group of two or more faces.
+  // Faces in one plane (within eps_) that touch, each connected group of two or more.
   std::vector<std::vector<int>> shared_face_planes() const;
   // ⟨e, v⟩ and D1 pairs among the features of one such group, where its plane reaches σ.
   void shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const;
-  // ⟨e, v⟩ for e in `edges` and v in `verts` (not e's ends), and every parallel pair of
-  // `edges` with no common vertex, as D1 planes: the fans of one plane holding them all.
-  void plane_fans(const std::vector<int>& edges, const std::vector<int>& verts, SurfaceEnumeration& found) const;
+  // ⟨e, v⟩ for e in `edges` and v in `verts` (not e's ends) whose lines can land on the
+  // segment y0 y1 of σ's plane (σ's edge, or the plane's chord of σ's hull), and every
+  // parallel pair of `edges` with no common vertex, as D1 planes: the fans of one plane
+  // holding them all.
+  void plane_fans(const std::vector<int>& edges, const std::vector<int>& verts, Vec3 y0, Vec3 y1,
+                  SurfaceEnumeration& found) const;
+  // Can a line through scene vertex v and a point of edge e (in one plane with the
+  // segment y0 y1 of σ's plane) meet σ's plane on that segment, unblocked from v on?
+  // Loose: true where the landing is unbounded; false only where one face triangle
+  // blocks every such line.
+  bool fan_lands_on(int e, int v, Vec3 y0, Vec3 y1) const;
   // The surfaces named by the vertices of B(x), x on edge e.
   void record(int e, const std::vector<Cycle>& cycles, SurfaceEnumeration& found) const;
   // Does the line through x with direction d pass segment l (when l is a segment) and meet
