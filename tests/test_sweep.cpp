@@ -133,8 +133,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                          });
 
 // (boxes, seed, surfaces the sweep is known to miss): 0 means identical to the reference,
-// curves bit for bit; otherwise a ratchet (no extra surface, at most that many missing —
-// EEE and EV surfaces of a few edges whose segments the walk does not isolate).
+// curves bit for bit; otherwise a ratchet (no extra surface, at most that many missing).
+// 80 boxes seed 1 misses ⟨LE0, E587, E782⟩, whose one reference curve (2e-8 long) has a
+// critical line starting inside a box (E587 runs through it; B along it is empty) and
+// leaving it exactly through one of the box's edges — the EEE caster counts only proper
+// crossings of face interiors as blocking; the exact Booleans see nothing of σ there.
 class SweepRandomBoxes : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
 
 TEST_P(SweepRandomBoxes, SameSurfacesAsReference) {

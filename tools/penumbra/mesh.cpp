@@ -59,12 +59,12 @@ void print_stats(const MeshOptions& o, const Scene& scene, const std::vector<con
                    "    sweep: surfaces cast %lld, exist %lld (%.2f cast per surface; candidates above count every "
                    "surface the sweep named, and the reference-enumerated families)\n"
                    "    sweep events: %lld vertex, %lld edge (+%lld refinements, %lld unresolved, %lld reused) over %lld edge walks, "
-                   "%lld rounds, %lld cuts from cast surfaces, %lld parallel-line planes; %lld event equations solved, %lld roots off the silhouette "
+                   "%lld rounds, %lld cuts from cast surfaces, %lld parallel-line planes, %lld face piercings; %lld event equations solved, %lld roots off the silhouette "
                    "dropped\n"
                    "    sweep backprojections: %lld, %.1f vertices mean, %lld max; shaft %.1f edges per walk; "
                    "enumeration %.3f s (vertices %.3f, edges %.3f)\n",
                    cast, exist, exist ? double(cast) / exist : 0.0, sw.vertex_events, sw.edge_events, sw.refinements,
-                   sw.unresolved, sw.reused_segments, sw.edge_walks, sw.rounds, sw.forced_events, sw.plane_events, sw.roots, sw.culled_events, bps,
+                   sw.unresolved, sw.reused_segments, sw.edge_walks, sw.rounds, sw.forced_events, sw.plane_events, sw.piercing_events, sw.roots, sw.culled_events, bps,
                    bps ? double(sw.backprojection_vertices) / bps : 0.0, sw.backprojection_max,
                    sw.edge_walks ? double(sw.shaft_edges) / sw.edge_walks : 0.0, sw.seconds_vertices + sw.seconds_edges,
                    sw.seconds_vertices, sw.seconds_edges);

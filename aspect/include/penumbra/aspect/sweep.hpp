@@ -23,7 +23,8 @@
 // surface does not reach x, so B cannot change there). The one hidden change no cast
 // surface need name first is a sliver opening between two parallel lines' images (σ's
 // edges and scene edges seen as parallel lines, common in axis-aligned scenes): where x
-// crosses the plane of two parallel shaft lines is a cut of every walk. B is computed
+// crosses the plane of two parallel shaft lines is a cut of every walk, and so is where
+// the walked edge passes through another face (x enters a solid: B empty at once). B is computed
 // at each segment from scratch (the brute-force oracle, backprojection.hpp, culled to the
 // shaft by its bounding-box test) rather than carried across the event and updated; a
 // segment's sample is moved towards its opening event until none of the new
@@ -38,7 +39,10 @@
 // enumerate the reference way (O(n) candidates: faces seen edge-on, fans from where σ's
 // edges pierce a face's plane, receiver-plane horizon events, face crossings) are cast
 // by the reference enumeration, and every ⟨g, v⟩ and ⟨s, e⟩ (σ has a few features) is
-// named outright, for those a degenerate B does not show.
+// named outright, for those a degenerate B does not show. Planes holding several features
+// at once — through a σ edge and a scene edge, or shared by touching faces of two solids —
+// have critical lines that graze σ or the faces, where no B has area: their fans are
+// enumerated from the configuration (sweep_degenerate_planes.cpp).
 #pragma once
 #include <array>
 #include <memory>
