@@ -8,7 +8,8 @@
 // ctest runs 16 boxes, seeds 1-12 (tests/CMakeLists.txt); larger crowds are not all exact
 // yet (aspect/README.md, "Configuration classes"). The mix of sizes and seeds is set by
 //   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default 40,80,160)
-//   PENUMBRA_CROWD_SEEDS  (seeds 1..N per size, default 20)
+//   PENUMBRA_CROWD_SEEDS  (per size: N for seeds 1..N, default 20; or a list of seeds and
+//                          ranges, e.g. 4,13-20)
 // e.g. the full set: PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 #include <gtest/gtest.h>
 
@@ -33,9 +34,21 @@ std::vector<int> sizes_from_env() {
   return out;
 }
 
-int seeds_from_env() {
+std::vector<int> seeds_from_env() {
   const char* s = std::getenv("PENUMBRA_CROWD_SEEDS");
-  return s ? std::stoi(s) : 20;
+  const std::string text = s ? s : "20";
+  std::vector<int> out;
+  if (text.find_first_of(",-") == std::string::npos) {
+    for (int seed = 1; seed <= std::stoi(text); ++seed) out.push_back(seed);
+    return out;
+  }
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    const size_t dash = item.find('-');
+    const int lo = std::stoi(item.substr(0, dash)), hi = dash == std::string::npos ? lo : std::stoi(item.substr(dash + 1));
+    for (int seed = lo; seed <= hi; ++seed) out.push_back(seed);
+  }
+  return out;
 }
 
 }  // namespace
@@ -44,7 +57,7 @@ TEST(RandomCrowd, GraphEqualsBruteForceOutsideTheChordBand) {
   size_t judged = 0, in_band = 0, scenes = 0, wrong = 0, wrong_scenes = 0;
   double worst = 0;
   for (int n : sizes_from_env())
-    for (int seed = 1; seed <= seeds_from_env(); ++seed) {
+    for (int seed : seeds_from_env()) {
       const Scene scene = random_crowd(n, uint64_t(seed));
       const AspectIrradiance graph(scene.mesh, scene.lights);
       std::vector<CheckPoint> points;

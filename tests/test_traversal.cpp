@@ -204,8 +204,8 @@ TEST(TraversalStorage, IntervalTreeStabbing) {
 
 // Every committed scene but skew_bars (its own test: slow): the traversal equals the brute
 // force on every region of every light, and the oracle is needed beyond the first region
-// of each face for at most 6% of the regions (measured: 0–5.7%, the most on
-// vertex_on_ev_plane; the Cornell box needs it once, across a D1 curve out of the umbra).
+// of each face for at most 2% of the regions (measured: 0–1.74%, the most on
+// partly_shared_edge; the Cornell box needs it once, across a D1 curve out of the umbra).
 TEST(Traversal, CommittedScenesEqualBruteForce) {
   std::vector<std::string> names;
   for (const char* dir : {"", "hard/"})
@@ -221,7 +221,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
     EXPECT_EQ(t.mismatches, 0u) << name;
     EXPECT_EQ(t.tree_mismatches, 0u) << name;
     EXPECT_EQ(t.exceptions, 0u) << name;  // the features rebuild every structure
-    EXPECT_LE(t.fallback_fraction(), 0.02) << name;  // measured at most 1.47% (vertex_on_ev_plane)
+    EXPECT_LE(t.fallback_fraction(), 0.02) << name;  // measured at most 1.74% (partly_shared_edge)
     if (name == "cornell.gltf") {
       EXPECT_LE(t.fallbacks, 1u);
     }

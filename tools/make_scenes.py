@@ -894,6 +894,43 @@ def scene_shared_edge_boxes():
     return s
 
 
+def scene_partly_shared_edge():
+    """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
+
+    Tests: an EV event at a vertex through which another solid's edge
+    passes (the critical line through the corner meets that edge too, so
+    both boxes' edges bound the new visible piece of the light).  Both
+    boxes are in one rotated frame, R = quaternion (2, 3, 1, 1) / 15 (rows
+    (11, 2, 10), (10, -5, -10), (2, 14, -5) / 15), origin (-17, 59, 47) / 64;
+    in units of 15/1024 box A is [0, 10] x [0, 34] x [0, 17] and box B
+    [-29, 0] x [0, 32] x [0, 8], so B's corners (0, 32, 0) and (0, 0, 8)
+    lie inside A's edges along y and z.  Every coordinate is a multiple of
+    1/1024 (exact in float32).  Light: 1.625 m square at y = 2.625.
+    """
+    s = Scene("partly_shared_edge")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.625, 1.625, 2.625), light)
+    ex, ey, ez = (11, 10, 2), (2, -5, 14), (10, -10, -5)   # columns of 15 R
+    origin = (-17 * 16, 59 * 16, 47 * 16)                   # in 1/1024
+
+    def corner(a, b, c):
+        return tuple((origin[i] + a * ex[i] + b * ey[i] + c * ez[i]) / 1024 for i in range(3))
+
+    def rotated_box(x0, x1, y0, y1, z0, z1):
+        p = {(i, j, k): corner(x, y, z) for i, x in enumerate((x0, x1))
+             for j, y in enumerate((y0, y1)) for k, z in enumerate((z0, z1))}
+        quads = [[p[0, 0, 0], p[0, 1, 0], p[0, 1, 1], p[0, 0, 1]], [p[1, 0, 0], p[1, 1, 0], p[1, 1, 1], p[1, 0, 1]],
+                 [p[0, 0, 0], p[1, 0, 0], p[1, 0, 1], p[0, 0, 1]], [p[0, 1, 0], p[1, 1, 0], p[1, 1, 1], p[0, 1, 1]],
+                 [p[0, 0, 0], p[1, 0, 0], p[1, 1, 0], p[0, 1, 0]], [p[0, 0, 1], p[1, 0, 1], p[1, 1, 1], p[0, 1, 1]]]
+        return convex_solid(quads)
+
+    s.obj("box_a", rotated_box(0, 10, 0, 34, 0, 17), white)
+    s.obj("box_b", rotated_box(-29, 0, 0, 32, 0, 8), white)
+    return s
+
+
 # (relative path, builder, format); format is "gltf", "gltf+bin" or "glb".
 
 # ---------------------------------------------------------------------------
@@ -1204,6 +1241,7 @@ SCENES = [
     ("hard/receiver_coplanar_with_light.gltf", scene_receiver_coplanar_with_light, "gltf"),
     ("hard/t_junctions.gltf", scene_t_junctions, "gltf"),
     ("hard/tilted_light.gltf", scene_tilted_light, "gltf"),
+    ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]

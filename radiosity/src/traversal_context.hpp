@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include <CGAL/box_intersection_d.h>
+
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 #include "penumbra/aspect/winding.hpp"
@@ -32,6 +34,10 @@ struct Context {
   /// a corner, an edge crossing another's): one curve of it stands for several events at
   /// once, one per fan.
   std::vector<char> several_fans;
+  /// Per mesh vertex: the other edges whose segments pass through it (a box's corner lying
+  /// inside another box's edge, as where two solids share part of an edge). An event at the
+  /// vertex is equally an event of those edges: the critical line through the vertex meets them.
+  std::vector<std::vector<int>> edges_through;
 
   Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
     scale = std::sqrt(std::max(L.area, 1e-300));
@@ -90,6 +96,7 @@ struct Context {
       for (size_t i = 0; i < parent.size(); ++i) fans += root(int(i)) == int(i);
       several_fans[v] = fans > 1;
     }
+    edges_through = edges_through_vertices(mesh, eps);
     int base = 0;
     for (const auto& loop : L.loops_2d) {
       const int m = int(loop.size());
@@ -128,6 +135,43 @@ struct Context {
         if (L.contains(p)) probes.push_back(p);
       }
     }
+  }
+
+  /// Per vertex, the edges not ending at it whose segment passes within `band` of it. Edge
+  /// boxes and vertex boxes (both grown by the band) are paired by CGAL's box intersection,
+  /// O((V + E) log(V + E) + pairs), and each pair's distance measured. Only candidates are
+  /// chosen from these edges (the validator decides which structure holds), so one more
+  /// edge costs time, not exactness: a band, not an exact incidence test, since the
+  /// vertices of rotated solids lie on each other's edges only to rounding.
+  static std::vector<std::vector<int>> edges_through_vertices(const Polyhedra& mesh, double band) {
+    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
+    std::vector<Box> edge_boxes, vertex_boxes;
+    edge_boxes.reserve(mesh.edges.size());
+    vertex_boxes.reserve(mesh.vertices.size());
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], b = mesh.vertices[mesh.edges[e].v1];
+      double lo[3] = {std::min(a.x, b.x) - band, std::min(a.y, b.y) - band, std::min(a.z, b.z) - band};
+      double hi[3] = {std::max(a.x, b.x) + band, std::max(a.y, b.y) + band, std::max(a.z, b.z) + band};
+      edge_boxes.emplace_back(lo, hi, e);
+    }
+    for (int v = 0; v < int(mesh.vertices.size()); ++v) {
+      const Vec3 p = mesh.vertices[v];
+      double lo[3] = {p.x - band, p.y - band, p.z - band}, hi[3] = {p.x + band, p.y + band, p.z + band};
+      vertex_boxes.emplace_back(lo, hi, v);
+    }
+    std::vector<std::vector<int>> out(mesh.vertices.size());
+    CGAL::box_intersection_d(edge_boxes.begin(), edge_boxes.end(), vertex_boxes.begin(), vertex_boxes.end(),
+                             [&](const Box& eb, const Box& vb) {
+                               const int e = eb.info(), v = vb.info();
+                               const Edge& E = mesh.edges[e];
+                               if (E.v0 == v || E.v1 == v) return;
+                               const Vec3 a = mesh.vertices[E.v0], d = mesh.vertices[E.v1] - a, p = mesh.vertices[v];
+                               const double l2 = dot(d, d);
+                               const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+                               if (length(a + t * d - p) <= band) out[v].push_back(e);
+                             });
+    for (auto& es : out) std::sort(es.begin(), es.end());
+    return out;
   }
 
   /// Whether crossing curve c can make several changes at once: it passes through a vertex
@@ -169,6 +213,10 @@ struct Context {
         case Feature::Type::light_edge: out.push_back({Kind::light_edge, ft.id}); break;
         case Feature::Type::scene_vertex:
           for (int e : vertex_edges[ft.id]) {
+            out.push_back({Kind::scene_edge, e});
+            faces_of_edge(e);
+          }
+          for (int e : edges_through[ft.id]) {
             out.push_back({Kind::scene_edge, e});
             faces_of_edge(e);
           }
