@@ -27,11 +27,16 @@ namespace {
 
 struct Totals {
   size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0, exceptions = 0;
+  size_t contact_slivers = 0;          // fallbacks by design (TraversalStats::contact_slivers)
   size_t mismatches_outside_band = 0;  // whose sample is farther than the chord band from every EEE curve
                                        // and than the snap band from every curve
   size_t mismatches_in_snap_band = 0;  // whose sample lies within the snap band of a curve
   size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
-  double fallback_fraction() const { return regions > roots ? double(fallbacks) / double(regions - roots) : 0; }
+  /// Fallbacks where the candidates failed (not the contact slivers, which go to the oracle
+  /// by design), over the regions that are not roots.
+  double fallback_fraction() const {
+    return regions > roots ? double(fallbacks - contact_slivers) / double(regions - roots) : 0;
+  }
 };
 
 // Every light of the scene: the traversal with the check on (the brute force at every
@@ -48,11 +53,11 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     const TraversalStats& st = tr.stats();
     size_t tree_bad = 0;
     for (size_t i = 0; i < g.regions().size(); ++i) tree_bad += tr.structure(int(i)) != tr.materialized(int(i));
-    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous) = %.2f%%, "
+    std::printf("%-32s light %zu: %5zu regions, %4zu roots, %4zu two-step, %4zu arbitrated, %4zu fallbacks (%zu ambiguous, %zu contact slivers) = %.2f%%, "
                 "%zu mismatches, tree≠materialized %zu; "
                 "bytes/region %.1f (tree: %.1f intervals, %.1f nodes, %.1f features, %.1f index) vs %.1f (materialized; %.1f "
                 "with malloc overhead), %zu intervals, %zu features, %zu exceptions, %.0f candidates/region\n",
-                name.c_str(), k, st.regions, st.roots, st.two_step, st.arbitrated, st.fallbacks, st.ambiguous, 100 * st.fallback_fraction(),
+                name.c_str(), k, st.regions, st.roots, st.two_step, st.arbitrated, st.fallbacks, st.ambiguous, st.contact_slivers, 100 * st.fallback_fraction(),
                 st.mismatches, tree_bad,
                 double(st.bytes_traversal) / std::max<size_t>(st.regions, 1),
                 double(st.bytes_intervals) / std::max<size_t>(st.regions, 1),
@@ -109,6 +114,7 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     t.regions += st.regions;
     t.roots += st.roots;
     t.fallbacks += st.fallbacks;
+    t.contact_slivers += st.contact_slivers;
     t.mismatches += st.mismatches;
     for (int id : st.mismatched) {
       const Region& R = g.region(id);

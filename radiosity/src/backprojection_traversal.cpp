@@ -120,7 +120,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   auto walk_one = [&](size_t w) {
     const auto [lo, hi, part] = walks[w];
     auto mine = [&](int id) { return half[id] == part; };
-    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0;
+    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0, slivers = 0;
     double oracle_seconds = 0;
     // Reused by every region of the face.
     ValidatorMemo memo;
@@ -210,6 +210,16 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         int accepted = 0;
         int winner_source = -1;
         Structure winner;
+        // Across the plane of two solids' faces touching at a shared corner a sliver of σ
+        // can open whose closing edge no crossed curve involves (Context::opens_contact_sliver):
+        // no candidate can hold it, and it may miss every probe, so the oracle decides.
+        bool sliver = false;
+        for (const auto& [nb, k] : sources)
+          for (int c : crossings[k].curves) sliver |= c >= 0 && c < int(curves.size()) && C.opens_contact_sliver(curves[c]);
+        if (sliver) {
+          unknown = true;
+          ++slivers;
+        }
         if (L.height(R.sample) <= 0) {
           // On or behind σ's plane (the part of a receiver that σ's plane cuts off, across a
           // light-plane cut): nothing of σ is seen, whatever the neighbours see.
@@ -297,7 +307,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
             }
           }
         }
-        if (accepted != 1) {
+        if (accepted != 1 && !sliver) {
           // Try again once the walk has reached more of its neighbours.
           bool more = false;
           for (const auto& [nb, k] : adjacent[id]) more |= mine(nb) && !resolved[nb - lo];
@@ -328,6 +338,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.candidates += tested;
     stats_.two_step += two_step;
     stats_.arbitrated += arbitrated;
+    stats_.contact_slivers += slivers;
     stats_.seconds_oracle += oracle_seconds;
   };
   for (size_t w : walk_order) walk_tasks.run([&, w] { walk_one(w); });

@@ -197,6 +197,35 @@ struct Context {
     return false;
   }
 
+  /// Whether curve c is where face F turns edge-on at a vertex V that F shares with a face
+  /// of another fan lying in F's plane (two solids touching face to face, meeting at V).
+  /// Crossing it, both solids' edges in that plane project onto one line and a sliver of σ
+  /// can open between them, closed by any other occluder's edge: a piece whose generators
+  /// are not all the curve's, so no candidate can build it.
+  bool opens_contact_sliver(const Curve& c) const {
+    if (c.kind != SurfaceKind::ev_scene) return false;
+    int f = -1, v = -1;
+    for (int i = 0; i < c.generator_count; ++i) {
+      const Feature& ft = c.generators[i];
+      if (ft.type == Feature::Type::scene_face) f = ft.id;
+      if (ft.type == Feature::Type::scene_vertex) v = ft.id;
+    }
+    if (f < 0 || v < 0 || !several_fans[v]) return false;
+    const Face& F = mesh.faces[f];
+    for (int e : vertex_edges[v])
+      for (int g : mesh.edges[e].faces) {
+        if (g == f) continue;
+        const Face& G = mesh.faces[g];
+        if (std::fabs(std::fabs(dot(F.normal, G.normal)) - 1) > 1e-12) continue;
+        // In F's plane: G's vertices at F's offset, to the rounding of the scene's size.
+        bool in_plane = true;
+        for (const auto& loop : G.loops)
+          for (int w : loop) in_plane &= std::fabs(dot(F.normal, mesh.vertices[w]) - F.offset) <= 1e-9 * diag;
+        if (in_plane) return true;
+      }
+    return false;
+  }
+
   /// The generators a curve's features can bring into or take out of a structure.
   void generators_of(const Curve& c, std::vector<Generator>& out) const {
     auto faces_of_edge = [&](int e) {
