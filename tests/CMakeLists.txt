@@ -144,13 +144,13 @@ add_subdirectory(viewer)
 
 # Issue 11's configuration classes (scenes/hard/, scenes/open/), and the randomized
 # regression (random crowds, test_crowd_regression.cpp). CI runs crowds of 16 boxes, seeds
-# 1-12 (each exact at 1000 points; ~40 s). Larger crowds are not all exact yet
+# 1-20 (each exact at 1000 points; 31 CPU s). Larger crowds are not all exact yet
 # (aspect/README.md, "Configuration classes"); the full set, by hand:
 #   PENUMBRA_CROWD_SIZES=40,80,160 PENUMBRA_CROWD_SEEDS=20 build/bin/test_crowd_regression
 penumbra_test(test_exact_classes)
 add_executable(test_crowd_regression test_crowd_regression.cpp)
 target_link_libraries(test_crowd_regression PRIVATE penumbra_renderer GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(test_crowd_regression PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME RandomCrowd.Crowds16Seeds1To12 COMMAND test_crowd_regression)
-set_tests_properties(RandomCrowd.Crowds16Seeds1To12 PROPERTIES LABELS slow TIMEOUT 300
-  ENVIRONMENT "PENUMBRA_CROWD_SIZES=16;PENUMBRA_CROWD_SEEDS=12")
+add_test(NAME RandomCrowd.Crowds16Seeds1To20 COMMAND test_crowd_regression)
+set_tests_properties(RandomCrowd.Crowds16Seeds1To20 PROPERTIES LABELS slow TIMEOUT 300
+  ENVIRONMENT "PENUMBRA_CROWD_SIZES=16;PENUMBRA_CROWD_SEEDS=20")

@@ -5,7 +5,7 @@
 // as the renders use) equals the brute force within 1e-9 of the unoccluded form factor
 // outside the chord band; the points inside the band are counted and printed.
 //
-// ctest runs 16 boxes, seeds 1-12 (tests/CMakeLists.txt); larger crowds are not all exact
+// ctest runs 16 boxes, seeds 1-20 (tests/CMakeLists.txt); larger crowds are not all exact
 // yet (aspect/README.md, "Configuration classes"). The mix of sizes and seeds is set by
 //   PENUMBRA_CROWD_SIZES  (comma-separated box counts, default 40,80,160)
 //   PENUMBRA_CROWD_SEEDS  (per size: N for seeds 1..N, default 20; or a list of seeds and

@@ -216,10 +216,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         bool sliver = false;
         for (const auto& [nb, k] : sources)
           for (int c : crossings[k].curves) sliver |= c >= 0 && c < int(curves.size()) && C.opens_contact_sliver(curves[c]);
-        if (sliver) {
-          unknown = true;
-          ++slivers;
-        }
+        unknown |= sliver;
         if (L.height(R.sample) <= 0) {
           // On or behind σ's plane (the part of a receiver that σ's plane cuts off, across a
           // light-plane cut): nothing of σ is seen, whatever the neighbours see.
@@ -325,6 +322,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           oracle(id);
           ++fallbacks;
           ambiguous += accepted > 1;
+          slivers += sliver;
         }
         resolved[id - lo] = 1;
         push_neighbours(id);
