@@ -27,15 +27,16 @@ namespace {
 
 struct Totals {
   size_t regions = 0, roots = 0, fallbacks = 0, mismatches = 0, tree_mismatches = 0, exceptions = 0;
-  size_t contact_slivers = 0;          // fallbacks by design (TraversalStats::contact_slivers)
+  size_t contact_slivers = 0;          // fallbacks by design (TraversalStats::contact_slivers,
+  size_t footprint_exits = 0;          // footprint_exits)
   size_t mismatches_outside_band = 0;  // whose sample is farther than the chord band from every EEE curve
                                        // and than the snap band from every curve
   size_t mismatches_in_snap_band = 0;  // whose sample lies within the snap band of a curve
   size_t bytes_traversal = 0, bytes_materialized = 0, bytes_materialized_heap = 0;
-  /// Fallbacks where the candidates failed (not the contact slivers, which go to the oracle
-  /// by design), over the regions that are not roots.
+  /// Fallbacks where the candidates failed (not the contact slivers and footprint exits,
+  /// which go to the oracle by design), over the regions that are not roots.
   double fallback_fraction() const {
-    return regions > roots ? double(fallbacks - contact_slivers) / double(regions - roots) : 0;
+    return regions > roots ? double(fallbacks - contact_slivers - footprint_exits) / double(regions - roots) : 0;
   }
 };
 
@@ -115,6 +116,7 @@ Totals run(const Scene& scene, const std::string& name, int points = 0) {
     t.roots += st.roots;
     t.fallbacks += st.fallbacks;
     t.contact_slivers += st.contact_slivers;
+    t.footprint_exits += st.footprint_exits;
     t.mismatches += st.mismatches;
     for (int id : st.mismatched) {
       const Region& R = g.region(id);

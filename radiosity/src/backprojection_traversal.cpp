@@ -120,7 +120,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   auto walk_one = [&](size_t w) {
     const auto [lo, hi, part] = walks[w];
     auto mine = [&](int id) { return half[id] == part; };
-    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0, slivers = 0;
+    size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0, slivers = 0, exits = 0;
     double oracle_seconds = 0;
     // Reused by every region of the face.
     ValidatorMemo memo;
@@ -216,7 +216,15 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         bool sliver = false;
         for (const auto& [nb, k] : sources)
           for (int c : crossings[k].curves) sliver |= c >= 0 && c < int(curves.size()) && C.opens_contact_sliver(curves[c]);
-        unknown |= sliver;
+        // Out of a solid's footprint (across a face passing through the receiver, from a
+        // neighbour inside the solid that sees nothing) any number of rings may appear at
+        // once, none of them born as a point: the oracle decides.
+        bool footprint_exit = false;
+        for (const auto& [nb, k] : sources)
+          if (materialized_[nb].empty())
+            for (int c : crossings[k].curves)
+              footprint_exit |= c >= 0 && c < int(curves.size()) && curves[c].kind == SurfaceKind::face_crossing;
+        unknown |= sliver || footprint_exit;
         if (L.height(R.sample) <= 0) {
           // On or behind σ's plane (the part of a receiver that σ's plane cuts off, across a
           // light-plane cut): nothing of σ is seen, whatever the neighbours see.
@@ -304,7 +312,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
             }
           }
         }
-        if (accepted != 1 && !sliver) {
+        if (accepted != 1 && !sliver && !footprint_exit) {
           // Try again once the walk has reached more of its neighbours.
           bool more = false;
           for (const auto& [nb, k] : adjacent[id]) more |= mine(nb) && !resolved[nb - lo];
@@ -323,6 +331,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           ++fallbacks;
           ambiguous += accepted > 1;
           slivers += sliver;
+          exits += footprint_exit && !sliver;
         }
         resolved[id - lo] = 1;
         push_neighbours(id);
@@ -337,6 +346,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.two_step += two_step;
     stats_.arbitrated += arbitrated;
     stats_.contact_slivers += slivers;
+    stats_.footprint_exits += exits;
     stats_.seconds_oracle += oracle_seconds;
   };
   for (size_t w : walk_order) walk_tasks.run([&, w] { walk_one(w); });

@@ -183,6 +183,9 @@ struct Context {
     for (int i = 0; i < c.generator_count; ++i) {
       const Feature& ft = c.generators[i];
       if (ft.type == Feature::Type::scene_vertex && ft.id >= 0 && several_fans[ft.id]) return true;
+      // A face turning edge-on: the silhouette passes from one chain of its edges to the
+      // other, several generators at once when that chain has several edges.
+      if (ft.type == Feature::Type::scene_face && ft.id >= 0 && face_edges[ft.id].size() > 4) return true;
       if (ft.type == Feature::Type::scene_edge && ft.id >= 0) edges.push_back(ft.id);
     }
     if (c.kind != SurfaceKind::eee_light_edge && c.kind != SurfaceKind::eee_scene) return false;

@@ -49,6 +49,7 @@ struct TraversalStats {
   size_t two_step = 0;      ///< derived regions that needed two changes at once (coinciding curves)
   size_t arbitrated = 0;    ///< derived regions where several candidates fitted and rays decided
   size_t contact_slivers = 0;  ///< fallbacks across the plane of faces touching at a corner (a sliver may open there)
+  size_t footprint_exits = 0;  ///< fallbacks out of a solid's footprint on the receiver (from a neighbour seeing nothing)
   size_t candidates = 0;    ///< distinct candidate structures validated
   size_t checked = 0, mismatches = 0;   ///< with TraversalOptions::check
   std::vector<int> mismatched;          ///< region ids whose retrieved structure ≠ the oracle's
