@@ -34,8 +34,50 @@ struct Run {
   long long surfaces = 0, cast_count = 0;
   size_t curves = 0, regions = 0;
   AspectStats stats;
+  TraversalStats traversal;
   std::vector<Curve> curve_list;
+  uint64_t digest = 0;  ///< of the curves, the regions' samples and their structures
 };
+
+// FNV-1a over the output (curves: face, kind, order, generators, end points; regions: face,
+// sample; every region's structure): two builds that print the same digest built the same graph.
+struct Digest {
+  uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  }
+  void add(double x) { bytes(&x, sizeof x); }
+  void add(long long x) { bytes(&x, sizeof x); }
+  void add(Vec3 v) { add(v.x); add(v.y); add(v.z); }
+};
+
+uint64_t digest_of(const AspectGraph& graph, const BackprojectionTraversal& traversal) {
+  Digest d;
+  for (const Curve& c : graph.curves()) {
+    d.add((long long)c.face);
+    d.add((long long)c.kind);
+    d.add((long long)c.order);
+    for (int i = 0; i < c.generator_count; ++i) {
+      d.add((long long)c.generators[i].type);
+      d.add((long long)c.generators[i].id);
+    }
+    d.add(c.a);
+    d.add(c.b);
+  }
+  for (const Region& r : graph.regions()) {
+    d.add((long long)r.face);
+    d.add(r.sample);
+    for (const auto& cycle : traversal.region_structure(r.id)) {
+      d.add(-1LL);
+      for (const Generator& g : cycle) {
+        d.add((long long)g.kind);
+        d.add((long long)g.id);
+      }
+    }
+    d.add(-2LL);
+  }
+  return d.h;
+}
 
 Run build(const Scene& scene, Construction c) {
   Run r;
@@ -52,6 +94,7 @@ Run build(const Scene& scene, Construction c) {
   r.cast = r.stats.seconds_cast;
   r.arrange = r.stats.seconds_arrange;
   r.structures = traversal.stats().seconds;
+  r.traversal = traversal.stats();
   for (int k = 0; k < kSurfaceKinds; ++k) {
     r.surfaces += r.stats.cast.surfaces[k];
     r.cast_count += r.stats.cast.candidates[k];
@@ -59,6 +102,7 @@ Run build(const Scene& scene, Construction c) {
   r.curves = graph.curves().size();
   r.regions = graph.regions().size();
   r.curve_list = graph.curves();
+  r.digest = digest_of(graph, traversal);
   return r;
 }
 
@@ -75,6 +119,24 @@ bool same_curves(const std::vector<Curve>& a, const std::vector<Curve>& b) {
 
 // --csv: one line per run, for tools/plot_sweep.sh.
 FILE* csv = nullptr;
+
+// The second table: the per-face phases (arrangements, region structures) in wall and CPU
+// seconds, their parts, and their CPU per output feature.
+std::vector<std::string> phase_rows;
+
+void phase_row(const std::string& name, const Scene& scene, const char* construction, const Run& r) {
+  const AspectStats& a = r.stats;
+  const TraversalStats& t = r.traversal;
+  const double cpu = a.cpu_seconds_arrange + t.cpu_seconds;
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "| %s | %zu | %s | %zu | %zu | %.2f / %.2f | %.2f / %.2f / %.2f / %.2f | %.2f / %.2f | %zu / %zu / %zu | %.2f | %.2f | %.2f | %.0f | %016llx |",
+                name.c_str(), scene.mesh.faces.size(), construction, r.curves, r.regions, a.seconds_arrange,
+                a.cpu_seconds_arrange, a.seconds_snap, a.seconds_insert, a.seconds_locators, a.seconds_samples,
+                t.seconds, t.cpu_seconds, t.roots, t.fallbacks, t.ambiguous, t.seconds_oracle, t.seconds_walks - t.seconds_oracle,
+                t.seconds_store, 1e6 * cpu / double(std::max<size_t>(1, r.curves + r.regions)), (unsigned long long)r.digest);
+  phase_rows.push_back(line);
+}
 
 void csv_line(const std::string& name, const Scene& scene, const char* construction, const Run& r) {
   if (!csv) return;
@@ -102,6 +164,7 @@ void row(const std::string& name, const Scene& scene, bool reference) {
   std::printf(" |\n");
   std::fflush(stdout);
   csv_line(name, scene, "sweep", s);
+  phase_row(name, scene, "sweep", s);
   if (!reference) return;
   const Run r = build(scene, Construction::reference);
   std::printf("| %s | %zu | reference | %lld | %lld | %zu | %zu | – | – | – | %.2f | %.2f | %.2f | %.2f | %ld | %.1f | identical curves: %s, %.1fx |\n",
@@ -110,6 +173,7 @@ void row(const std::string& name, const Scene& scene, bool reference) {
               same_curves(s.curve_list, r.curve_list) ? "yes" : "NO", r.total / s.total);
   std::fflush(stdout);
   csv_line(name, scene, "reference", r);
+  phase_row(name, scene, "reference", r);
 }
 
 }  // namespace
@@ -159,5 +223,11 @@ int main(int argc, char** argv) {
     const Scene scene = geodesic_sphere(sub);
     row("geodesic sphere " + std::to_string(sub), scene, int(scene.mesh.faces.size()) <= reference_faces);
   }
+  std::printf("\nPer-face phases (CPU summed over both cores; parts summed over faces or walks):\n\n"
+              "| scene | faces | construction | curves | regions | arrangements wall / CPU s | "
+              "snap / insert / locators / samples s | structures wall / CPU s | roots / fallbacks (ambiguous) | oracle CPU s | "
+              "walk without oracle CPU s | store s | CPU µs per curve+region | output digest |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& line : phase_rows) std::printf("%s\n", line.c_str());
   return 0;
 }

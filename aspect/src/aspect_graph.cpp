@@ -16,6 +16,7 @@
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/face_crossings.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
+#include "penumbra/aspect/process_cpu.hpp"
 #include "penumbra/aspect/snap_rounding.hpp"
 #include "penumbra/aspect/uniform_grid.hpp"
 #include "penumbra/aspect/winding.hpp"
@@ -144,6 +145,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   };
   report("cast", 0, 1);
   auto t0 = std::chrono::steady_clock::now();
+  double cpu0 = process_cpu_seconds();
   stats_.construction = options.construction;
   if (options.construction == Construction::sweep) {
     curves_ = cast_swept_surfaces(mesh, light, options.eee, &stats_.cast, &stats_.sweep);
@@ -160,10 +162,12 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   curves_.insert(curves_.end(), cuts.begin(), cuts.end());
   stats_.curves = curves_.size();
   stats_.seconds_cast = seconds_since(t0);
+  stats_.cpu_seconds_cast = process_cpu_seconds() - cpu0;
   report("cast", 1, 1);
 
   // Faces σ can light: not σ, some part in front of σ's plane, facing some point of σ.
   t0 = std::chrono::steady_clock::now();
+  cpu0 = process_cpu_seconds();
   const double eps = 1e-9 * std::max(mesh.diagonal(), 1e-300);
   faces_.resize(mesh.faces.size());
   std::vector<std::vector<SnapSegment>> segments(mesh.faces.size());
@@ -207,6 +211,9 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   // scene face, with a sample point found next to one of its edges.
   std::vector<std::vector<Region>> face_regions(mesh.faces.size());
   std::atomic<long long> faces_done{0};
+  // CPU nanoseconds per part of the arrangements, summed over the faces (each on one thread).
+  std::atomic<long long> ns_snap{0}, ns_insert{0}, ns_samples{0}, ns_locators{0};
+  auto ns_since = [](double t) { return (long long)(1e9 * (thread_cpu_seconds() - t)); };
   const double pixel = snap_pixel(1.0);  // plane coordinates are in units of the diagonal
   snap_band_ = 2 * pixel * mesh.diagonal();
   tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
@@ -220,7 +227,10 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     // (snap_rounding.hpp): every segment becomes a polyline through the centres of the hot
     // pixels it meets, so nothing moves by more than a pixel or two and no two curves are
     // left a rounding apart. One output polyline per input segment: each piece keeps its curve.
+    double t_part = thread_cpu_seconds();
     const auto polylines = snap_round(segments[f], pixel);
+    ns_snap += ns_since(t_part);
+    t_part = thread_cpu_seconds();
     std::vector<Traits::Curve_2> snapped;
     for (size_t s = 0; s < polylines.size(); ++s)
       for (size_t k = 0; k + 1 < polylines[s].size(); ++k) {
@@ -228,7 +238,11 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
         if (a.x != b.x || a.y != b.y) snapped.emplace_back(Segment2(Point2(a.x, a.y), Point2(b.x, b.y)), segment_curve[f][s]);
       }
     CGAL::insert(fa.arr, snapped.begin(), snapped.end());
+    ns_insert += ns_since(t_part);
+    t_part = thread_cpu_seconds();
     fa.locator = std::make_unique<PointLocation>(fa.arr);
+    ns_locators += ns_since(t_part);
+    t_part = thread_cpu_seconds();
     for (auto fit = fa.arr.faces_begin(); fit != fa.arr.faces_end(); ++fit) {
       fit->set_data(-1);
       if (fit->is_unbounded()) continue;
@@ -324,6 +338,7 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       fit->set_data(int(face_regions[f].size()));  // local id for now
       face_regions[f].push_back(std::move(r));
     }
+    ns_samples += ns_since(t_part);
   });
   // Global ids in face order.
   std::vector<int> first(mesh.faces.size(), 0);
@@ -336,7 +351,9 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     if (!faces_[f]) continue;
     for (auto fit = faces_[f]->arr.faces_begin(); fit != faces_[f]->arr.faces_end(); ++fit)
       if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
+    const double t_fast = thread_cpu_seconds();
     faces_[f]->fast.build(faces_[f]->arr, 1e-10);  // in units of the diagonal
+    ns_locators += ns_since(t_fast);
     stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
     stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
     for (auto v = faces_[f]->arr.vertices_begin(); v != faces_[f]->arr.vertices_end(); ++v)
@@ -344,6 +361,11 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   }
   stats_.regions = regions_.size();
   stats_.seconds_arrange = seconds_since(t0);
+  stats_.cpu_seconds_arrange = process_cpu_seconds() - cpu0;
+  stats_.seconds_snap = 1e-9 * double(ns_snap);
+  stats_.seconds_insert = 1e-9 * double(ns_insert);
+  stats_.seconds_samples = 1e-9 * double(ns_samples);
+  stats_.seconds_locators = 1e-9 * double(ns_locators);
 
   // Each region's structure, computed once at its sample point by the brute-force oracle,
   // unless the caller retrieves them otherwise (radiosity/backprojection_traversal.hpp).

@@ -12,6 +12,7 @@
 #include "candidate_catalogue.hpp"
 #include "candidate_validator.hpp"
 #include "penumbra/aspect/backprojection.hpp"
+#include "penumbra/aspect/process_cpu.hpp"
 #include "structure_store.hpp"
 #include "traversal_context.hpp"
 #include "penumbra/aspect/seconds_since.hpp"
@@ -38,6 +39,7 @@ BackprojectionTraversal::BackprojectionTraversal(BackprojectionTraversal&&) noex
 BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const TraversalOptions& options)
     : graph_(&graph) {
   const auto t_start = Clock::now();
+  const double cpu_start = process_cpu_seconds();
   const Polyhedra& mesh = graph.mesh();
   const LightPolygon& L = graph.light();
   const auto& regions = graph.regions();
@@ -118,6 +120,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
                    [&](size_t a, size_t b) { return walks[a].hi - walks[a].lo > walks[b].hi - walks[b].lo; });
   tbb::task_group walk_tasks;
   auto walk_one = [&](size_t w) {
+    const double t_walk = thread_cpu_seconds();
     const auto [lo, hi, part] = walks[w];
     auto mine = [&](int id) { return half[id] == part; };
     size_t roots = 0, derived = 0, fallbacks = 0, ambiguous = 0, tested = 0, two_step = 0, arbitrated = 0;
@@ -159,10 +162,10 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       return accepted;
     };
     auto oracle = [&](int id) {
-      const auto t = Clock::now();
+      const double t = thread_cpu_seconds();
       const Region& R = regions[id];
       materialized_[id] = canonical(structure_of(occluders.backprojection(R.sample, mesh.faces[R.face].normal, R.face)));
-      oracle_seconds += seconds_since(t);
+      oracle_seconds += thread_cpu_seconds() - t;
     };
     std::vector<char> resolved(size_t(hi - lo), 0), queued(size_t(hi - lo), 0);
     std::vector<int> tried_with(size_t(hi - lo), -1);  // resolved neighbours at the last failed try
@@ -329,12 +332,16 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     stats_.two_step += two_step;
     stats_.arbitrated += arbitrated;
     stats_.seconds_oracle += oracle_seconds;
+    stats_.seconds_walks += thread_cpu_seconds() - t_walk;
   };
   for (size_t w : walk_order) walk_tasks.run([&, w] { walk_one(w); });
   walk_tasks.wait();
 
+  const auto t_store = Clock::now();
   store_ = std::make_unique<StructureStore>(materialized_, crossings, stats_);
+  stats_.seconds_store = seconds_since(t_store);
   stats_.seconds = seconds_since(t_start);
+  stats_.cpu_seconds = process_cpu_seconds() - cpu_start;
 
   if (options.check) {
     const auto t = Clock::now();

@@ -10,6 +10,7 @@
 
 #include "penumbra/aspect/backprojection.hpp"
 #include "penumbra/aspect/winding.hpp"
+#include "shaft_planes.hpp"
 #include "validator_memo.hpp"
 
 namespace penumbra::traversal {
@@ -31,11 +32,12 @@ class Validator {
     }
     std::vector<char> local(C_.mesh.faces.size(), 0);
     for (int f : faces_) local[f] = 1;
+    shaft_ = ShaftPlanes(C_, q_);
     for (int f = 0; f < int(C_.mesh.faces.size()); ++f) {
       if (local[f] || f == receiver_ || !C_.face_occludes[f]) continue;
       const Box3& b = C_.mesh.faces[f].bounds;
       if (b.lo.x > shaft.hi.x || b.hi.x < shaft.lo.x || b.lo.y > shaft.hi.y || b.hi.y < shaft.lo.y ||
-          b.lo.z > shaft.hi.z || b.hi.z < shaft.lo.z)
+          b.lo.z > shaft.hi.z || b.hi.z < shaft.lo.z || shaft_.misses(b))
         continue;
       faces_.push_back(f);
     }
@@ -196,7 +198,8 @@ class Validator {
   ValidatorMemo& M_;
   Vec3 q_, n_;
   int receiver_;
-  std::vector<int> faces_;
+  std::vector<int> faces_;  // the local faces, then every other occluder the shaft may meet
+  ShaftPlanes shaft_;
   std::vector<int> probe_state_;                    // +1 visible, -1 hidden, 0 unknown
   std::vector<std::pair<Vec2, Vec2>> segments_;
   std::vector<const Ring2*> valid_rings_;           // valid()'s buffers
@@ -298,19 +301,29 @@ class Validator {
     return w;
   }
 
-  // +1 / -1 / 0 for a point of σ's plane seen from q, by every face.
+  // +1 / -1 / 0 for a point of σ's plane seen from q, by every face: for a point of σ's
+  // hull those of the shaft (faces_; the others miss every segment from q to the hull),
+  // else all of them.
   int visibility(Vec2 p2) const {
     const Vec3 p = C_.L.to_3d(p2);
     const double h = dot(n_, p - q_);
     if (std::fabs(h) < 1e-9 * C_.scale) return 0;
     if (h < 0) return -1;
     int state = 1;
-    for (int f = 0; f < int(C_.mesh.faces.size()); ++f)
-      if (f != receiver_ && C_.face_occludes[f]) {
-        const int b = C_.block_state(f, q_, p);
-        if (b > 0) return -1;
-        if (b == 0) state = 0;
-      }
+    auto test = [&](int f) {
+      if (f == receiver_ || !C_.face_occludes[f]) return true;
+      const int b = C_.block_state(f, q_, p);
+      if (b > 0) return false;
+      if (b == 0) state = 0;
+      return true;
+    };
+    if (shaft_.holds(p2)) {
+      for (int f : faces_)
+        if (!test(f)) return -1;
+    } else {
+      for (int f = 0; f < int(C_.mesh.faces.size()); ++f)
+        if (!test(f)) return -1;
+    }
     return state;
   }
 

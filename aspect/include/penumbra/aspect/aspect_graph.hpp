@@ -40,7 +40,11 @@ struct AspectStats {
   /// missed by more than the snap pixel, or the curve it ends on was not cast) that joins
   /// the regions on its two sides around its end.
   size_t dangling_ends = 0;
-  double seconds_cast = 0, seconds_arrange = 0;
+  double seconds_cast = 0, seconds_arrange = 0;  ///< wall
+  double cpu_seconds_cast = 0, cpu_seconds_arrange = 0;  ///< CPU, both cores
+  /// The arrangements' parts, CPU summed over the faces: snap rounding, CGAL's insertion,
+  /// the regions' sample points, the point locators.
+  double seconds_snap = 0, seconds_insert = 0, seconds_samples = 0, seconds_locators = 0;
   double seconds_structures = 0;  ///< the brute-force structures (0 without them)
 };
 

@@ -62,7 +62,10 @@ struct TraversalStats {
   size_t bytes_materialized_heap = 0;  ///< the same with glibc's per-allocation overhead
                                        ///< (chunks of max(32, 16⌈(n + 8)/16⌉) bytes)
   double seconds = 0;             ///< the whole retrieval (walk + tree), without the check
-  double seconds_oracle = 0;      ///< of which the oracle (roots and fallbacks), summed over threads
+  double seconds_oracle = 0;      ///< of which the oracle (roots and fallbacks), thread CPU summed
+  double seconds_walks = 0;       ///< the walks (oracle included), thread CPU summed
+  double seconds_store = 0;       ///< the structure store (spanning forest, intervals, tree)
+  double cpu_seconds = 0;         ///< CPU of the whole retrieval, both cores
   double seconds_check = 0;
   /// Fallbacks over regions that are not roots (0 when there are none).
   double fallback_fraction() const {
