@@ -10,6 +10,7 @@
 //                    [--no-reference] [--csv RUNS.csv]   (--help lists them)
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -40,7 +41,9 @@ struct Run {
 };
 
 // FNV-1a over the output (curves: face, kind, order, generators, end points; regions: face,
-// sample; every region's structure): two builds that print the same digest built the same graph.
+// sample; every region's structure): two builds that print the same digest built the same
+// graph (a region's structure names generators, not curves, so it does not depend on the
+// curves' order).
 struct Digest {
   uint64_t h = 1469598103934665603ull;
   void bytes(const void* p, size_t n) {
@@ -52,18 +55,25 @@ struct Digest {
 };
 
 uint64_t digest_of(const AspectGraph& graph, const BackprojectionTraversal& traversal) {
-  Digest d;
+  // The curves as a set (the sweep's parallel casting may list them in another order from
+  // run to run), then the regions in order.
+  std::vector<uint64_t> curves;
   for (const Curve& c : graph.curves()) {
-    d.add((long long)c.face);
-    d.add((long long)c.kind);
-    d.add((long long)c.order);
+    Digest e;
+    e.add((long long)c.face);
+    e.add((long long)c.kind);
+    e.add((long long)c.order);
     for (int i = 0; i < c.generator_count; ++i) {
-      d.add((long long)c.generators[i].type);
-      d.add((long long)c.generators[i].id);
+      e.add((long long)c.generators[i].type);
+      e.add((long long)c.generators[i].id);
     }
-    d.add(c.a);
-    d.add(c.b);
+    e.add(c.a);
+    e.add(c.b);
+    curves.push_back(e.h);
   }
+  std::sort(curves.begin(), curves.end());
+  Digest d;
+  for (uint64_t h : curves) d.add((long long)h);
   for (const Region& r : graph.regions()) {
     d.add((long long)r.face);
     d.add(r.sample);

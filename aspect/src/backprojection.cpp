@@ -243,10 +243,13 @@ bool OccluderSet::compute(Vec3 p, Vec3 n, int receiver, bool always_exact, Backp
     CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));
     if (hull.size() >= 3) blockers.emplace_back(hull.begin(), hull.end());
   }
-  if (!blockers.empty()) {
-    PolygonSet2 occluded;
-    occluded.join(blockers.begin(), blockers.end());
-    work.visible.difference(occluded);
+  // σ minus each blocker in turn, until nothing is left: the same exact set as σ minus their
+  // union, but each step's sweep holds only the visible part so far (a few edges behind a
+  // crowd of occluders) and one convex polygon, where the union's sweep holds every blocker
+  // and every crossing between them, most of them deep inside the shadow.
+  for (const Polygon2& blocker : blockers) {
+    if (work.visible.is_empty()) break;
+    work.visible.difference(blocker);
   }
   return true;
 }
