@@ -9,6 +9,28 @@
 
 namespace penumbra::ev_fan {
 
+namespace {
+
+// The directions from the frame's origin over a polygon in its plane: the arc [ref + lo,
+// ref + hi] between its extreme vertices (angles measured from the first vertex's, so the
+// arc does not wrap). hi - lo >= π when the origin lies inside or on the polygon's outline.
+struct Arc {
+  double ref, lo, hi;
+};
+Arc arc_over(const std::vector<Vec2>& polygon) {
+  Arc arc{std::atan2(polygon[0].y, polygon[0].x), INFINITY, -INFINITY};
+  for (const Vec2& q : polygon) {
+    double a = std::atan2(q.y, q.x) - arc.ref;
+    while (a > kPi) a -= 2 * kPi;
+    while (a < -kPi) a += 2 * kPi;
+    arc.lo = std::min(arc.lo, a);
+    arc.hi = std::max(arc.hi, a);
+  }
+  return arc;
+}
+
+}  // namespace
+
 void Caster::parallel_pair(int e1, int e2, std::vector<Curve>& out, CastStats& st) {
   const Edge& E1 = mesh_.edges[e1];
   const Edge& E2 = mesh_.edges[e2];
@@ -210,15 +232,7 @@ void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
     fan.frame = Frame::through(P, face.normal, pts[0] - P);
     for (const Vec3& p : pts) fan.polygon.push_back(fan.frame.to2(p));
     // Directions from P over the polygon: the arc between its extreme vertices.
-    double lo = INFINITY, hi = -INFINITY;
-    const double ref = std::atan2(fan.polygon[0].y, fan.polygon[0].x);
-    for (const Vec2& q : fan.polygon) {
-      double a = std::atan2(q.y, q.x) - ref;
-      while (a > kPi) a -= 2 * kPi;
-      while (a < -kPi) a += 2 * kPi;
-      lo = std::min(lo, a);
-      hi = std::max(hi, a);
-    }
+    const auto [ref, lo, hi] = arc_over(fan.polygon);
     if (!(hi - lo < kPi)) continue;  // P inside or on the face's outline: degenerate
     fan.phi0 = ref + lo;
     fan.phi1 = ref + hi;
@@ -264,15 +278,7 @@ void Caster::scene_point_face(int f, std::vector<Curve>& out, CastStats& st) {
     fan.frame = Frame::through(P, face.normal, pts[0] - P);
     for (const Vec3& x : pts) fan.polygon.push_back(fan.frame.to2(x));
     // Directions from P over the polygon: the arc between its extreme vertices.
-    double lo = INFINITY, hi = -INFINITY;
-    const double ref = std::atan2(fan.polygon[0].y, fan.polygon[0].x);
-    for (const Vec2& x : fan.polygon) {
-      double a = std::atan2(x.y, x.x) - ref;
-      while (a > kPi) a -= 2 * kPi;
-      while (a < -kPi) a += 2 * kPi;
-      lo = std::min(lo, a);
-      hi = std::max(hi, a);
-    }
+    const auto [ref, lo, hi] = arc_over(fan.polygon);
     if (!(hi - lo < kPi)) continue;  // P inside or on the face's outline: e3 passes through it
     const std::pair<double, double> beyond{ref + lo, ref + hi}, before{ref + lo + kPi, ref + hi + kPi};
     const auto chords = sigma_chords(fan.frame);
