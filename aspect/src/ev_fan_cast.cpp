@@ -235,6 +235,14 @@ Caster::Evaluation Caster::evaluate(const Fan& fan, const std::vector<Trace>& tr
     if (excluded(piece.face)) continue;
     double t;
     if (!ray_segment(d, traces[i].a, traces[i].b, t)) continue;
+    // Likewise at the pivot vertex between σ and the edge (σ, v, e): a piece of another
+    // solid whose boundary passes through v (a box's corner on another box's edge, their
+    // faces coplanar) is touched there, not crossed; the line goes on to e. Taken as a
+    // block, the EV curves of that corner were never cast and the regions beside them
+    // mixed two structures (crowd 80 seed 6: corner V133 on edge E186).
+    if (fan.vertex >= 0 && fan.mode == Mode::vertex_then_edge && std::fabs(t) <= 1e3 * eps_ &&
+        std::min(std::hypot(traces[i].a.x, traces[i].a.y), std::hypot(traces[i].b.x, traces[i].b.y)) <= 1e3 * eps_)
+      continue;
     if (t > t_src + eps_ && t < t_gen - eps_) return ev;  // blocked between σ and the generator
     // A piece whose boundary passes through the generator point (another solid's edge
     // through the vertex: a box's corner lying on another box's edge) is only touched
