@@ -114,6 +114,20 @@ INSTANTIATE_TEST_SUITE_P(CommittedScenes, ScaledGraph,
                            return n.substr(0, n.find('.'));
                          });
 
+// The graph equals the brute force (1e-9 relative) at the points across a face's plane and
+// at 4000 random surface points.
+static void expect_exact_across_and_random(const Scene& scene, const AspectIrradiance& graph,
+                                           const std::vector<CheckPoint>& across) {
+  const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
+  std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
+  EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph
+                        << ", brute force " << c.worst_bruteforce;
+  const IrradianceCheck r = check_irradiance(scene.mesh, scene.lights, graph, points_on(scene, 4000, 7919), 1e-9);
+  std::printf("random: %zu points, %zu in the chord band, %zu wrong, worst %.3g\n", r.points, r.in_band, r.over, r.worst);
+  EXPECT_EQ(r.over, 0u) << "worst " << r.worst << " at point " << r.worst_point << ": graph " << r.worst_graph
+                        << ", brute force " << r.worst_bruteforce;
+}
+
 // hard/face_edge_on_hole.gltf: four rotated boxes of a random crowd (40 boxes, seed 5) leave
 // a small hole of light on the floor; across the plane of one box's face the hole's side
 // passes from one of that face's edges to the opposite, parallel one. The D1 plane of the
@@ -128,14 +142,7 @@ TEST(ExactClass, FaceEdgeOnHole) {
   std::vector<CheckPoint> across;
   const Vec3 a{1.8894338064684959, 0, -0.12245773776063773}, b{1.8302868604660034, 0, -0.23607337474822998};
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
-  const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
-  std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
-  EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph
-                        << ", brute force " << c.worst_bruteforce;
-  const IrradianceCheck r = check_irradiance(scene.mesh, scene.lights, graph, points_on(scene, 4000, 7919), 1e-9);
-  std::printf("random: %zu points, %zu in the chord band, %zu wrong, worst %.3g\n", r.points, r.in_band, r.over, r.worst);
-  EXPECT_EQ(r.over, 0u) << "worst " << r.worst << " at point " << r.worst_point << ": graph " << r.worst_graph
-                        << ", brute force " << r.worst_bruteforce;
+  expect_exact_across_and_random(scene, graph, across);
 }
 
 // hard/face_edge_on_corner.gltf: four rotated boxes of a random crowd (160 boxes, seed 1).
@@ -160,12 +167,5 @@ TEST(ExactClass, FaceEdgeOnCorner) {
   ASSERT_GE(face, 0);
   std::vector<CheckPoint> across;
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
-  const IrradianceCheck c = check_irradiance(scene.mesh, scene.lights, graph, across, 1e-9);
-  std::printf("across the face's plane: %zu points, %zu wrong, worst %.3g\n", c.points, c.over, c.worst);
-  EXPECT_EQ(c.over, 0u) << "worst " << c.worst << " at point " << c.worst_point << ": graph " << c.worst_graph
-                        << ", brute force " << c.worst_bruteforce;
-  const IrradianceCheck r = check_irradiance(scene.mesh, scene.lights, graph, points_on(scene, 4000, 7919), 1e-9);
-  std::printf("random: %zu points, %zu in the chord band, %zu wrong, worst %.3g\n", r.points, r.in_band, r.over, r.worst);
-  EXPECT_EQ(r.over, 0u) << "worst " << r.worst << " at point " << r.worst_point << ": graph " << r.worst_graph
-                        << ", brute force " << r.worst_bruteforce;
+  expect_exact_across_and_random(scene, graph, across);
 }

@@ -894,6 +894,21 @@ def scene_shared_edge_boxes():
     return s
 
 
+def crowd_boxes_scene(name, frames):
+    """Boxes taken out of a random crowd (renderer/random_crowd.cpp) over the crowd's 6 x 6 m
+    floor under its 1.6 m square light at y = 2.6: each frame is (origin, rotation columns x,
+    y, z, local box extents (x0, x1, y0, y1, z0, z1)), placed by a node matrix."""
+    s = Scene(name)
+    white = s.material("white", WHITE)
+    s.obj("floor", [rect_y(-3.0, 3.0, -3.0, 3.0, 0.0, UP)], white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.6, 1.6, 2.6), light)
+    for i, (origin, ex, ey, ez, extents) in enumerate(frames):
+        rows = [[ex[r], ey[r], ez[r], origin[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
+        s.obj("box%d" % i, box(*extents), white, matrix=matrix_column_major(rows))
+    return s
+
+
 def scene_face_edge_on_hole():
     """Four rotated boxes of a random crowd whose shadows leave a small hole of light; one box's face turns edge-on across the hole, so the hole's side passes from one of that face's edges to the opposite, parallel one.
 
@@ -930,15 +945,7 @@ def scene_face_edge_on_hole():
          (0.64269723388038746, 0.73006878383330454, -0.23224951331414734),
          (0, 0.37472071647644045, 0, 0.27912027835845948, 0, 0.18733704090118408)),
     ]
-    s = Scene("face_edge_on_hole")
-    white = s.material("white", WHITE)
-    s.obj("floor", [rect_y(-3.0, 3.0, -3.0, 3.0, 0.0, UP)], white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.6, 1.6, 2.6), light)
-    for i, (origin, ex, ey, ez, extents) in enumerate(frames):
-        rows = [[ex[r], ey[r], ez[r], origin[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
-        s.obj("box%d" % i, box(*extents), white, matrix=matrix_column_major(rows))
-    return s
+    return crowd_boxes_scene("face_edge_on_hole", frames)
 
 
 def scene_face_edge_on_corner():
@@ -976,15 +983,7 @@ def scene_face_edge_on_corner():
          (0.63529540793154027, 0.18648887493878211, 0.74941420068288356),
          (0, 0.3342317581176758, 0, 0.22068595886230469, 0, 0.21690616607666016)),
     ]
-    s = Scene("face_edge_on_corner")
-    white = s.material("white", WHITE)
-    s.obj("floor", [rect_y(-3.0, 3.0, -3.0, 3.0, 0.0, UP)], white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.6, 1.6, 2.6), light)
-    for i, (origin, ex, ey, ez, extents) in enumerate(frames):
-        rows = [[ex[r], ey[r], ez[r], origin[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
-        s.obj("box%d" % i, box(*extents), white, matrix=matrix_column_major(rows))
-    return s
+    return crowd_boxes_scene("face_edge_on_corner", frames)
 
 
 def scene_partly_shared_edge():

@@ -3,6 +3,7 @@
 // plane where its horizon cuts σ.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <tuple>
 
 #include "ev_fan.hpp"
@@ -27,6 +28,18 @@ Arc arc_over(const std::vector<Vec2>& polygon) {
     arc.hi = std::max(arc.hi, a);
   }
   return arc;
+}
+
+// The outline of a face that can be seen edge-on from its own plane by a grazing line from
+// σ: a convex face other than σ's, wholly in front of σ's plane (nullopt otherwise).
+std::optional<std::vector<Vec3>> edge_on_outline(const Polyhedra& mesh, const LightPolygon& L, double eps, int f) {
+  const Face& face = mesh.faces[f];
+  if (f == L.face || !face.convex) return std::nullopt;
+  std::vector<Vec3> pts;
+  for (int v : face.loops[0]) pts.push_back(mesh.vertices[v]);
+  for (const Vec3& p : pts)
+    if (L.height(p) <= eps) return std::nullopt;
+  return pts;
 }
 
 }  // namespace
@@ -214,13 +227,10 @@ void Caster::horizon_events(int f, std::vector<Curve>& out, CastStats& st) {
 // the face's vertices, the fans from the chord's end points (where σ's edges pierce the
 // plane) bound the stretch.
 void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
-  if (f == L_.face) return;
   const Face& face = mesh_.faces[f];
-  if (!face.convex) return;
-  std::vector<Vec3> pts;
-  for (int v : face.loops[0]) pts.push_back(mesh_.vertices[v]);
-  for (const Vec3& p : pts)
-    if (L_.height(p) <= eps_) return;
+  const std::optional<std::vector<Vec3>> outline = edge_on_outline(mesh_, L_, eps_, f);
+  if (!outline) return;
+  const std::vector<Vec3>& pts = *outline;
   for (int g = 0; g < int(light_edges_.size()); ++g) {
     const auto [G0, G1] = light_edges_[g];
     const double s0 = dot(face.normal, G0) - face.offset, s1 = dot(face.normal, G1) - face.offset;
@@ -256,13 +266,10 @@ void Caster::light_point_face(int f, std::vector<Curve>& out, CastStats& st) {
 // parallel_pair's fans are the same lines.) Only directions from σ's chords through the
 // pivot that cross the face are cast.
 void Caster::scene_point_face(int f, std::vector<Curve>& out, CastStats& st) {
-  if (f == L_.face) return;
   const Face& face = mesh_.faces[f];
-  if (!face.convex) return;
-  std::vector<Vec3> pts;
-  for (int v : face.loops[0]) pts.push_back(mesh_.vertices[v]);
-  for (const Vec3& p : pts)
-    if (L_.height(p) <= eps_) return;
+  const std::optional<std::vector<Vec3>> outline = edge_on_outline(mesh_, L_, eps_, f);
+  if (!outline) return;
+  const std::vector<Vec3>& pts = *outline;
   if (!plane_reaches_sigma(face.normal, pts[0])) return;
   for (int e3 = 0; e3 < int(mesh_.edges.size()); ++e3) {
     const Edge& E3 = mesh_.edges[e3];
