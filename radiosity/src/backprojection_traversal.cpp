@@ -63,6 +63,9 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // empty neighbour there is no source; rays at σ's probes cannot refute nothing when the
   // part of σ seen is small).
   std::vector<char> along_face_crossing(crossings.size(), 0);
+  // Crossings where a sliver of σ can open between two solids touching face to face
+  // (Context::opens_contact_sliver): the oracle decides the region beyond.
+  std::vector<char> opens_contact_sliver(crossings.size(), 0);
   for (size_t k = 0; k < crossings.size(); ++k) {
     adjacent[crossings[k].a].push_back({crossings[k].b, int(k)});
     adjacent[crossings[k].b].push_back({crossings[k].a, int(k)});
@@ -72,6 +75,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
     for (int c : crossings[k].curves) {
       if (c < 0 || c >= int(curves.size())) continue;
       along_face_crossing[k] |= curves[c].kind == SurfaceKind::face_crossing;
+      opens_contact_sliver[k] |= C.opens_contact_sliver(curves[c]);
       std::vector<Generator> G{{Kind::horizon, 0}};
       C.generators_of(curves[c], G);
       std::sort(G.begin(), G.end());
@@ -226,7 +230,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         // no candidate can hold it, and it may miss every probe, so the oracle decides.
         bool sliver = false;
         for (const auto& [nb, k] : sources)
-          for (int c : crossings[k].curves) sliver |= c >= 0 && c < int(curves.size()) && C.opens_contact_sliver(curves[c]);
+          sliver |= opens_contact_sliver[k] != 0;
         unknown |= sliver;
         if (L.height(R.sample) <= 0) {
           // On or behind σ's plane (the part of a receiver that σ's plane cuts off, across a
