@@ -79,6 +79,7 @@ penumbra_test(test_hierarchical_radiosity SLOW HierarchicalRadiosity.FurnaceGive
 penumbra_test(test_bench_gi_error)
 penumbra_test(test_indirect_reference SLOW IndirectReference.CornellAllPairsPointByPoint=240
               IndirectReference.CornellAllPairsTopBand=300 IndirectReference.CornellContactCorners=120
+              IndirectReference.CornellFeetOfFaces=120
               IndirectReference.CornellHierarchicalOneBounce=120 IndirectReference.CornellHierarchicalPointByPoint=240
               IndirectReference.CornellHierarchicalTightTolerance=300)
 penumbra_test(test_global_illumination SLOW

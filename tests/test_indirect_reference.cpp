@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -135,6 +136,47 @@ Comparison compare(GlobalIlluminationParams p, int bounces, BoxRegion only = kRe
   return c;
 }
 
+// The solve's indirect light at chosen points against the path tracer's (16 × 32 stratified
+// paths a point, converged), for the tests that place their own points.
+struct PointComparison {
+  int compared = 0, off = 0;     ///< points compared (something arrives), and of them off by more than 10%
+  double bias = 0, bias_sigma = 0;  ///< Σ (solve − reference) / Σ reference, and its σ
+  double lowest = 0, worst = 0;  ///< the lowest relative error, and the largest in magnitude
+};
+PointComparison compare_points(const Scene& scene, const RayTracer& tracer, const GlobalIllumination& gi,
+                               const std::vector<SurfacePoint>& points, uint64_t seed) {
+  const PathTracer pt(scene, tracer);
+  PathParams path;
+  path.max_bounces = -1;
+  std::vector<double> solve(points.size()), reference(points.size()), sigma(points.size());
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+    Pcg32 rng(seed + i);
+    const RgbEstimate est = pt.indirect_irradiance(points[i].p, points[i].n, points[i].face, path, 16, 32, rng);
+    solve[i] = luminance(gi.indirect(points[i].face, points[i].p));
+    reference[i] = luminance(est.value);
+    sigma[i] = luminance(est.sigma);
+  });
+  PointComparison c;
+  double sum_solve = 0, sum_reference = 0, sum_sigma2 = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!(reference[i] > 0)) continue;  // under a block: nothing arrives
+    ++c.compared;
+    const double e = (solve[i] - reference[i]) / reference[i];
+    sum_solve += solve[i];
+    sum_reference += reference[i];
+    sum_sigma2 += sigma[i] * sigma[i];
+    c.lowest = std::min(c.lowest, e);
+    if (std::fabs(e) > std::fabs(c.worst)) c.worst = e;
+    if (std::fabs(e) <= 0.1) continue;
+    ++c.off;
+    std::printf("  face %d (%.4f %.4f %.4f): solve %.4g, reference %.4g +- %.2g (%+.1f%%)\n", points[i].face,
+                points[i].p.x, points[i].p.y, points[i].p.z, solve[i], reference[i], sigma[i], 100 * e);
+  }
+  c.bias = (sum_solve - sum_reference) / sum_reference;
+  c.bias_sigma = std::sqrt(sum_sigma2) / sum_reference;
+  return c;
+}
+
 GlobalIlluminationParams cornell_params(RadiositySolver solver) {
   GlobalIlluminationParams p;
   p.mesh.max_elements = 4000;
@@ -142,6 +184,20 @@ GlobalIlluminationParams cornell_params(RadiositySolver solver) {
   p.solve.solver = solver;
   return p;
 }
+
+// The Cornell box solved all pairs at 4,000 elements (cornell_params), for the tests that place
+// their own points.
+struct CornellSolve {
+  static GlobalIlluminationParams params() {
+    GlobalIlluminationParams p = cornell_params(RadiositySolver::all_pairs);
+    p.progress = false;
+    return p;
+  }
+  const Scene scene = load_gltf(kScenes + "cornell.gltf");
+  const RayTracer tracer{scene.mesh};
+  const AspectIrradiance direct{scene.mesh, scene.lights};
+  const GlobalIllumination gi{scene, tracer, direct, params()};
+};
 
 }  // namespace
 
@@ -206,18 +262,16 @@ TEST(IndirectReference, CornellHierarchicalTightTolerance) {
 // a share of the sky set by the angle to its faces alone): points 10% and 30% of the way from
 // each corner node to the centroids of its elements that open at least 20° there; points
 // under a block (nothing arrives) are left out. Every element has its own node at such a
-// corner (node_splitting.cpp). Measured (4,000 elements): 78 points, bias +0.30% ± 0.16%,
+// corner (node_splitting.cpp). Measured (4,000 elements): 78 points, bias +0.28% ± 0.16%,
 // lowest −4.8%, none off by more than 10%. With one node per fan, its value taken along the
 // mean direction to its elements' centroids: +2.69%, lowest −26.2%, 28 points off by more
 // than 10% (with the value just inside the node's first element, a sliver along the short
 // block's dark face: +3.30%, lowest −56.9%).
 TEST(IndirectReference, CornellContactCorners) {
-  const Scene scene = load_gltf(kScenes + "cornell.gltf");
-  const RayTracer tracer(scene.mesh);
-  const AspectIrradiance direct(scene.mesh, scene.lights);
-  GlobalIlluminationParams p = cornell_params(RadiositySolver::all_pairs);
-  p.progress = false;
-  const GlobalIllumination gi(scene, tracer, direct, p);
+  const CornellSolve cornell;
+  const Scene& scene = cornell.scene;
+  const RayTracer& tracer = cornell.tracer;
+  const GlobalIllumination& gi = cornell.gi;
   const DiscontinuityMesh& dm = gi.mesh();
   const double touching = 1e-9 * scene.mesh.diagonal();
   std::vector<std::pair<Vec3, int>> ends;  // (corner, receiving face) of the touching outlines
@@ -245,38 +299,51 @@ TEST(IndirectReference, CornellContactCorners) {
         points.push_back({x + t * (centroid - x), scene.mesh.faces[e.face].normal, e.face});
     }
   ASSERT_GE(points.size(), 20u);
-  const PathTracer pt(scene, tracer);
-  PathParams path;
-  path.max_bounces = -1;
-  std::vector<double> solve(points.size()), reference(points.size()), sigma(points.size());
-  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
-    Pcg32 rng(5000 + i);
-    const RgbEstimate est = pt.indirect_irradiance(points[i].p, points[i].n, points[i].face, path, 16, 32, rng);
-    solve[i] = luminance(gi.indirect(points[i].face, points[i].p));
-    reference[i] = luminance(est.value);
-    sigma[i] = luminance(est.sigma);
-  });
-  double sum_solve = 0, sum_reference = 0, sum_sigma2 = 0, worst = 0;
-  int compared = 0, off = 0;  // points compared, and of them off by more than 10%
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!(reference[i] > 0)) continue;  // under a block: nothing arrives
-    ++compared;
-    off += std::fabs(solve[i] - reference[i]) > 0.1 * reference[i];
-    sum_solve += solve[i];
-    sum_reference += reference[i];
-    sum_sigma2 += sigma[i] * sigma[i];
-    worst = std::min(worst, (solve[i] - reference[i]) / reference[i]);
-    if (std::fabs(solve[i] - reference[i]) > 0.1 * reference[i])
-      std::printf("  face %d (%.4f %.4f %.4f): solve %.4g, reference %.4g +- %.2g (%+.1f%%)\n", points[i].face,
-                  points[i].p.x, points[i].p.y, points[i].p.z, solve[i], reference[i], sigma[i],
-                  100 * (solve[i] - reference[i]) / reference[i]);
-  }
-  const double bias = (sum_solve - sum_reference) / sum_reference;
+  const PointComparison c = compare_points(scene, tracer, gi, points, 5000);
   std::printf("%d points near %zu contact corners: bias %+.2f%% +- %.2f%%, lowest point %+.1f%%, %d off by more "
-              "than 10%%\n", compared, ends.size(), 100 * bias, 100 * std::sqrt(sum_sigma2) / sum_reference, 100 * worst,
-              off);
-  ASSERT_GE(compared, 20);
-  EXPECT_LT(std::fabs(bias), 0.01);
-  EXPECT_GT(worst, -0.10);
-  EXPECT_EQ(off, 0);
+              "than 10%%\n", c.compared, ends.size(), 100 * c.bias, 100 * c.bias_sigma, 100 * c.lowest, c.off);
+  ASSERT_GE(c.compared, 20);
+  EXPECT_LT(std::fabs(c.bias), 0.01);
+  EXPECT_GT(c.lowest, -0.10);
+  EXPECT_EQ(c.off, 0);
+}
+
+// The feet of the faces rising from the floor (the blocks' sides and the walls), 1 and 4 mm
+// above it, at 2%, 10%, 50%, 90% and 98% of the way along each bottom edge. There a face
+// sees the floor at its foot as half its hemisphere, each piece of it by angle (the form
+// factor from a point at height h to a wedge of the floor at the face's foot does not depend
+// on h), so the floor's light in the wedges meeting at the foot's ends — lit beside a block,
+// shadowed in front of its dark side — decides the face's light there. A ratchet on a known
+// gap (radiosity/README, "The feet of faces"). Measured (4,000 elements): 110 points, bias
+// +3.71% ± 0.11%, the worst +221% (the short block's dark side 1 mm up, 1.6 cm from its lit
+// corner: 0.069 against 0.021), 14 off by more than 10%, every one of them at 1 mm or at a
+// dark side's corner. With the solve mesh also following the shadow curves that start on the
+// contacts: +2.82%, worst +70%, 19 off; with, in addition, the near elements' linear shape
+// in the gather: +0.07%, worst +59%, 15 off (both made the 256×256 image worse).
+TEST(IndirectReference, CornellFeetOfFaces) {
+  const CornellSolve cornell;
+  const Scene& scene = cornell.scene;
+  const RayTracer& tracer = cornell.tracer;
+  const GlobalIllumination& gi = cornell.gi;
+  const double eps = 1e-9 * scene.mesh.diagonal();
+  std::vector<SurfacePoint> points;
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+    const Face& face = scene.mesh.faces[f];
+    if (std::fabs(face.normal.y) > 1e-6 || scene.material(f).emission.r > 0) continue;
+    const auto& loop = face.loops[0];
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Vec3 a = scene.mesh.vertices[loop[i]], b = scene.mesh.vertices[loop[(i + 1) % loop.size()]];
+      if (std::fabs(a.y) > eps || std::fabs(b.y) > eps) continue;  // not a bottom edge on the floor
+      for (double t : {0.02, 0.1, 0.5, 0.9, 0.98})
+        for (double h : {1e-3, 4e-3}) points.push_back({a + t * (b - a) + Vec3{0, h, 0}, face.normal, f});
+    }
+  }
+  ASSERT_GE(points.size(), 80u);
+  const PointComparison c = compare_points(scene, tracer, gi, points, 7000);
+  std::printf("%d points at the feet of faces: bias %+.2f%% +- %.2f%%, worst point %+.1f%%, %d off by more than "
+              "10%%\n", c.compared, 100 * c.bias, 100 * c.bias_sigma, 100 * c.worst, c.off);
+  ASSERT_GE(c.compared, 80);
+  EXPECT_LT(std::fabs(c.bias), 0.05);
+  EXPECT_LT(std::fabs(c.worst), 2.5);
+  EXPECT_LE(c.off, 16);
 }
