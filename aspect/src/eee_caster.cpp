@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "penumbra/aspect/front_pieces.hpp"
+#include "piece_tree.hpp"
 
 namespace penumbra {
 namespace {
@@ -25,6 +26,7 @@ class EeeCaster {
       : mesh_(mesh), L_(light), params_(params), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)),
         convex_(convex_edges(mesh)) {
     pieces_ = front_pieces(mesh, light, eps_);
+    tree_ = PieceTree(pieces_, eps_);
     for (int e = 0; e < int(mesh.edges.size()); ++e) {
       const Edge& E = mesh.edges[e];
       if (E.flat || !convex_[e]) continue;  // a reflex edge is never tangent to a line
@@ -164,7 +166,11 @@ class EeeCaster {
     const double s_gen = line.s_gen;
     double best = INFINITY;
     int best_piece = -1;
-    for (int i = 0; i < int(pieces_.size()); ++i) {
+    // Only the pieces whose boxes the line meets beyond s_src, in index order (piece_tree.hpp):
+    // every other piece fails the inside test below and was skipped.
+    thread_local std::vector<int> near;
+    tree_.along_ray(x, d, s_src, near);
+    for (const int i : near) {
       const FacePiece& p = pieces_[i];
       if (std::find(T.excluded.begin(), T.excluded.end(), p.face) != T.excluded.end()) continue;
       const double den = dot(p.normal, d);
@@ -574,6 +580,7 @@ class EeeCaster {
   double eps_;
   std::vector<char> convex_;
   std::vector<FacePiece> pieces_;
+  PieceTree tree_;  // over pieces_
   std::vector<int> edges_;
   std::vector<std::pair<Vec3, Vec3>> light_edges_;
 };

@@ -34,6 +34,7 @@ namespace ev_fan {
 Caster::Caster(const Polyhedra& mesh, const LightPolygon& light)
     : mesh_(mesh), L_(light), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)) {
   pieces_ = front_pieces(mesh, light, eps_);
+  tree_ = PieceTree(pieces_, eps_);
   vertex_faces_.resize(mesh.vertices.size());
   vertex_edges_.resize(mesh.vertices.size());
   for (int f = 0; f < int(mesh.faces.size()); ++f)

@@ -19,6 +19,7 @@
 #include "penumbra/aspect/ev_caster.hpp"
 #include "penumbra/aspect/front_pieces.hpp"
 #include "penumbra/aspect/plane_frame.hpp"
+#include "piece_tree.hpp"
 
 namespace penumbra::ev_fan {
 
@@ -156,6 +157,7 @@ class Caster {
   const LightPolygon& L_;
   double eps_;
   std::vector<FacePiece> pieces_;
+  PieceTree tree_;  // over pieces_
   std::vector<std::vector<int>> vertex_faces_, vertex_edges_;
   std::vector<char> edge_convex_;
   std::vector<std::vector<std::vector<Vec3>>> vertex_cones_;  // solid_cones per vertex

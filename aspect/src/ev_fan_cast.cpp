@@ -270,10 +270,15 @@ void Caster::cast(const Fan& fan, std::vector<Curve>& out, CastStats& st) {
   if (!(fan.phi1 > fan.phi0)) return;
   // Traces of the pieces in Π.
   std::vector<Trace> traces;
-  for (int i = 0; i < int(pieces_.size()); ++i) {
+  // Only the pieces whose boxes Π meets, in index order (piece_tree.hpp): every other piece
+  // lies on one side of Π and is skipped below. The buffers are the thread's, reused.
+  thread_local std::vector<int> near;
+  thread_local std::vector<double> ds;
+  tree_.crossing_plane(fan.frame.n, fan.frame.origin, near);
+  for (const int i : near) {
     const FacePiece& piece = pieces_[i];
     double lo = INFINITY, hi = -INFINITY;
-    std::vector<double> ds(piece.points.size());
+    ds.resize(piece.points.size());
     for (size_t k = 0; k < piece.points.size(); ++k) {
       ds[k] = dot(fan.frame.n, piece.points[k] - fan.frame.origin);
       lo = std::min(lo, ds[k]);
@@ -283,7 +288,8 @@ void Caster::cast(const Fan& fan, std::vector<Curve>& out, CastStats& st) {
     // or merely touches it along an edge or at a vertex is grazed, not crossed (a shadow
     // line sliding along a face and leaving it at its edge goes on past it).
     if (lo >= -eps_ || hi <= eps_) continue;
-    std::vector<Vec3> xs;
+    thread_local std::vector<Vec3> xs;
+    xs.clear();
     for (size_t k = 0; k < ds.size(); ++k) {
       const size_t k1 = (k + 1) % ds.size();
       if (ds[k] == 0) xs.push_back(piece.points[k]);
