@@ -54,6 +54,8 @@ penumbra_test(test_snap_rounding SLOW SnapRounding.EqualsCgalSnapRounding=60)
 penumbra_test(test_aspect_graph SLOW AspectGraph.EveryHardSceneBuildsWithoutNaN=700
               AspectGraph.SkewBarsAgreeOutsideTheChordBand=120)
 penumbra_test(test_eee)
+penumbra_test(test_piece_tree)
+target_include_directories(test_piece_tree PRIVATE ${PROJECT_SOURCE_DIR}/aspect/src)  # the casters' private tree
 penumbra_test(test_sweep SLOW
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/9=180
   Scenes/SweepCommitted.SameSurfacesAndCurvesAsReference/skew_bars_gltf=180

@@ -94,3 +94,28 @@ TEST(Structure, HandDerivedUmbraPenumbraAndFullLight) {
   for (const Generator& g : part[0]) scene_edges += g.kind == Generator::Kind::scene_edge;
   EXPECT_EQ(scene_edges, 1) << to_string(part);
 }
+
+TEST(Structure, MinRotationIsTheFirstSmallestRotation) {
+  // min_rotation compares only the rotations starting at a smallest generator; against
+  // the definition (every rotation, the first smallest kept) on random short cycles with
+  // repeats, including periodic ones (A B A B) where several rotations are equal.
+  uint64_t state = 12345;
+  auto next = [&] { state = state * 6364136223846793005ull + 1442695040888963407ull; return state >> 33; };
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<Generator> c(1 + next() % 7);
+    for (auto& g : c) g = {Generator::Kind(next() % 3), int(next() % 3)};
+    if (trial % 5 == 0) {  // periodic
+      const size_t half = c.size();
+      c.insert(c.end(), c.begin(), c.begin() + half);
+    }
+    std::vector<Generator> expected = c;
+    for (size_t r = 1; r < c.size(); ++r) {
+      std::vector<Generator> rot(c.begin() + r, c.end());
+      rot.insert(rot.end(), c.begin(), c.begin() + r);
+      if (compare(rot, expected) < 0) expected = rot;
+    }
+    std::vector<Generator> got = c;
+    min_rotation(got);
+    ASSERT_EQ(compare(got, expected), 0) << "trial " << trial;
+  }
+}

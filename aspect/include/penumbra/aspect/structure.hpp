@@ -19,22 +19,6 @@ using Structure = std::vector<std::vector<Generator>>;
 
 Structure structure_of(const Backprojection& bp);
 
-/// Rotates a cycle in place to its lexicographically smallest rotation (the canonical
-/// form's; a generator may occur twice, so the smallest one alone does not decide).
-inline void min_rotation(std::vector<Generator>& c) {
-  const size_t m = c.size();
-  size_t best = 0;
-  for (size_t r = 1; r < m; ++r)
-    for (size_t i = 0; i < m; ++i) {
-      const Generator &x = c[(r + i) % m], &y = c[(best + i) % m];
-      if (x != y) {
-        if (x < y) best = r;
-        break;
-      }
-    }
-  std::rotate(c.begin(), c.begin() + best, c.end());
-}
-
 // The order of Generator's defaulted <=> (kind, then id) and the lexicographic order it
 // induces on cycles, written out: std::vector's operators go
 // through a synthesized three-way comparison per element that the compiler does not
@@ -48,6 +32,34 @@ inline int compare(const std::vector<Generator>& a, const std::vector<Generator>
   for (size_t i = 0; i < n; ++i)
     if (const int c = compare(a[i], b[i])) return c;
   return a.size() < b.size() ? -1 : a.size() > b.size() ? 1 : 0;
+}
+
+/// Rotates a cycle in place to its lexicographically smallest rotation (the canonical
+/// form's; a generator may occur twice, so the smallest one alone does not decide). That
+/// rotation starts at a smallest generator, so only those starts are compared, in
+/// ascending order, a later one taken only when strictly smaller: the first smallest
+/// rotation, as comparing every start gives it, at O(m) for a cycle with one smallest
+/// generator (the walk rotates every candidate cycle it builds).
+inline void min_rotation(std::vector<Generator>& c) {
+  const size_t m = c.size();
+  if (m < 2) return;
+  Generator low = c[0];
+  for (size_t i = 1; i < m; ++i)
+    if (compare(c[i], low) < 0) low = c[i];
+  size_t best = m;
+  for (size_t r = 0; r < m; ++r) {
+    if (compare(c[r], low) != 0) continue;
+    if (best == m) {
+      best = r;
+      continue;
+    }
+    for (size_t i = 1; i < m; ++i)
+      if (const int d = compare(c[(r + i) % m], c[(best + i) % m])) {
+        if (d < 0) best = r;
+        break;
+      }
+  }
+  std::rotate(c.begin(), c.begin() + best, c.end());
 }
 
 /// Merges consecutive repeats of a generator in a cycle, cyclically (a vertex where an edge
