@@ -128,6 +128,19 @@ static void expect_exact_across_and_random(const Scene& scene, const AspectIrrad
                         << ", brute force " << r.worst_bruteforce;
 }
 
+// The face holding both ends of a segment: the only one whose plane does (-1: none).
+static int face_holding(const Scene& scene, Vec3 a, Vec3 b) {
+  int face = -1;
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+    const Face& F = scene.mesh.faces[f];
+    if (std::fabs(dot(F.normal, a) - F.offset) < 1e-7 && std::fabs(dot(F.normal, b) - F.offset) < 1e-7) {
+      EXPECT_EQ(face, -1);
+      face = f;
+    }
+  }
+  return face;
+}
+
 // hard/face_edge_on_hole.gltf: four rotated boxes of a random crowd (40 boxes, seed 5) leave
 // a small hole of light on the floor; across the plane of one box's face the hole's side
 // passes from one of that face's edges to the opposite, parallel one. The D1 plane of the
@@ -156,14 +169,26 @@ TEST(ExactClass, FaceEdgeOnCorner) {
   const AspectIrradiance graph(scene.mesh, scene.lights);
   const Vec3 a{1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
       b{1.8506875820751665, 0.5562479752037357, 0.98548007574671392};
-  int face = -1;  // the face holding the segment (box 141's side): the only one whose plane does
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    const Face& F = scene.mesh.faces[f];
-    if (std::fabs(dot(F.normal, a) - F.offset) < 1e-7 && std::fabs(dot(F.normal, b) - F.offset) < 1e-7) {
-      ASSERT_EQ(face, -1);
-      face = f;
-    }
-  }
+  const int face = face_holding(scene, a, b);  // box 141's side
+  ASSERT_GE(face, 0);
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
+  expect_exact_across_and_random(scene, graph, across);
+}
+
+// hard/eee_across_merged_face.gltf: five rotated boxes of a random crowd (40 boxes, seed 15).
+// Two boxes sharing a whole face have coplanar tops, merged into one face that goes by its
+// triangles, one of whose diagonals is the boxes' shared edge. The EEE curve of light edge 1
+// and two other boxes' edges crosses that diagonal; a line through it must land on the face
+// (eee_caster.cpp: the diagonal is no border), else the curve has a hole wider than the snap
+// pixel and the regions on its two sides are one. Checked at 201 points on a segment across
+// the curve where it crosses the diagonal, and at 4000 random points.
+TEST(ExactClass, EeeAcrossMergedFace) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/eee_across_merged_face.gltf");
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  const Vec3 a{-0.3922467377528708, 1.2567639373873383, 0.7960721806379728},
+      b{-0.3615841622471292, 1.2565914026126617, 0.8217582993620273};
+  const int face = face_holding(scene, a, b);
   ASSERT_GE(face, 0);
   std::vector<CheckPoint> across;
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});

@@ -986,6 +986,51 @@ def scene_face_edge_on_corner():
     return crowd_boxes_scene("face_edge_on_corner", frames)
 
 
+def scene_eee_across_merged_face():
+    """Five rotated boxes of a random crowd; an EEE curve of a light edge and two other boxes' edges crosses the top of two boxes that share a whole face, whose coplanar tops merge into one face split by their shared edge.
+
+    Tests: the EEE caster's landing test across the edge inside the merged
+    face (the two boxes' shared edge, a diagonal of the face's triangles,
+    eee_caster.cpp): taken as the face's border, a line through it landed
+    in neither triangle, the curve of <light edge 1, E172, E229> had a
+    2.6e-8 hole there (the snap band is 1.7e-8), and the regions on its
+    two sides were one, with the structure of one side.  The boxes are
+    boxes 11, 12, 14, 19 and 20 of renderer/random_crowd.cpp's crowd of 40
+    (seed 15; 11 and 12 share their faces x = 0, 19 and 20 likewise), each
+    the local box [x0, x1] x [y0, y1] x [z0, z1] placed by its frame as a
+    node matrix (rotation columns, origin), over the crowd's 6 x 6 m floor
+    and 1.6 m square light at y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-0.39668560028076172, 0.98511323928833017, 0.66924023628234863),
+         (0.99605550608458959, -0.029465440633671371, -0.083697172036071757),
+         (0.027378757871034661, 0.99928770457515592, -0.025970889517979399),
+         (0.084402798626653744, 0.023576922894632001, 0.99615274746938742),
+         (0, 0.32203791141510008, 0, 0.26828479766845703, 0, 0.32194714546203618)),
+        ((-0.39668560028076172, 0.98511323928833017, 0.66924023628234863),
+         (0.99605550608458959, -0.029465440633671371, -0.083697172036071757),
+         (0.027378757871034661, 0.99928770457515592, -0.025970889517979399),
+         (0.084402798626653744, 0.023576922894632001, 0.99615274746938742),
+         (-0.37337808609008794, 0, 0, 0.26828479766845703, 0, 0.32194714546203618)),
+        ((0.26967644691467285, 1.4204966545104982, 0.33399128913879395),
+         (-0.11095182378892968, 0.86256757379773685, -0.49362624872528438),
+         (-0.57488009032244436, 0.34945700090960974, 0.7398599098924874),
+         (0.81068031587597378, 0.36586470880360555, 0.45710003314732384),
+         (0, 0.31940205097198487, 0, 0.30361256599426267, 0, 0.3226138830184937)),
+        ((-0.23305940628051758, 1.3776883125305177, 0.22267580032348633),
+         (0.97913315855987493, 0.13923798892526607, -0.14802378271281413),
+         (-0.098713260984330739, 0.96255711927226806, 0.25246679830051333),
+         (0.17763431513759476, -0.23258670335666257, 0.95621622842706322),
+         (0, 0.22453501224517824, 0, 0.27893285751342778, 0, 0.3378120422363281)),
+        ((-0.23305940628051758, 1.3776883125305177, 0.22267580032348633),
+         (0.97913315855987493, 0.13923798892526607, -0.14802378271281413),
+         (-0.098713260984330739, 0.96255711927226806, 0.25246679830051333),
+         (0.17763431513759476, -0.23258670335666257, 0.95621622842706322),
+         (-0.14459731578826907, 0, 0, 0.27893285751342778, 0, 0.3378120422363281)),
+    ]
+    return crowd_boxes_scene("eee_across_merged_face", frames)
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1336,6 +1381,7 @@ SCENES = [
     ("hard/face_edge_on_hole.gltf", scene_face_edge_on_hole, "gltf"),
     ("hard/face_edge_on_corner.gltf", scene_face_edge_on_corner, "gltf"),
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
+    ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]

@@ -25,6 +25,17 @@ class EeeCaster {
       : mesh_(mesh), L_(light), params_(params), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)),
         convex_(convex_edges(mesh)) {
     pieces_ = front_pieces(mesh, light, eps_);
+    // A piece edge inside its face: it generates nothing, or a mesh edge (other faces' edge:
+    // the two boxes' shared edge under a face merged from their coplanar faces) that is not
+    // on this face's loops. σ's plane cutting a piece is a border (face_in_light_plane).
+    inner_.resize(pieces_.size());
+    for (size_t i = 0; i < pieces_.size(); ++i)
+      for (const Generator& g : pieces_[i].generators) {
+        const bool own = g.kind == Generator::Kind::face_in_light_plane ||
+                         (g.kind == Generator::Kind::scene_edge &&
+                          std::count(mesh.edges[g.id].faces.begin(), mesh.edges[g.id].faces.end(), pieces_[i].face));
+        inner_[i].push_back(!own);
+      }
     for (int e = 0; e < int(mesh.edges.size()); ++e) {
       const Edge& E = mesh.edges[e];
       if (E.flat || !convex_[e]) continue;  // a reflex edge is never tangent to a line
@@ -171,12 +182,23 @@ class EeeCaster {
       if (den == 0) continue;
       const double s = (p.offset - dot(p.normal, x)) / den;
       if (!(s > s_src + eps_) || s >= best) continue;
-      // Inside the convex piece (strictly, with the tolerance: a graze at its border passes).
+      // Inside the convex piece: strictly, by the tolerance, at the face's own border (a
+      // graze there passes), but up to the tolerance across an edge inside the face (a
+      // diagonal of a face that goes by its triangles, front_pieces.cpp), where the face goes
+      // on. Strict there too, a line through the diagonal was in neither triangle: it passed
+      // through a blocker, or left a run on the face it lands on for ~2 eps_ of landing —
+      // more than the arrangement's snap pixel, so the curve had a hole and the regions on
+      // its two sides were one (crowd 40 seed 15: ⟨LE1, E172, E229⟩ across the hexagon
+      // merged from two boxes' coplanar faces, a 2.6e-8 hole; seed 18: ⟨LE0, E171, E219⟩,
+      // 2.1e-8; the snap band is 1.7e-8).
       const Vec3 q = x + s * d;
       bool inside = true;
       const size_t m = p.points.size();
-      for (size_t k = 0; k < m && inside; ++k)
-        inside = dot(cross(p.points[(k + 1) % m] - p.points[k], q - p.points[k]), p.normal) > eps_ * length(p.points[(k + 1) % m] - p.points[k]);
+      for (size_t k = 0; k < m && inside; ++k) {
+        const double margin = inner_[i][k] ? -eps_ : eps_;
+        inside = dot(cross(p.points[(k + 1) % m] - p.points[k], q - p.points[k]), p.normal) >
+                 margin * length(p.points[(k + 1) % m] - p.points[k]);
+      }
       if (!inside) continue;
       if (s < s_gen - eps_) return out;  // blocked between σ and the generator
       best = s;
@@ -574,6 +596,7 @@ class EeeCaster {
   double eps_;
   std::vector<char> convex_;
   std::vector<FacePiece> pieces_;
+  std::vector<std::vector<char>> inner_;  // per piece and edge: inside its face (not its border)
   std::vector<int> edges_;
   std::vector<std::pair<Vec3, Vec3>> light_edges_;
 };
