@@ -194,3 +194,20 @@ TEST(ExactClass, EeeAcrossMergedFace) {
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
   expect_exact_across_and_random(scene, graph, across);
 }
+
+// hard/corner_on_edge_coplanar.gltf: four rotated boxes of a random crowd (80 boxes, seed 6).
+// A box's corner lies on another box's edge, and the two boxes' faces there are coplanar
+// (the smaller shares part of the larger's face). The lines from the light through that
+// corner to other boxes' edges touch the larger box's faces at the corner only: no block
+// (ev_fan_cast.cpp), so the corner's EV curves with those edges are cast (taken as blocked,
+// its curves on the floor with the other two boxes' edges were missing: 2 of the 201 points
+// below wrong, 1.2e-4). Checked at 201 points on a floor segment across two of them, and at
+// 4000 random points.
+TEST(ExactClass, CornerOnEdgeCoplanar) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/corner_on_edge_coplanar.gltf");
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  const Vec3 a{-2.45, 0, 1.0}, b{-2.45, 0, 1.9};
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
+  expect_exact_across_and_random(scene, graph, across);
+}

@@ -1031,6 +1031,46 @@ def scene_eee_across_merged_face():
     return crowd_boxes_scene("eee_across_merged_face", frames)
 
 
+def scene_corner_on_edge_coplanar():
+    """Four rotated boxes of a random crowd; one box's corner lies on another's edge, two of their faces coplanar (the smaller shares part of the larger's face), and the EV surfaces of that corner with two other boxes' edges bound shadows on the floor.
+
+    Tests: an EV fan from the light through a vertex that lies on another
+    solid's edge (ev_fan_cast.cpp): its lines touch that solid's faces at
+    the vertex, which is no block, so the EV curves of the corner with the
+    other boxes' edges are cast.  Taken as blocked, those curves were
+    missing and the regions beside them mixed two structures.  The boxes
+    are boxes 15, 16, 45 and 56 of renderer/random_crowd.cpp's crowd of 80
+    (seed 6; 16 is 15's partner sharing part of its face x = 0, so 16's
+    corner (0, h, d2) lies on 15's edge x = 0, y = h), each the local box
+    [x0, x1] x [y0, y1] x [z0, z1] placed by its frame as a node matrix
+    (rotation columns, origin), over the crowd's 6 x 6 m floor and 1.6 m
+    square light at y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-1.7456216812133789, 1.2357737541198732, 0.81236505508422852),
+         (-0.55502532887108047, 0.26809176103285942, -0.78744758046351837),
+         (0.8263504142176501, 0.069188659135322461, -0.55888990183163501),
+         (-0.095351335773900314, -0.96090568585754388, -0.25993919606857363),
+         (0, 0.13551015853881837, 0, 0.12481243610382081, 0, 0.49562165737152097)),
+        ((-1.7456216812133789, 1.2357737541198732, 0.81236505508422852),
+         (-0.55502532887108047, 0.26809176103285942, -0.78744758046351837),
+         (0.8263504142176501, 0.069188659135322461, -0.55888990183163501),
+         (-0.095351335773900314, -0.96090568585754388, -0.25993919606857363),
+         (-0.17179951667785645, 0, 0, 0.12481243610382081, 0, 0.15805530548095703)),
+        ((-1.8529834747314453, 0.47706489562988286, 0.32608270645141602),
+         (0.74467816082282778, -0.24176448951475005, 0.62209675164173861),
+         (-0.1089505814028387, 0.87555000396288341, 0.47068244217580313),
+         (-0.6584711137214101, -0.41828473815125877, 0.62566258496430704),
+         (0, 0.31297388076782229, 0, 0.40320389270782475, 0, 0.15922558307647705)),
+        ((-1.896277904510498, 0.15136146545410156, 1.0342128276824951),
+         (-0.42417240264135964, -0.88267750879091755, 0.20238129437306213),
+         (-0.075759411471152005, -0.18811069180558482, -0.9792215679824301),
+         (0.90240693947409389, -0.4306910529638201, 0.012920235520880619),
+         (-0.10643570423126221, 0, -0.31860294342041018, 0, -0.46646482944488532, 0)),
+    ]
+    return crowd_boxes_scene("corner_on_edge_coplanar", frames)
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1382,6 +1422,7 @@ SCENES = [
     ("hard/face_edge_on_corner.gltf", scene_face_edge_on_corner, "gltf"),
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
     ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
+    ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]
