@@ -211,3 +211,20 @@ TEST(ExactClass, CornerOnEdgeCoplanar) {
   for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
   expect_exact_across_and_random(scene, graph, across);
 }
+
+// hard/contact_sliver.gltf: three rotated boxes of a random crowd (16 boxes, seed 13), two of
+// which share exactly one corner, their coplanar faces touching only there. Across the curve
+// where one of those faces turns edge-on at the corner, a piece of the light opens between
+// the two boxes' edges at the corner and the light's edge, bounded by generators that no
+// crossed curve involves: the oracle gives the regions there (Context::opens_contact_sliver,
+// backprojection_traversal.cpp). Derived instead, the floor regions beyond lacked the piece:
+// all 201 points of a floor segment through them wrong (up to 1.8e-3) and 2 of the 4000
+// random points (4.8e-3). Checked at those points.
+TEST(ExactClass, ContactSliver) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/contact_sliver.gltf");
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  const Vec3 a{2.7780182361602783, 0, -0.39225304126739502}, b{2.986608624458313, 0, -0.50256764888763428};
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
+  expect_exact_across_and_random(scene, graph, across);
+}

@@ -1071,6 +1071,44 @@ def scene_corner_on_edge_coplanar():
     return crowd_boxes_scene("corner_on_edge_coplanar", frames)
 
 
+def scene_contact_sliver():
+    """Three rotated boxes of a random crowd; two share exactly one corner, their coplanar faces touching only there, and across that plane a sliver of the light opens between the two boxes' edges, closed by the light's edge.
+
+    Tests: the traversal across a curve where a face turns edge-on at a
+    vertex it shares with a coplanar face of another solid
+    (Context::opens_contact_sliver, backprojection_traversal.cpp): the new
+    piece of the light is bounded by edges no crossed curve involves, so
+    no candidate holds it and the oracle gives the region's structure.
+    Derived instead, floor regions beyond miss the piece (L1 S20 S42, two
+    edges at the shared corner and the light's edge) and their light is up
+    to 0.6% low; with the two boxes alone the walk happens to derive them
+    right.  The boxes are boxes 0, 7 and 8 of
+    renderer/random_crowd.cpp's crowd of 16 (seed 13; 8 is 7's partner
+    sharing its corner 0), each the local box [x0, x1] x [y0, y1] x
+    [z0, z1] placed by its frame as a node matrix (rotation columns,
+    origin), over the crowd's 6 x 6 m floor and 1.6 m square light at
+    y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((0.83969688415527344, 1.2621581077575685, -0.38260126113891602),
+         (0.85734650122787504, 0.512117048246712, 0.051895141655034532),
+         (-0.51473756934403425, 0.85326591552092967, 0.083561427201940514),
+         (-0.0014871241094310955, -0.098353476325468286, 0.99515043192302277),
+         (0, 0.24078779220581056, 0, 0.11765344142913819, 0, 0.44719884395599363)),
+        ((1.5736417770385742, 1.4272272109985353, -0.17944860458374023),
+         (0.095895914237007968, 0.97350905508067365, 0.20756708146664876),
+         (-0.99497604714309584, 0.087725421688168562, 0.048238117719633183),
+         (0.02875133464986622, -0.21115011263451175, 0.97703070099679279),
+         (0, 0.30821681022644043, 0, 0.27751026153564451, 0, 0.26451947689056399)),
+        ((1.5736417770385742, 1.4272272109985353, -0.17944860458374023),
+         (0.095895914237007968, 0.97350905508067365, 0.20756708146664876),
+         (-0.99497604714309584, 0.087725421688168562, 0.048238117719633183),
+         (0.02875133464986622, -0.21115011263451175, 0.97703070099679279),
+         (-0.42550556659698491, 0, -0.46447646617889404, 0, -0.26181674003601074, 0)),
+    ]
+    return crowd_boxes_scene("contact_sliver", frames)
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1423,6 +1461,7 @@ SCENES = [
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
     ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
     ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
+    ("hard/contact_sliver.gltf", scene_contact_sliver, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]
