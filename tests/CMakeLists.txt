@@ -62,7 +62,10 @@ penumbra_test(test_sweep SLOW
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/6=40
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/7=40
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/8=40)
-penumbra_test(test_traversal SLOW Traversal.SkewBars=600 Traversal.RandomBoxes40=240)
+# CommittedScenesEqualBruteForce: the oracle at every region of every committed scene, 13 CPU
+# s (36–60 s wall at load 12) since the crowd-extracted hard scenes (~3000 regions).
+penumbra_test(test_traversal SLOW Traversal.SkewBars=600 Traversal.RandomBoxes40=240
+              Traversal.CommittedScenesEqualBruteForce=240)
 target_include_directories(test_traversal PRIVATE ${PROJECT_SOURCE_DIR}/radiosity/src)  # its internals
 penumbra_test(test_discontinuity_mesh SLOW DiscontinuityMesh.CurvesAreCoveredByElementEdges=240
               DiscontinuityMesh.ElementsArePositiveAndCounterClockwise=240

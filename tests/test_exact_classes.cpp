@@ -141,6 +141,18 @@ static int face_holding(const Scene& scene, Vec3 a, Vec3 b) {
   return face;
 }
 
+// The scene under scenes/, checked at 201 points on the segment a → b (on `face`, or on the
+// face whose plane holds the segment) and at 4000 random points.
+static void expect_exact_on_segment(const char* path, Vec3 a, Vec3 b, int face = -1) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + path);
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  if (face < 0) face = face_holding(scene, a, b);
+  ASSERT_GE(face, 0);
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
+  expect_exact_across_and_random(scene, graph, across);
+}
+
 // hard/face_edge_on_hole.gltf: four rotated boxes of a random crowd (40 boxes, seed 5) leave
 // a small hole of light on the floor; across the plane of one box's face the hole's side
 // passes from one of that face's edges to the opposite, parallel one. The D1 plane of the
@@ -150,12 +162,8 @@ static int face_holding(const Scene& scene, Vec3 a, Vec3 b) {
 // solid across a face crossing (backprojection_traversal.cpp). Checked at 201 points on a
 // floor segment across the face's plane, through the hole, and at 4000 random points.
 TEST(ExactClass, FaceEdgeOnHole) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_hole.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  std::vector<CheckPoint> across;
-  const Vec3 a{1.8894338064684959, 0, -0.12245773776063773}, b{1.8302868604660034, 0, -0.23607337474822998};
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/face_edge_on_hole.gltf", {1.8894338064684959, 0, -0.12245773776063773},
+                         {1.8302868604660034, 0, -0.23607337474822998}, 0);
 }
 
 // hard/face_edge_on_corner.gltf: four rotated boxes of a random crowd (160 boxes, seed 1).
@@ -165,15 +173,9 @@ TEST(ExactClass, FaceEdgeOnHole) {
 // (ev_degenerate_families.cpp, scene_point_face) bound where. Checked at 201 points on a
 // segment across that plane on box 141's side face, and at 4000 random points.
 TEST(ExactClass, FaceEdgeOnCorner) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_corner.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  const Vec3 a{1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
-      b{1.8506875820751665, 0.5562479752037357, 0.98548007574671392};
-  const int face = face_holding(scene, a, b);  // box 141's side
-  ASSERT_GE(face, 0);
-  std::vector<CheckPoint> across;
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/face_edge_on_corner.gltf",  // on box 141's side
+                         {1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
+                         {1.8506875820751665, 0.5562479752037357, 0.98548007574671392});
 }
 
 // hard/eee_across_merged_face.gltf: five rotated boxes of a random crowd (40 boxes, seed 15).
@@ -184,15 +186,8 @@ TEST(ExactClass, FaceEdgeOnCorner) {
 // pixel and the regions on its two sides are one. Checked at 201 points on a segment across
 // the curve where it crosses the diagonal, and at 4000 random points.
 TEST(ExactClass, EeeAcrossMergedFace) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/eee_across_merged_face.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  const Vec3 a{-0.3922467377528708, 1.2567639373873383, 0.7960721806379728},
-      b{-0.3615841622471292, 1.2565914026126617, 0.8217582993620273};
-  const int face = face_holding(scene, a, b);
-  ASSERT_GE(face, 0);
-  std::vector<CheckPoint> across;
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/eee_across_merged_face.gltf", {-0.3922467377528708, 1.2567639373873383, 0.7960721806379728},
+                         {-0.3615841622471292, 1.2565914026126617, 0.8217582993620273});
 }
 
 // hard/corner_on_edge_coplanar.gltf: four rotated boxes of a random crowd (80 boxes, seed 6).
@@ -204,12 +199,7 @@ TEST(ExactClass, EeeAcrossMergedFace) {
 // below wrong, 1.2e-4). Checked at 201 points on a floor segment across two of them, and at
 // 4000 random points.
 TEST(ExactClass, CornerOnEdgeCoplanar) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/corner_on_edge_coplanar.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  const Vec3 a{-2.45, 0, 1.0}, b{-2.45, 0, 1.9};
-  std::vector<CheckPoint> across;
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/corner_on_edge_coplanar.gltf", {-2.45, 0, 1.0}, {-2.45, 0, 1.9}, 0);
 }
 
 // hard/contact_sliver.gltf: three rotated boxes of a random crowd (16 boxes, seed 13), two of
@@ -221,10 +211,6 @@ TEST(ExactClass, CornerOnEdgeCoplanar) {
 // all 201 points of a floor segment through them wrong (up to 1.8e-3) and 2 of the 4000
 // random points (4.8e-3). Checked at those points.
 TEST(ExactClass, ContactSliver) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/contact_sliver.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  const Vec3 a{2.7780182361602783, 0, -0.39225304126739502}, b{2.986608624458313, 0, -0.50256764888763428};
-  std::vector<CheckPoint> across;
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/contact_sliver.gltf", {2.7780182361602783, 0, -0.39225304126739502},
+                         {2.986608624458313, 0, -0.50256764888763428}, 0);
 }
