@@ -128,6 +128,31 @@ static void expect_exact_across_and_random(const Scene& scene, const AspectIrrad
                         << ", brute force " << r.worst_bruteforce;
 }
 
+// The face holding both ends of a segment: the only one whose plane does (-1: none).
+static int face_holding(const Scene& scene, Vec3 a, Vec3 b) {
+  int face = -1;
+  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+    const Face& F = scene.mesh.faces[f];
+    if (std::fabs(dot(F.normal, a) - F.offset) < 1e-7 && std::fabs(dot(F.normal, b) - F.offset) < 1e-7) {
+      EXPECT_EQ(face, -1);
+      face = f;
+    }
+  }
+  return face;
+}
+
+// The scene under scenes/, checked at 201 points on the segment a → b (on `face`, or on the
+// face whose plane holds the segment) and at 4000 random points.
+static void expect_exact_on_segment(const char* path, Vec3 a, Vec3 b, int face = -1) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + path);
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  if (face < 0) face = face_holding(scene, a, b);
+  ASSERT_GE(face, 0);
+  std::vector<CheckPoint> across;
+  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
+  expect_exact_across_and_random(scene, graph, across);
+}
+
 // hard/face_edge_on_hole.gltf: four rotated boxes of a random crowd (40 boxes, seed 5) leave
 // a small hole of light on the floor; across the plane of one box's face the hole's side
 // passes from one of that face's edges to the opposite, parallel one. The D1 plane of the
@@ -137,12 +162,8 @@ static void expect_exact_across_and_random(const Scene& scene, const AspectIrrad
 // solid across a face crossing (backprojection_traversal.cpp). Checked at 201 points on a
 // floor segment across the face's plane, through the hole, and at 4000 random points.
 TEST(ExactClass, FaceEdgeOnHole) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_hole.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  std::vector<CheckPoint> across;
-  const Vec3 a{1.8894338064684959, 0, -0.12245773776063773}, b{1.8302868604660034, 0, -0.23607337474822998};
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), 0});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/face_edge_on_hole.gltf", {1.8894338064684959, 0, -0.12245773776063773},
+                         {1.8302868604660034, 0, -0.23607337474822998}, 0);
 }
 
 // hard/face_edge_on_corner.gltf: four rotated boxes of a random crowd (160 boxes, seed 1).
@@ -152,20 +173,44 @@ TEST(ExactClass, FaceEdgeOnHole) {
 // (ev_degenerate_families.cpp, scene_point_face) bound where. Checked at 201 points on a
 // segment across that plane on box 141's side face, and at 4000 random points.
 TEST(ExactClass, FaceEdgeOnCorner) {
-  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_corner.gltf");
-  const AspectIrradiance graph(scene.mesh, scene.lights);
-  const Vec3 a{1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
-      b{1.8506875820751665, 0.5562479752037357, 0.98548007574671392};
-  int face = -1;  // the face holding the segment (box 141's side): the only one whose plane does
-  for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
-    const Face& F = scene.mesh.faces[f];
-    if (std::fabs(dot(F.normal, a) - F.offset) < 1e-7 && std::fabs(dot(F.normal, b) - F.offset) < 1e-7) {
-      ASSERT_EQ(face, -1);
-      face = f;
-    }
-  }
-  ASSERT_GE(face, 0);
-  std::vector<CheckPoint> across;
-  for (int i = 0; i <= 200; ++i) across.push_back({a + (i / 200.0) * (b - a), face});
-  expect_exact_across_and_random(scene, graph, across);
+  expect_exact_on_segment("hard/face_edge_on_corner.gltf",  // on box 141's side
+                         {1.8547927460686056, 0.55155404488191273, 0.98316810187765569},
+                         {1.8506875820751665, 0.5562479752037357, 0.98548007574671392});
+}
+
+// hard/eee_across_merged_face.gltf: five rotated boxes of a random crowd (40 boxes, seed 15).
+// Two boxes sharing a whole face have coplanar tops, merged into one face that goes by its
+// triangles, one of whose diagonals is the boxes' shared edge. The EEE curve of light edge 1
+// and two other boxes' edges crosses that diagonal; a line through it must land on the face
+// (eee_caster.cpp: the diagonal is no border), else the curve has a hole wider than the snap
+// pixel and the regions on its two sides are one. Checked at 201 points on a segment across
+// the curve where it crosses the diagonal, and at 4000 random points.
+TEST(ExactClass, EeeAcrossMergedFace) {
+  expect_exact_on_segment("hard/eee_across_merged_face.gltf", {-0.3922467377528708, 1.2567639373873383, 0.7960721806379728},
+                         {-0.3615841622471292, 1.2565914026126617, 0.8217582993620273});
+}
+
+// hard/corner_on_edge_coplanar.gltf: four rotated boxes of a random crowd (80 boxes, seed 6).
+// A box's corner lies on another box's edge, and the two boxes' faces there are coplanar
+// (the smaller shares part of the larger's face). The lines from the light through that
+// corner to other boxes' edges touch the larger box's faces at the corner only: no block
+// (ev_fan_cast.cpp), so the corner's EV curves with those edges are cast (taken as blocked,
+// its curves on the floor with the other two boxes' edges were missing: 2 of the 201 points
+// below wrong, 1.2e-4). Checked at 201 points on a floor segment across two of them, and at
+// 4000 random points.
+TEST(ExactClass, CornerOnEdgeCoplanar) {
+  expect_exact_on_segment("hard/corner_on_edge_coplanar.gltf", {-2.45, 0, 1.0}, {-2.45, 0, 1.9}, 0);
+}
+
+// hard/contact_sliver.gltf: three rotated boxes of a random crowd (16 boxes, seed 13), two of
+// which share exactly one corner, their coplanar faces touching only there. Across the curve
+// where one of those faces turns edge-on at the corner, a piece of the light opens between
+// the two boxes' edges at the corner and the light's edge, bounded by generators that no
+// crossed curve involves: the oracle gives the regions there (Context::opens_contact_sliver,
+// backprojection_traversal.cpp). Derived instead, the floor regions beyond lacked the piece:
+// all 201 points of a floor segment through them wrong (up to 1.8e-3) and 2 of the 4000
+// random points (4.8e-3). Checked at those points.
+TEST(ExactClass, ContactSliver) {
+  expect_exact_on_segment("hard/contact_sliver.gltf", {2.7780182361602783, 0, -0.39225304126739502},
+                         {2.986608624458313, 0, -0.50256764888763428}, 0);
 }

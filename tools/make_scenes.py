@@ -986,6 +986,129 @@ def scene_face_edge_on_corner():
     return crowd_boxes_scene("face_edge_on_corner", frames)
 
 
+def scene_eee_across_merged_face():
+    """Five rotated boxes of a random crowd; an EEE curve of a light edge and two other boxes' edges crosses the top of two boxes that share a whole face, whose coplanar tops merge into one face split by their shared edge.
+
+    Tests: the EEE caster's landing test across the edge inside the merged
+    face (the two boxes' shared edge, a diagonal of the face's triangles,
+    eee_caster.cpp): taken as the face's border, a line through it landed
+    in neither triangle, the curve of <light edge 1, E172, E229> had a
+    2.6e-8 hole there (the snap band is 1.7e-8), and the regions on its
+    two sides were one, with the structure of one side.  The boxes are
+    boxes 11, 12, 14, 19 and 20 of renderer/random_crowd.cpp's crowd of 40
+    (seed 15; 11 and 12 share their faces x = 0, 19 and 20 likewise), each
+    the local box [x0, x1] x [y0, y1] x [z0, z1] placed by its frame as a
+    node matrix (rotation columns, origin), over the crowd's 6 x 6 m floor
+    and 1.6 m square light at y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-0.39668560028076172, 0.98511323928833017, 0.66924023628234863),
+         (0.99605550608458959, -0.029465440633671371, -0.083697172036071757),
+         (0.027378757871034661, 0.99928770457515592, -0.025970889517979399),
+         (0.084402798626653744, 0.023576922894632001, 0.99615274746938742),
+         (0, 0.32203791141510008, 0, 0.26828479766845703, 0, 0.32194714546203618)),
+        ((-0.39668560028076172, 0.98511323928833017, 0.66924023628234863),
+         (0.99605550608458959, -0.029465440633671371, -0.083697172036071757),
+         (0.027378757871034661, 0.99928770457515592, -0.025970889517979399),
+         (0.084402798626653744, 0.023576922894632001, 0.99615274746938742),
+         (-0.37337808609008794, 0, 0, 0.26828479766845703, 0, 0.32194714546203618)),
+        ((0.26967644691467285, 1.4204966545104982, 0.33399128913879395),
+         (-0.11095182378892968, 0.86256757379773685, -0.49362624872528438),
+         (-0.57488009032244436, 0.34945700090960974, 0.7398599098924874),
+         (0.81068031587597378, 0.36586470880360555, 0.45710003314732384),
+         (0, 0.31940205097198487, 0, 0.30361256599426267, 0, 0.3226138830184937)),
+        ((-0.23305940628051758, 1.3776883125305177, 0.22267580032348633),
+         (0.97913315855987493, 0.13923798892526607, -0.14802378271281413),
+         (-0.098713260984330739, 0.96255711927226806, 0.25246679830051333),
+         (0.17763431513759476, -0.23258670335666257, 0.95621622842706322),
+         (0, 0.22453501224517824, 0, 0.27893285751342778, 0, 0.3378120422363281)),
+        ((-0.23305940628051758, 1.3776883125305177, 0.22267580032348633),
+         (0.97913315855987493, 0.13923798892526607, -0.14802378271281413),
+         (-0.098713260984330739, 0.96255711927226806, 0.25246679830051333),
+         (0.17763431513759476, -0.23258670335666257, 0.95621622842706322),
+         (-0.14459731578826907, 0, 0, 0.27893285751342778, 0, 0.3378120422363281)),
+    ]
+    return crowd_boxes_scene("eee_across_merged_face", frames)
+
+
+def scene_corner_on_edge_coplanar():
+    """Four rotated boxes of a random crowd; one box's corner lies on another's edge, two of their faces coplanar (the smaller shares part of the larger's face), and the EV surfaces of that corner with two other boxes' edges bound shadows on the floor.
+
+    Tests: an EV fan from the light through a vertex that lies on another
+    solid's edge (ev_fan_cast.cpp): its lines touch that solid's faces at
+    the vertex, which is no block, so the EV curves of the corner with the
+    other boxes' edges are cast.  Taken as blocked, those curves were
+    missing and the regions beside them mixed two structures.  The boxes
+    are boxes 15, 16, 45 and 56 of renderer/random_crowd.cpp's crowd of 80
+    (seed 6; 16 is 15's partner sharing part of its face x = 0, so 16's
+    corner (0, h, d2) lies on 15's edge x = 0, y = h), each the local box
+    [x0, x1] x [y0, y1] x [z0, z1] placed by its frame as a node matrix
+    (rotation columns, origin), over the crowd's 6 x 6 m floor and 1.6 m
+    square light at y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-1.7456216812133789, 1.2357737541198732, 0.81236505508422852),
+         (-0.55502532887108047, 0.26809176103285942, -0.78744758046351837),
+         (0.8263504142176501, 0.069188659135322461, -0.55888990183163501),
+         (-0.095351335773900314, -0.96090568585754388, -0.25993919606857363),
+         (0, 0.13551015853881837, 0, 0.12481243610382081, 0, 0.49562165737152097)),
+        ((-1.7456216812133789, 1.2357737541198732, 0.81236505508422852),
+         (-0.55502532887108047, 0.26809176103285942, -0.78744758046351837),
+         (0.8263504142176501, 0.069188659135322461, -0.55888990183163501),
+         (-0.095351335773900314, -0.96090568585754388, -0.25993919606857363),
+         (-0.17179951667785645, 0, 0, 0.12481243610382081, 0, 0.15805530548095703)),
+        ((-1.8529834747314453, 0.47706489562988286, 0.32608270645141602),
+         (0.74467816082282778, -0.24176448951475005, 0.62209675164173861),
+         (-0.1089505814028387, 0.87555000396288341, 0.47068244217580313),
+         (-0.6584711137214101, -0.41828473815125877, 0.62566258496430704),
+         (0, 0.31297388076782229, 0, 0.40320389270782475, 0, 0.15922558307647705)),
+        ((-1.896277904510498, 0.15136146545410156, 1.0342128276824951),
+         (-0.42417240264135964, -0.88267750879091755, 0.20238129437306213),
+         (-0.075759411471152005, -0.18811069180558482, -0.9792215679824301),
+         (0.90240693947409389, -0.4306910529638201, 0.012920235520880619),
+         (-0.10643570423126221, 0, -0.31860294342041018, 0, -0.46646482944488532, 0)),
+    ]
+    return crowd_boxes_scene("corner_on_edge_coplanar", frames)
+
+
+def scene_contact_sliver():
+    """Three rotated boxes of a random crowd; two share exactly one corner, their coplanar faces touching only there, and across that plane a sliver of the light opens between the two boxes' edges, closed by the light's edge.
+
+    Tests: the traversal across a curve where a face turns edge-on at a
+    vertex it shares with a coplanar face of another solid
+    (Context::opens_contact_sliver, backprojection_traversal.cpp): the new
+    piece of the light is bounded by edges no crossed curve involves, so
+    no candidate holds it and the oracle gives the region's structure.
+    Derived instead, floor regions beyond miss the piece (L1 S20 S42, two
+    edges at the shared corner and the light's edge) and their light is up
+    to 0.6% low; with the two boxes alone the walk happens to derive them
+    right.  The boxes are boxes 0, 7 and 8 of
+    renderer/random_crowd.cpp's crowd of 16 (seed 13; 8 is 7's partner
+    sharing its corner 0), each the local box [x0, x1] x [y0, y1] x
+    [z0, z1] placed by its frame as a node matrix (rotation columns,
+    origin), over the crowd's 6 x 6 m floor and 1.6 m square light at
+    y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((0.83969688415527344, 1.2621581077575685, -0.38260126113891602),
+         (0.85734650122787504, 0.512117048246712, 0.051895141655034532),
+         (-0.51473756934403425, 0.85326591552092967, 0.083561427201940514),
+         (-0.0014871241094310955, -0.098353476325468286, 0.99515043192302277),
+         (0, 0.24078779220581056, 0, 0.11765344142913819, 0, 0.44719884395599363)),
+        ((1.5736417770385742, 1.4272272109985353, -0.17944860458374023),
+         (0.095895914237007968, 0.97350905508067365, 0.20756708146664876),
+         (-0.99497604714309584, 0.087725421688168562, 0.048238117719633183),
+         (0.02875133464986622, -0.21115011263451175, 0.97703070099679279),
+         (0, 0.30821681022644043, 0, 0.27751026153564451, 0, 0.26451947689056399)),
+        ((1.5736417770385742, 1.4272272109985353, -0.17944860458374023),
+         (0.095895914237007968, 0.97350905508067365, 0.20756708146664876),
+         (-0.99497604714309584, 0.087725421688168562, 0.048238117719633183),
+         (0.02875133464986622, -0.21115011263451175, 0.97703070099679279),
+         (-0.42550556659698491, 0, -0.46447646617889404, 0, -0.26181674003601074, 0)),
+    ]
+    return crowd_boxes_scene("contact_sliver", frames)
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1336,6 +1459,9 @@ SCENES = [
     ("hard/face_edge_on_hole.gltf", scene_face_edge_on_hole, "gltf"),
     ("hard/face_edge_on_corner.gltf", scene_face_edge_on_corner, "gltf"),
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
+    ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
+    ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
+    ("hard/contact_sliver.gltf", scene_contact_sliver, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
 ]
