@@ -124,6 +124,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                                            "hard/receiver_coplanar_with_light.gltf", "hard/sliver.gltf",
                                            "hard/t_junctions.gltf", "hard/tilted_light.gltf",
                                            "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf",
+                                           "hard/face_edge_on_corner.gltf", "hard/face_edge_on_hole.gltf",
+                                           "hard/partly_shared_edge.gltf",
                                            "open/flap_on_light.gltf", "open/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string s = info.param;
@@ -134,10 +136,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
 
 // (boxes, seed, surfaces the sweep is known to miss): 0 means identical to the reference,
 // curves bit for bit; otherwise a ratchet (no extra surface, at most that many missing).
-// 80 boxes seed 1 misses ⟨LE0, E587, E782⟩, whose one reference curve (2e-8 long) has a
-// critical line starting inside a box (E587 runs through it; B along it is empty) and
-// leaving it exactly through one of the box's edges — the EEE caster counts only proper
-// crossings of face interiors as blocking; the exact Booleans see nothing of σ there.
+// 80 boxes seed 1 guards the EEE caster's rule that a line through a scene edge between
+// σ and the generators, not between that edge's two faces, is blocked: ⟨LE0, E587, E782⟩
+// had one 2e-8-long reference curve on the floor under a box, whose critical line ran
+// inside the box through E587 and out of it exactly through one of its edges (the brute
+// force sees nothing of σ on either side of that curve; the sweep never named it).
 class SweepRandomBoxes : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
 
 TEST_P(SweepRandomBoxes, SameSurfacesAsReference) {
@@ -157,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                          ::testing::Values(std::tuple{10, 1, 0}, std::tuple{10, 2, 0}, std::tuple{10, 3, 0},
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 0}, std::tuple{40, 3, 0},
-                                           std::tuple{80, 1, 1}));
+                                           std::tuple{80, 1, 0}));
 
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).
