@@ -181,6 +181,26 @@ TEST_P(SweepBoxStack, SameSurfacesAsReference) {
 INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
                          ::testing::Values(std::tuple{3, 2, 0}, std::tuple{4, 2, 0}, std::tuple{6, 2, 0}));
 
+// A plane holding three parallel scene edges, each grazed, with solids on both sides
+// (sweep_degenerate_planes.cpp): the corner of the 10 × 10 × 2 box stack, three boxes whose
+// vertical edges lie in the plane x − z = 1/4. Without the rule the sweep misses the D1
+// plane ⟨LE1, E18 ∥ E40⟩ and the EV fans ⟨E18, V28⟩ and ⟨E40, V9⟩ in it. The one surface
+// it still misses is ⟨LE1, E10, E40⟩, a 1e-8-long reference curve where B is the same
+// 1e-10 × the diagonal away on either side (the brute force shows no change across it).
+TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
+  const Scene scene = committed("open/diagonal_box_corners.gltf");
+  const auto& light = scene.lights[0].polygon;
+  const auto ref = surfaces_of(reference_curves(scene.mesh, light));
+  const auto swept = surfaces_of(cast_swept_surfaces(scene.mesh, light, {}));
+  std::vector<std::string> missing, extra;
+  for (const auto& k : ref)
+    if (!swept.count(k)) missing.push_back(describe(k));
+  for (const auto& k : swept)
+    if (!ref.count(k)) extra.push_back(describe(k));
+  EXPECT_TRUE(extra.empty()) << extra.front();
+  for (const std::string& m : missing) EXPECT_EQ(m, "EEE light-edge LE1 E10 E40") << "missed";
+}
+
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
 TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {

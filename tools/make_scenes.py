@@ -986,6 +986,36 @@ def scene_face_edge_on_corner():
     return crowd_boxes_scene("face_edge_on_corner", frames)
 
 
+def scene_diagonal_box_corners():
+    """Three boxes from a box stack's corner whose vertical edges lie in one vertical plane along the grid's diagonal (x - z = 1/4), their solids on both sides of it, under a square light.
+
+    Tests: a plane holding three parallel scene edges, each grazed by the
+    plane, with solids on both sides (sweep_degenerate_planes.cpp).  From a
+    point of one of the edges the three edges' images lie on the plane's
+    trace and the solids cover both sides of it, so no vertex of the
+    backprojection shows where the light's edge crosses the trace, yet the
+    lines in the plane graze all three boxes and reach the light: the D1
+    plane of the lower box's edge x = -2.375 + 1/4, z = -2.375 and the
+    right upper box's edge x = -1.25, z = -1.5, and the EV fans through
+    their ends.  The lower box is [-2.375, -2.125] x [0.375, 0.6875] x
+    [-2.375, -2.125]; the upper boxes [-1.75, -1.5] and [-1.25, -1] in x,
+    [-1.75, -1.5] in z, [1, 1.3125] in y (the 10 x 10 x 2 box stack's
+    corner, heights rounded to sixteenths, every coordinate exact in
+    float32).  Light: 1 m square at y = 3; floor 6 m square.  In open/: the
+    traversal labels 25 of its 125 regions with one collinear generator for
+    another (S38 for S26, edges of two solids on one line).
+    """
+    s = Scene("diagonal_box_corners")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s.obj("lower", box(-2.375, -2.125, 0.375, 0.6875, -2.375, -2.125), white)
+    s.obj("upper_left", box(-1.75, -1.5, 1.0, 1.3125, -1.75, -1.5), white)
+    s.obj("upper_right", box(-1.25, -1.0, 1.0, 1.3125, -1.75, -1.5), white)
+    return s
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1338,6 +1368,7 @@ SCENES = [
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
+    ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).

@@ -8,6 +8,14 @@
 //   ⟨e, v⟩ and D1 pairs among the features of all of them, as face_plane_fans gives them
 //   for one face. Their lines run along the faces, grazing both at the contact, so B has
 //   no area there either.
+// - a plane holding three or more parallel scene edges, each grazed (its solid wholly on
+//   one side of the plane at the edge), with solids on both sides (the vertical planes
+//   along a box stack's diagonals, through one layer's box corners and the other's): from
+//   x on one of them the edges' images lie on one line, the plane's trace, and the
+//   solids on either side cover both sides of it, so no vertex of B(x) shows where σ's
+//   edge or another image crosses that line, yet the lines in the plane graze every
+//   solid and reach σ. The D1 fans of the parallel pairs and the EV fans ⟨e, v⟩ of the
+//   plane's edges and their ends are enumerated there.
 // Lemmas 1 and 2 read nothing there; the fans are enumerated from the configuration itself
 // (the casters decide which exist). Coplanarity is the casters' own: within eps_ (1e-9 of
 // the scene's diagonal) of the plane. An exact orientation test would split planes that
@@ -178,20 +186,17 @@ std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const 
   return out;
 }
 
-void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const {
+bool SweepEnumerator::Impl::plane_chord(Vec3 normal, double offset, Vec3& y0, Vec3& y1) const {
   // Only a plane that reaches σ has fans (as face_plane_fans requires).
-  const Face& F = mesh_.faces[faces[0]];
   bool pos = false, neg = false;
   for (const Vec3& h : L_.hull) {
-    const double d = dot(F.normal, h) - F.offset;
+    const double d = dot(normal, h) - offset;
     pos |= d >= -eps_;
     neg |= d <= eps_;
   }
-  if (!(pos && neg)) return;
-  // The chord of σ's hull in the plane: where its lines can land.
-  Vec3 y0, y1;
+  if (!(pos && neg)) return false;
   bool any = false;
-  const Vec3 trace = cross(F.normal, L_.normal);
+  const Vec3 trace = cross(normal, L_.normal);
   auto take = [&](Vec3 y) {
     if (!any) { y0 = y1 = y; any = true; return; }
     if (dot(y - y0, trace) < 0) y0 = y;
@@ -200,11 +205,17 @@ void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, Sur
   const size_t nh = L_.hull.size();
   for (size_t k = 0; k < nh; ++k) {
     const Vec3 h0 = L_.hull[k], h1 = L_.hull[(k + 1) % nh];
-    const double d0 = dot(F.normal, h0) - F.offset, d1 = dot(F.normal, h1) - F.offset;
+    const double d0 = dot(normal, h0) - offset, d1 = dot(normal, h1) - offset;
     if (std::fabs(d0) <= eps_) take(h0);
     else if (std::fabs(d1) > eps_ && (d0 < 0) != (d1 < 0)) take(h0 + (d0 / (d0 - d1)) * (h1 - h0));
   }
-  if (!any) return;
+  return any;
+}
+
+void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const {
+  const Face& F = mesh_.faces[faces[0]];
+  Vec3 y0, y1;  // the chord of σ's hull in the plane: where its lines can land
+  if (!plane_chord(F.normal, F.offset, y0, y1)) return;
   std::vector<int> verts, edges;
   for (int f : faces)
     for (const auto& loop : mesh_.faces[f].loops)
@@ -221,6 +232,172 @@ void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, Sur
   unique(verts);
   unique(edges);
   plane_fans(edges, verts, y0, y1, found);
+}
+
+std::vector<std::vector<int>> SweepEnumerator::Impl::parallel_edge_planes() const {
+  // Edges that can be grazed (generating, between two faces), by direction class: the
+  // unit direction with its largest component positive, rounded (as shared_face_planes
+  // buckets planes).
+  std::map<std::tuple<long long, long long, long long>, std::vector<int>> classes;
+  for (int e = 0; e < int(mesh_.edges.size()); ++e) {
+    if (!generating_edge(e) || edge_inward_[e].size() != 2) continue;
+    Vec3 u = normalize(mesh_.vertices[mesh_.edges[e].v1] - mesh_.vertices[mesh_.edges[e].v0]);
+    const double big = std::fabs(u.x) >= std::fabs(u.y) && std::fabs(u.x) >= std::fabs(u.z) ? u.x
+                       : std::fabs(u.y) >= std::fabs(u.z)                                  ? u.y
+                                                                                           : u.z;
+    if (big < 0) u = -1.0 * u;
+    classes[{std::llround(u.x * 1e6), std::llround(u.y * 1e6), std::llround(u.z * 1e6)}].push_back(e);
+  }
+  std::vector<std::vector<int>> out;
+  const double close = 1e-7;  // radians: edges within eps_ of one plane (and ≥ 0.01 diagonal apart) differ less
+  for (const auto& [key, edges] : classes) {
+    if (edges.size() < 3) continue;
+    const Vec3 u = normalize(mesh_.vertices[mesh_.edges[edges[0]].v1] - mesh_.vertices[mesh_.edges[edges[0]].v0]);
+    const Vec3 w0 = normalize(std::fabs(u.x) < 0.9 ? cross(u, Vec3{1, 0, 0}) : cross(u, Vec3{0, 1, 0}));
+    const Vec3 w1 = normalize(cross(u, w0));
+    // Each edge's line as a point of the plane perpendicular to u; three edges in one
+    // plane are three collinear points. About each point i, the others by angle (modulo π):
+    // a run of equal angles is a line through i.
+    std::vector<Vec2> pts;
+    for (int e : edges) {
+      const Vec3 p = mesh_.vertices[mesh_.edges[e].v0];
+      pts.push_back({dot(p, w0), dot(p, w1)});
+    }
+    struct Item {
+      double angle;
+      int k;
+    };
+    for (size_t i = 0; i < edges.size(); ++i) {
+      std::vector<Item> items;
+      for (size_t j = 0; j < edges.size(); ++j) {
+        const Vec2 d{pts[j].x - pts[i].x, pts[j].y - pts[i].y};
+        if (!(std::hypot(d.x, d.y) > eps_)) continue;  // on i's line (i itself)
+        double angle = std::atan2(d.y, d.x);
+        if (angle < 0) angle += M_PI;
+        if (angle >= M_PI - close) angle -= M_PI;
+        items.push_back({angle, int(j)});
+      }
+      std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.angle < y.angle; });
+      size_t a = 0;
+      while (a < items.size()) {
+        size_t b = a + 1;
+        while (b < items.size() && items[b].angle - items[b - 1].angle <= close) ++b;
+        std::vector<int> run;
+        for (size_t k = a; k < b; ++k) run.push_back(items[k].k);
+        a = b;
+        while (run.size() >= 2) {
+          // The plane of i and run[0]; the run's edges within eps_ of it at both ends.
+          const Vec3 P = mesh_.vertices[mesh_.edges[edges[i]].v0];
+          const Vec3 m = normalize(cross(u, mesh_.vertices[mesh_.edges[edges[run[0]]].v0] - P));
+          std::vector<int> plane{int(i)}, rest;
+          for (int k : run) {
+            const Edge& E = mesh_.edges[edges[k]];
+            const bool on = std::fabs(dot(m, mesh_.vertices[E.v0] - P)) <= eps_ &&
+                            std::fabs(dot(m, mesh_.vertices[E.v1] - P)) <= eps_;
+            (on ? plane : rest).push_back(k);
+          }
+          run = std::move(rest);
+          // Each plane once: from its first edge.
+          if (plane.size() < 3 || *std::min_element(plane.begin(), plane.end()) != int(i)) continue;
+          // Grazed edges: both faces' inward directions on one side of the plane (or one
+          // face in it); the side is the solid's. Both sides must be taken.
+          std::vector<int> grazed;
+          std::vector<Vec2> lines;  // the distinct lines among them (collinear edges are one)
+          bool plus = false, minus = false;
+          for (int k : plane) {
+            const int e = edges[k];
+            const auto& in = edge_inward_[e];
+            const double s0 = dot(m, in[0]), s1 = dot(m, in[1]);
+            const double tol = 1e-9 * std::max(length(in[0]), length(in[1]));
+            const double a0 = std::fabs(s0) <= tol ? 0 : s0, a1 = std::fabs(s1) <= tol ? 0 : s1;
+            if (a0 * a1 < 0 || (a0 == 0 && a1 == 0)) continue;  // through its solid, or a sheet
+            grazed.push_back(e);
+            (a0 + a1 > 0 ? plus : minus) = true;
+            if (std::none_of(lines.begin(), lines.end(), [&](Vec2 q) {
+                  return std::hypot(q.x - pts[k].x, q.y - pts[k].y) <= eps_;
+                }))
+              lines.push_back(pts[k]);
+          }
+          // Two lines (each holding one edge or a row of collinear ones) are the plain D1
+          // plane, which the walks find; only three lines can cover both sides at once.
+          if (lines.size() >= 3 && plus && minus) {
+            std::sort(grazed.begin(), grazed.end());
+            out.push_back(std::move(grazed));
+          }
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void SweepEnumerator::Impl::parallel_edge_plane_fans(const std::vector<int>& edges, SurfaceEnumeration& found) const {
+  const Edge& E0 = mesh_.edges[edges[0]];
+  const Vec3 P = mesh_.vertices[E0.v0];
+  const Vec3 u = mesh_.vertices[E0.v1] - P;
+  Vec3 m{};
+  for (size_t k = 1; k < edges.size() && !(length(m) > 0); ++k) m = cross(u, mesh_.vertices[mesh_.edges[edges[k]].v0] - P);
+  m = normalize(m);
+  Vec3 y0, y1;
+  if (!plane_chord(m, dot(m, P), y0, y1)) return;
+  // Each edge's side: where its solid lies (both inward directions, or the one not in the
+  // plane). ⟨e, v⟩ for every edge and end in the plane (cheap: one fan each); D1 planes
+  // only for pairs on opposite sides, between whose images the hidden sliver opens (each
+  // D1 plane is fanned from every scene edge piercing it, so naming every pair would cost
+  // several times the rest of the enumeration: on the 10 × 10 × 2 box stack, the hidden
+  // D1 planes are all of opposite pairs, the same-side ones are found by the walks).
+  std::vector<int> side(edges.size());
+  for (size_t k = 0; k < edges.size(); ++k) {
+    const auto& in = edge_inward_[edges[k]];
+    side[k] = dot(m, in[0]) + dot(m, in[1]) > 0 ? 1 : -1;
+  }
+  std::vector<int> verts;
+  for (int e : edges) {
+    verts.push_back(mesh_.edges[e].v0);
+    verts.push_back(mesh_.edges[e].v1);
+  }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  for (int e : edges) {
+    if (!generating_edge(e)) continue;
+    for (int v : verts)
+      if (v != mesh_.edges[e].v0 && v != mesh_.edges[e].v1 && fan_lands_on(e, v, y0, y1))
+        found.scene_edge_vertex.push_back({e, v});
+  }
+  const Vec3 chord = y1 - y0;
+  const double cc = dot(chord, chord);
+  const double slack = 1e-9;
+  for (size_t i = 0; i < edges.size(); ++i)
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      if (side[i] == side[j]) continue;
+      const int e = edges[i], f = edges[j];
+      // The D1 fan's lines cross both edges and reach σ on the chord. A line through
+      // p ∈ e and q ∈ f lands beyond the nearer of the two, along the chord in the
+      // direction from the farther to the nearer; for each direction its landings run from
+      // the most extreme of the four lines through the edges' ends (a projective map in
+      // each end, monotone away from where p and q are level) out to infinity.
+      const Edge &E = mesh_.edges[e], &F = mesh_.edges[f];
+      bool lands = false;
+      for (int pv : {E.v0, E.v1})
+        for (int qv : {F.v0, F.v1}) {
+          const Vec3 p = mesh_.vertices[pv], q = mesh_.vertices[qv];
+          const double hp = L_.height(p), hq = L_.height(q);
+          if (!(std::fabs(hp - hq) > eps_)) continue;
+          const Vec3 near = hp < hq ? p : q, far = hp < hq ? q : p;
+          const double hn = std::min(hp, hq), hf = std::max(hp, hq);
+          const double s = dot(far + (hf / (hf - hn)) * (near - far) - y0, chord) / cc;
+          const double dir = dot(near - far, chord);
+          // Landings from s on in direction dir: they meet [0, 1] unless s lies beyond it.
+          if (dir > 0 ? s <= 1 + slack : dir < 0 ? s >= -slack : (s >= -slack && s <= 1 + slack)) lands = true;
+        }
+      // Level ends only (both edges at one height): lines nearly level land anywhere.
+      bool level = true;
+      for (int pv : {E.v0, E.v1})
+        for (int qv : {F.v0, F.v1})
+          level = level && !(std::fabs(L_.height(mesh_.vertices[pv]) - L_.height(mesh_.vertices[qv])) > eps_);
+      if (lands || level) found.parallel_pairs.push_back({std::min(e, f), std::max(e, f)});
+    }
 }
 
 }  // namespace penumbra

@@ -85,6 +85,8 @@ SurfaceEnumeration SweepEnumerator::Impl::vertices(SweepStats& stats) const {
   tbb::parallel_for(0, int(light_edges_.size()), [&](int g) { light_edge_planes(g, found.local()); });
   const std::vector<std::vector<int>> shared = shared_face_planes();
   tbb::parallel_for(0, int(shared.size()), [&](int i) { shared_plane_fans(shared[i], found.local()); });
+  const std::vector<std::vector<int>> edge_planes = parallel_edge_planes();
+  tbb::parallel_for(0, int(edge_planes.size()), [&](int i) { parallel_edge_plane_fans(edge_planes[i], found.local()); });
   // ⟨g, v⟩ and ⟨s, e⟩ are O(n) candidates (σ has a few features): every one is named, so
   // that those a degenerate B(v) or walk does not show (v on another surface's plane, lines
   // grazing several features at once) are cast too. The caster decides which exist.

@@ -106,6 +106,17 @@ class SweepEnumerator::Impl {
   std::vector<std::vector<int>> shared_face_planes() const;
   // ⟨e, v⟩ and D1 pairs among the features of one such group, where its plane reaches σ.
   void shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const;
+  // Planes holding three or more parallel generating edges (within eps_), each grazed
+  // (both its faces on one side of the plane, or one in it), with solids on both sides:
+  // each as its grazed edges, sorted; the planes sorted.
+  std::vector<std::vector<int>> parallel_edge_planes() const;
+  // Where such a plane reaches σ: ⟨e, v⟩ for its edges and the ends of its edges whose
+  // solids lie on the other side, landing on its chord of σ's hull (fan_lands_on), and
+  // its pairs of edges on opposite sides as D1 planes, where their lines can land there.
+  void parallel_edge_plane_fans(const std::vector<int>& edges, SurfaceEnumeration& found) const;
+  // The chord of σ's hull in the plane {x : normal·x = offset}, its ends by the plane's
+  // trace direction; false where the plane does not reach σ (σ's hull wholly on one side).
+  bool plane_chord(Vec3 normal, double offset, Vec3& y0, Vec3& y1) const;
   // ⟨e, v⟩ for e in `edges` and v in `verts` (not e's ends) whose lines can land on the
   // segment y0 y1 of σ's plane (σ's edge, or the plane's chord of σ's hull), and every
   // parallel pair of `edges` with no common vertex, as D1 planes: the fans of one plane
