@@ -159,12 +159,27 @@ class EeeCaster {
   // convex one unless d runs between its two faces (n₁·d and n₂·d of opposite signs, or
   // one zero: it grazes). Sides that are no scene edge between two faces (a face's
   // triangulation, its clip by σ's plane, a sheet's border) are not decided here.
-  bool passes_into_solid(const Generator& side, Vec3 d) const {
+  // An edge sharing a vertex with one of the triple's edges is not decided either: where
+  // the surface passes from one generator to the next at their common vertex, lines
+  // within eps_ of it pass that close to the next edge too (taken as crossings, they cut
+  // the curves short of the vertex and left 1e-8 gaps between its pieces on cornell).
+  bool passes_into_solid(const Generator& side, Vec3 d, const Triple& T) const {
     if (side.kind != Generator::Kind::scene_edge) return false;
     const Edge& E = mesh_.edges[side.id];
     if (E.faces.size() != 2) return false;
+    for (int g : {T.ea, T.eb, T.ec}) {
+      if (g < 0) continue;
+      const Edge& G = mesh_.edges[g];
+      if (G.v0 == E.v0 || G.v0 == E.v1 || G.v1 == E.v0 || G.v1 == E.v1) return false;
+    }
     if (!convex_[side.id]) return true;
-    return dot(mesh_.faces[E.faces[0]].normal, d) * dot(mesh_.faces[E.faces[1]].normal, d) > 0;
+    // A face the line runs in (|n·d| ≤ 1e-9 |d|, e.g. a face seen edge-on) is grazed,
+    // whatever the sign of its rounding.
+    auto across = [&](int f) {
+      const double s = dot(mesh_.faces[f].normal, d);
+      return std::fabs(s) <= 1e-6 * length(d) ? 0.0 : s;
+    };
+    return across(E.faces[0]) * across(E.faces[1]) > 0;
   }
 
   // The critical line through x(t): its landing point, or invalid.
@@ -208,7 +223,7 @@ class EeeCaster {
         // the edge of two of its faces; the brute force sees nothing of σ on either side
         // of the 2e-8-long curve it gave.) A touch at a corner of the piece (two sides) is
         // left to the faces' interiors.
-        if (borders == 1 && s > s_src + eps_ && s < s_gen - eps_ && passes_into_solid(p.generators[border], d))
+        if (borders == 1 && s > s_src + eps_ && s < s_gen - eps_ && passes_into_solid(p.generators[border], d, T))
           return out;
         continue;
       }
