@@ -56,6 +56,7 @@ penumbra_test(test_aspect_graph SLOW AspectGraph.EveryHardSceneBuildsWithoutNaN=
 penumbra_test(test_eee)
 penumbra_test(test_sweep SLOW
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/9=180
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/10=180
   Scenes/SweepCommitted.SameSurfacesAndCurvesAsReference/skew_bars_gltf=180
   Stacks/SweepBoxStack.SameSurfacesAsReference/2=90
   SweepGraph.RegionsAndIrradiance=60

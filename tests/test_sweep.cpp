@@ -140,7 +140,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
 // σ and the generators, not between that edge's two faces, is blocked: ⟨LE0, E587, E782⟩
 // had one 2e-8-long reference curve on the floor under a box, whose critical line ran
 // inside the box through E587 and out of it exactly through one of its edges (the brute
-// force sees nothing of σ on either side of that curve; the sweep never named it).
+// force sees nothing of σ on either side of that curve; the sweep never named it); seed 2
+// had 8 more such curves.
 class SweepRandomBoxes : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
 
 TEST_P(SweepRandomBoxes, SameSurfacesAsReference) {
@@ -160,7 +161,7 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                          ::testing::Values(std::tuple{10, 1, 0}, std::tuple{10, 2, 0}, std::tuple{10, 3, 0},
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 0}, std::tuple{40, 3, 0},
-                                           std::tuple{80, 1, 0}));
+                                           std::tuple{80, 1, 0}, std::tuple{80, 2, 0}));
 
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).

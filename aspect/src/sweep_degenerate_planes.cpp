@@ -30,6 +30,38 @@
 #include "sweep_enumerator.hpp"
 
 namespace penumbra {
+namespace {
+
+// Points about an axis by their direction (y, x) across it, modulo π (a plane through the
+// axis is two opposite half-planes; the ones just below π moved next to 0 so that a plane
+// at the wrap is one run): the ids in runs of nearly equal angle (consecutive ones within
+// `close`), each sorted by angle.
+struct Angled {
+  double angle;
+  int id;
+};
+Angled half_turn(double y, double x, int id, double close) {
+  double angle = std::atan2(y, x);
+  if (angle < 0) angle += M_PI;
+  if (angle >= M_PI - close) angle -= M_PI;
+  return {angle, id};
+}
+std::vector<std::vector<int>> equal_angle_runs(std::vector<Angled> items, double close) {
+  std::sort(items.begin(), items.end(), [](const Angled& x, const Angled& y) { return x.angle < y.angle; });
+  std::vector<std::vector<int>> runs;
+  size_t i = 0;
+  while (i < items.size()) {
+    size_t j = i + 1;
+    while (j < items.size() && items[j].angle - items[j - 1].angle <= close) ++j;
+    std::vector<int> run;
+    for (size_t k = i; k < j; ++k) run.push_back(items[k].id);
+    runs.push_back(std::move(run));
+    i = j;
+  }
+  return runs;
+}
+
+}  // namespace
 
 void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) const {
   const Vec3 a = light_edges_[g].first, b = light_edges_[g].second;
@@ -40,33 +72,17 @@ void SweepEnumerator::Impl::light_edge_planes(int g, SurfaceEnumeration& found) 
   const Vec3 w0 = normalize(std::fabs(u.x) < 0.9 * ul ? cross(u, Vec3{1, 0, 0}) : cross(u, Vec3{0, 1, 0}));
   const Vec3 w1 = normalize(cross(u, w0));
   const double close = 1e-7;  // radians: vertices within eps_ of one plane (and ≥ 0.01 diagonal off g) differ less
-  struct Item {
-    double angle;
-    int v;
-  };
-  std::vector<Item> items;
+  std::vector<Angled> items;
   for (int v = 0; v < int(mesh_.vertices.size()); ++v) {
     if (vertex_edges_[v].empty()) continue;
     const Vec3 r = mesh_.vertices[v] - a;
     const Vec3 perp = r - (dot(r, u) / (ul * ul)) * u;
     if (!(length(perp) > eps_)) continue;  // on g's line: in every plane through g
-    // A plane through g is two opposite half-planes: angles modulo π, the ones just
-    // below π moved next to 0 so that a plane at the wrap is one run.
-    double angle = std::atan2(dot(perp, w1), dot(perp, w0));
-    if (angle < 0) angle += M_PI;
-    if (angle >= M_PI - close) angle -= M_PI;
-    items.push_back({angle, v});
+    items.push_back(half_turn(dot(perp, w1), dot(perp, w0), v, close));
   }
-  std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.angle < y.angle; });
   // Runs of nearly equal angle, split into planes (within eps_ of the first one's).
   std::vector<char> in_plane(mesh_.vertices.size(), 0);
-  size_t i = 0;
-  while (i < items.size()) {
-    size_t j = i + 1;
-    while (j < items.size() && items[j].angle - items[j - 1].angle <= close) ++j;
-    std::vector<int> run;
-    for (size_t k = i; k < j; ++k) run.push_back(items[k].v);
-    i = j;
+  for (std::vector<int> run : equal_angle_runs(std::move(items), close)) {
     while (run.size() >= 2) {
       const Vec3 m = normalize(cross(u, mesh_.vertices[run[0]] - a));
       std::vector<int> plane{run[0]}, rest;
@@ -263,28 +279,14 @@ std::vector<std::vector<int>> SweepEnumerator::Impl::parallel_edge_planes() cons
       const Vec3 p = mesh_.vertices[mesh_.edges[e].v0];
       pts.push_back({dot(p, w0), dot(p, w1)});
     }
-    struct Item {
-      double angle;
-      int k;
-    };
     for (size_t i = 0; i < edges.size(); ++i) {
-      std::vector<Item> items;
+      std::vector<Angled> items;
       for (size_t j = 0; j < edges.size(); ++j) {
         const Vec2 d{pts[j].x - pts[i].x, pts[j].y - pts[i].y};
         if (!(std::hypot(d.x, d.y) > eps_)) continue;  // on i's line (i itself)
-        double angle = std::atan2(d.y, d.x);
-        if (angle < 0) angle += M_PI;
-        if (angle >= M_PI - close) angle -= M_PI;
-        items.push_back({angle, int(j)});
+        items.push_back(half_turn(d.y, d.x, int(j), close));
       }
-      std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.angle < y.angle; });
-      size_t a = 0;
-      while (a < items.size()) {
-        size_t b = a + 1;
-        while (b < items.size() && items[b].angle - items[b - 1].angle <= close) ++b;
-        std::vector<int> run;
-        for (size_t k = a; k < b; ++k) run.push_back(items[k].k);
-        a = b;
+      for (std::vector<int> run : equal_angle_runs(std::move(items), close)) {
         while (run.size() >= 2) {
           // The plane of i and run[0]; the run's edges within eps_ of it at both ends.
           const Vec3 P = mesh_.vertices[mesh_.edges[edges[i]].v0];
