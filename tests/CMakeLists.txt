@@ -58,6 +58,7 @@ penumbra_test(test_piece_tree)
 target_include_directories(test_piece_tree PRIVATE ${PROJECT_SOURCE_DIR}/aspect/src)  # the casters' private tree
 penumbra_test(test_sweep SLOW
   Boxes/SweepRandomBoxes.SameSurfacesAsReference/9=180
+  Boxes/SweepRandomBoxes.SameSurfacesAsReference/10=180
   Scenes/SweepCommitted.SameSurfacesAndCurvesAsReference/skew_bars_gltf=180
   Stacks/SweepBoxStack.SameSurfacesAsReference/2=90
   SweepGraph.RegionsAndIrradiance=60
