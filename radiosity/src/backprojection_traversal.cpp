@@ -66,6 +66,8 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
   // Crossings where a sliver of σ can open between two solids touching face to face
   // (Context::opens_contact_sliver): the oracle decides the region beyond.
   std::vector<char> opens_contact_sliver(crossings.size(), 0);
+  // Crossings where one curve stands for several events at once (Context::several_events).
+  std::vector<char> several_events(crossings.size(), 0);
   for (size_t k = 0; k < crossings.size(); ++k) {
     adjacent[crossings[k].a].push_back({crossings[k].b, int(k)});
     adjacent[crossings[k].b].push_back({crossings[k].a, int(k)});
@@ -76,6 +78,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
       if (c < 0 || c >= int(curves.size())) continue;
       along_face_crossing[k] |= curves[c].kind == SurfaceKind::face_crossing;
       opens_contact_sliver[k] |= C.opens_contact_sliver(curves[c]);
+      several_events[k] |= C.several_events(curves[c]);
       std::vector<Generator> G{{Kind::horizon, 0}};
       C.generators_of(curves[c], G);
       std::sort(G.begin(), G.end());
@@ -256,8 +259,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
           // visibility decides between them.
           auto crosses_several_events = [&] {
             for (const auto& [nb, k] : sources)
-              for (int c : crossings[k].curves)
-                if (c >= 0 && c < int(curves.size()) && C.several_events(curves[c])) return true;
+              if (several_events[k]) return true;
             return false;
           };
           const bool first_winner = accepted == 1 && crosses_several_events();

@@ -14,6 +14,7 @@
 
 #include "penumbra/aspect/aspect_graph.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
+#include "penumbra/aspect/plane_frame.hpp"
 #include "penumbra/aspect/winding.hpp"
 #include "traversal_cycles.hpp"
 
@@ -184,8 +185,12 @@ struct Context {
       const Feature& ft = c.generators[i];
       if (ft.type == Feature::Type::scene_vertex && ft.id >= 0 && several_fans[ft.id]) return true;
       // A face turning edge-on: the silhouette passes from one chain of its edges to the
-      // other, several generators at once when that chain has several edges.
-      if (ft.type == Feature::Type::scene_face && ft.id >= 0 && face_edges[ft.id].size() > 4) return true;
+      // other, several generators at once when that chain has several edges: always
+      // possible beyond four edges, and for three or four where a chain's seen part has
+      // two (face_trades_several).
+      if (ft.type == Feature::Type::scene_face && ft.id >= 0 && ft.id != L.face &&
+          (face_edges[ft.id].size() > 4 || face_trades_several(ft.id, c)))
+        return true;
       if (ft.type == Feature::Type::scene_edge && ft.id >= 0) edges.push_back(ft.id);
     }
     if (c.kind != SurfaceKind::eee_light_edge && c.kind != SurfaceKind::eee_scene) return false;
@@ -197,6 +202,76 @@ struct Context {
         // Coplanar: the volume they span is a rounding of the edges' lengths.
         if (std::fabs(dot(cross(da, db), w)) <= 1e-12 * length(da) * length(db) * std::max(length(w), diag)) return true;
       }
+    return false;
+  }
+
+  /// Whether face f, edge-on from the points of curve c (which lie in f's plane), can trade
+  /// more than one generator at once there. Seen from a point P of f's plane, f's outline
+  /// splits at its two extreme vertices into a near and a far chain, and crossing the plane
+  /// the silhouette passes from one chain to the other (a box's face: from the edges it
+  /// shares with the faces turned away to those it shares with the faces turned towards
+  /// P). Of each chain only the edges whose lines from P reach σ bound the visible part:
+  /// those over the window from P to σ's chord (σ ∩ f's plane). A chain has two seen edges
+  /// exactly when one of its inner vertices w (not extreme from P) lies in that window;
+  /// then the event replaces one generator by two, or two by two (crowd 80 seed 4: a
+  /// four-sided face's silhouette from S442 to S435 S443), which no single change makes.
+  /// The points P of the plane where that holds for w form the cone at w of the lines from
+  /// the chord through w (beyond w), cut by the double cone where the line Pw separates
+  /// w's neighbours; true when curve c's segment meets it for some w. Half-plane tests
+  /// are relaxed by 1e-9 × diagonal (a curve ending on such a line counts): a face too
+  /// many only costs the two-step search. Faces not convex count as trading several.
+  bool face_trades_several(int f, const Curve& c) const {
+    const Face& F = mesh.faces[f];
+    if (!F.convex || F.loops.size() != 1) return true;
+    const std::vector<int>& loop = F.loops[0];
+    const PlaneFrame fr = PlaneFrame::through(mesh.vertices[loop[0]], F.normal,
+                                              mesh.vertices[loop[1]] - mesh.vertices[loop[0]]);
+    // σ's chord in f's plane (of its hull: a convex σ's chord, a superset otherwise).
+    std::vector<Vec2> chord;
+    for (size_t i = 0; i < L.hull.size(); ++i) {
+      const Vec3 p = L.hull[i], q = L.hull[(i + 1) % L.hull.size()];
+      const double sp = dot(F.normal, p) - F.offset, sq = dot(F.normal, q) - F.offset;
+      if (sp == 0) chord.push_back(fr.to2(p));
+      else if ((sp > 0 && sq < 0) || (sp < 0 && sq > 0)) chord.push_back(fr.to2(p + (sp / (sp - sq)) * (q - p)));
+    }
+    if (chord.size() < 2) return false;  // no line of f's plane reaches σ: no event of f
+    Vec2 c0 = chord[0], c1 = chord[1];
+    for (const Vec2& x : chord)  // the farthest pair (repeats where a hull vertex is in the plane)
+      for (const Vec2& y : chord)
+        if (dot(x - y, x - y) > dot(c0 - c1, c0 - c1)) c0 = x, c1 = y;
+    const Vec2 a = fr.to2(c.a), ab = fr.to2(c.b) - a;
+    const double slack = 1e-9 * diag;
+    // Clips t ∈ [lo, hi] of a + t·ab to the open cone at w between directions p and q
+    // (less than π apart); false when nothing is left or the cone is degenerate.
+    auto clip_cone = [&](Vec2 w, Vec2 p, Vec2 q, double& lo, double& hi) {
+      double turn = cross(p, q);
+      if (turn < 0) std::swap(p, q), turn = -turn;
+      if (!(turn > 1e-12 * std::sqrt(dot(p, p) * dot(q, q)))) return false;
+      // cross(p, P - w) > 0 and cross(P - w, q) > 0, each linear in t.
+      for (const auto& [e, sign] : {std::pair{p, 1.0}, std::pair{q, -1.0}}) {
+        const double g0 = sign * cross(e, a - w), g1 = sign * cross(e, ab);
+        const double tol = slack * std::sqrt(dot(e, e));
+        // g0 + t·g1 > -tol
+        if (g1 > 0) lo = std::max(lo, (-tol - g0) / g1);
+        else if (g1 < 0) hi = std::min(hi, (-tol - g0) / g1);
+        else if (g0 <= -tol) return false;
+      }
+      return lo <= hi;
+    };
+    const size_t m = loop.size();
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2 u = fr.to2(mesh.vertices[loop[(i + m - 1) % m]]), w = fr.to2(mesh.vertices[loop[i]]),
+                 z = fr.to2(mesh.vertices[loop[(i + 1) % m]]);
+      double lo = 0, hi = 1;
+      if (!clip_cone(w, w - c0, w - c1, lo, hi)) continue;  // P, w, then σ's chord on one line
+      // A straight vertex (its edges on one line, two generators) is extreme from no P off it.
+      if (std::fabs(cross(w - u, z - w)) <= 1e-12 * std::sqrt(dot(w - u, w - u) * dot(z - w, z - w))) return true;
+      // w not extreme from P: P in the polygon's angle at w, or in its opposite.
+      for (const double s : {1.0, -1.0}) {
+        double l = lo, h = hi;
+        if (clip_cone(w, s * (w - u), s * (w - z), l, h)) return true;
+      }
+    }
     return false;
   }
 
