@@ -154,3 +154,10 @@ target_compile_definitions(test_crowd_regression PRIVATE PENUMBRA_SOURCE_DIR="${
 add_test(NAME RandomCrowd.Crowds16Seeds1To20 COMMAND test_crowd_regression)
 set_tests_properties(RandomCrowd.Crowds16Seeds1To20 PROPERTIES LABELS slow TIMEOUT 300
   ENVIRONMENT "PENUMBRA_CROWD_SIZES=16;PENUMBRA_CROWD_SEEDS=20")
+# Crowd 80 seed 4: a four-sided face turning edge-on whose silhouette passes from one edge to
+# two (Traversal.FourSidedFaceEdgeOnTradesSeveralGenerators checks the rule on the scene
+# extracted from it; here the walk itself, which reached the region from that side): 1 of
+# 1000 points wrong before (2.5e-2). ~20 s on a quiet core.
+add_test(NAME RandomCrowd.Crowd80Seed4 COMMAND test_crowd_regression)
+set_tests_properties(RandomCrowd.Crowd80Seed4 PROPERTIES LABELS slow TIMEOUT 600
+  ENVIRONMENT "PENUMBRA_CROWD_SIZES=80;PENUMBRA_CROWD_SEEDS=4-4")

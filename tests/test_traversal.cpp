@@ -14,6 +14,7 @@
 #include "penumbra/radiosity/backprojection_traversal.hpp"
 #include "interval_tree.hpp"  // radiosity/src: the traversal's private storage
 #include "packed_bits.hpp"
+#include "traversal_context.hpp"
 #include "penumbra/radiosity/lambert.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
@@ -210,8 +211,12 @@ TEST(TraversalStorage, IntervalTreeStabbing) {
 
 // Every committed scene but skew_bars (its own test: slow): the traversal equals the brute
 // force on every region of every light, and the oracle is needed beyond the first region
-// of each face for at most 2% of the regions (measured: 0–1.74%, the most on
-// partly_shared_edge; the Cornell box needs it once, across a D1 curve out of the umbra).
+// of each face for at most 3% of the regions (measured: 0–2.94%, the most on sliver, 2 of
+// 68; the Cornell box needs it once, across a D1 curve out of the umbra). Since faces of
+// three or four edges turning edge-on count as several events (traversal_context.hpp,
+// face_trades_several) the two-step search runs across most of their curves, and where
+// it leaves several candidates that rays cannot tell apart the oracle decides: 2 of those
+// on sliver and on boxes_on_floor (before: at most 1.74%).
 TEST(Traversal, CommittedScenesEqualBruteForce) {
   std::vector<std::string> names;
   for (const char* dir : {"", "hard/"})
@@ -227,7 +232,7 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
     EXPECT_EQ(t.mismatches, 0u) << name;
     EXPECT_EQ(t.tree_mismatches, 0u) << name;
     EXPECT_EQ(t.exceptions, 0u) << name;  // the features rebuild every structure
-    EXPECT_LE(t.fallback_fraction(), 0.02) << name;  // measured at most 1.74% (partly_shared_edge)
+    EXPECT_LE(t.fallback_fraction(), 0.03) << name;  // measured at most 2.94% (sliver)
     if (name == "cornell.gltf") {
       EXPECT_LE(t.fallbacks, 1u);
     }
@@ -318,4 +323,57 @@ TEST(Traversal, AspectIrradianceQueries) {
   EXPECT_LE(worst, 1e-12);
   for (size_t i = 0; i < a.graph(0).regions().size(); ++i)
     EXPECT_EQ(canonical(a.traversal(0)->materialized(int(i))), canonical(b.graph(0).region(int(i)).structure)) << i;
+}
+
+// hard/face_edge_on_chain.gltf (four boxes of crowd 80 seed 4): seen from box 58's side face,
+// box 37's four-sided face turns edge-on, and its silhouette passes from one edge to a chain
+// of two (crowd: S442 to S435 S443) — one generator replaced by two, which no single change
+// of the walk makes. Each curve of that region's crossings whose face generator is that
+// four-sided face must count as several events (traversal_context.hpp,
+// face_trades_several), so that the two-step candidates are tried; before, only faces of
+// more than four edges did, and in the crowd the region lost the piece `L1 H S435 S443`
+// (1 of 1000 points wrong, 2.5e-2; `RandomCrowd.Crowd80Seed4`). In this small scene the walk
+// reaches the region from the other side, so the rule is checked on the curves themselves.
+TEST(Traversal, FourSidedFaceEdgeOnTradesSeveralGenerators) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/face_edge_on_chain.gltf");
+  AspectGraphOptions go;
+  go.brute_force_structures = false;
+  const AspectGraph graph(scene.mesh, scene.lights[0].polygon, go);
+  const traversal::Context C(scene.mesh, graph.light());
+  const Vec3 p{-0.64010896546880369, 0.70338176173080391, 0.22159502871652523};  // on box 58's side face
+  int region = -1;
+  for (int f = 0; f < int(scene.mesh.faces.size()) && region < 0; ++f) {
+    const Face& F = scene.mesh.faces[f];
+    if (std::fabs(dot(F.normal, p) - F.offset) < 1e-9) region = graph.locate(f, p);
+  }
+  ASSERT_GE(region, 0);
+  int four_sided = 0, several = 0;
+  for (const RegionCrossing& x : graph.crossings()) {
+    if (x.a != region && x.b != region) continue;
+    for (int c : x.curves) {
+      if (c < 0) continue;
+      const Curve& curve = graph.curves()[c];
+      for (int i = 0; i < curve.generator_count; ++i)
+        if (curve.generators[i].type == Feature::Type::scene_face && C.face_edges[curve.generators[i].id].size() == 4) {
+          ++four_sided;
+          several += C.several_events(curve);
+          break;
+        }
+    }
+  }
+  EXPECT_GE(four_sided, 2);  // measured: the face's light-edge fan and its fan through a vertex
+  EXPECT_EQ(several, four_sided);
+  // The rule is not "every four-sided face": most of the scene's edge-on curves trade one
+  // generator for one (the window to σ's chord holds no inner vertex of the face).
+  int all = 0, flagged = 0;
+  for (const Curve& curve : graph.curves())
+    for (int i = 0; i < curve.generator_count; ++i)
+      if (curve.generators[i].type == Feature::Type::scene_face && C.face_edges[curve.generators[i].id].size() == 4 &&
+          curve.kind != SurfaceKind::face_crossing) {
+        ++all;
+        flagged += C.several_events(curve);
+        break;
+      }
+  std::printf("face_edge_on_chain: %d of %d edge-on curves of four-sided faces count as several events\n", flagged, all);
+  EXPECT_LT(flagged, all);
 }

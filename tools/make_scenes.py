@@ -986,6 +986,49 @@ def scene_face_edge_on_corner():
     return crowd_boxes_scene("face_edge_on_corner", frames)
 
 
+def scene_face_edge_on_chain():
+    """Four rotated boxes of a random crowd; one box's face turns edge-on where the light falls on another box, and its silhouette passes from one edge to a chain of two, one generator replaced by two at once.
+
+    Tests: a four-sided face seen edge-on whose far chain has two edges
+    over the light's chord (radiosity/src/traversal_context.hpp,
+    face_trades_several): crossing its plane a visible piece's side E442
+    becomes the two sides E435, E443, which no single change of the
+    traversal makes, so the two-step candidates must be tried.  The boxes
+    are boxes 1, 32, 37 and 58 of renderer/random_crowd.cpp's crowd of 80
+    (seed 4), each the local box [x0, x1] x [y0, y1] x [z0, z1] placed by
+    its frame as a node matrix (rotation columns, origin), over the crowd's
+    6 x 6 m floor and 1.6 m square light at y = 2.6; box 37's face turns
+    edge-on, seen from box 58's side face.  In this extract the walk reaches
+    that region from its other side, so its structures are right with or
+    without the rule: Traversal.FourSidedFaceEdgeOnTradesSeveralGenerators
+    checks the rule on the region's curves, RandomCrowd.Crowd80Seed4 the
+    walk in the whole crowd.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-0.46045446395874023, 1.3159323692321778, 0.58500146865844727),
+         (-0.73490240389621964, -0.46118638712889926, 0.49721783261921609),
+         (-0.62780065879319524, 0.18535773023491131, -0.75598203990636692),
+         (0.2564854568321327, -0.86772670131162533, -0.42575295919636003),
+         (0, 0.23635005950927734, 0, 0.21826303005218506, 0, 0.24132499694824219)),
+        ((-0.27088236808776855, 0.92089939117431641, 0.73852062225341797),
+         (0.15739958006346877, -0.39484695850296386, 0.90516366009512472),
+         (0.52988820476008347, 0.80723353156294719, 0.25998560724883985),
+         (-0.83333298425778124, 0.43871392145835869, 0.33628296487727349),
+         (-0.42339065074920657, 0, 0, 0.46517531871795659, 0, 0.11304628849029541)),
+        ((-0.46881961822509766, 1.1371886253356933, -0.17939281463623047),
+         (0.69610955242273165, 0.64785393277025705, -0.30938127419082034),
+         (-0.42978834552022566, 0.72122644923010515, 0.54324431611009216),
+         (0.57507692448994274, -0.24518909177417733, 0.78049269067310467),
+         (0, 0.15791487693786621, 0, 0.32815866470336919, 0, 0.2613495349884033)),
+        ((-0.8157808780670166, 0.47938852310180669, 0.23290252685546875),
+         (0.99781847168131577, 0.061302487722649894, 0.02450107284544048),
+         (-0.059323318955405303, 0.99544299644435796, -0.074659123072757502),
+         (-0.028966211344918259, 0.073042767122366473, 0.9969080763899093),
+         (0, 0.37535953521728516, 0, 0.45031085014343264, 0, 0.26967802047729494)),
+    ]
+    return crowd_boxes_scene("face_edge_on_chain", frames)
+
+
 def scene_partly_shared_edge():
     """Two rotated boxes sharing part of an edge: the smaller box's corner lies exactly inside the other box's edge (as random crowds' boxes sharing part of a face), under a square light.
 
@@ -1335,6 +1378,7 @@ SCENES = [
     ("hard/tilted_light.gltf", scene_tilted_light, "gltf"),
     ("hard/face_edge_on_hole.gltf", scene_face_edge_on_hole, "gltf"),
     ("hard/face_edge_on_corner.gltf", scene_face_edge_on_corner, "gltf"),
+    ("hard/face_edge_on_chain.gltf", scene_face_edge_on_chain, "gltf"),
     ("hard/partly_shared_edge.gltf", scene_partly_shared_edge, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
