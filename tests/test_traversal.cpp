@@ -242,12 +242,15 @@ TEST(Traversal, CommittedScenesEqualBruteForce) {
 // skew_bars: thousands of EEE polyline regions. Every region's retrieved structure equals
 // the brute force at its sample — measured 0 mismatches of 9746. A mismatch whose sample lies
 // in the chord band (closer to an EEE polyline than its stated distance to the conic) would
-// be the stated approximation, not a traversal error: counted apart.
+// be the stated approximation, not a traversal error: counted apart. Fallbacks measured:
+// 161 of 9741 non-root regions (1.65%, 137 of them ambiguous: since faces of four edges
+// turning edge-on count as several events, two-step candidates that rays cannot tell
+// apart from the one-step winner go to the oracle); bound 2% (1% before that rule).
 TEST(Traversal, SkewBars) {
   const Totals t = run(committed("skew_bars.gltf"), "skew_bars", 1000);
   EXPECT_EQ(t.tree_mismatches, 0u);
   EXPECT_EQ(t.exceptions, 0u);
-  EXPECT_LE(t.fallback_fraction(), 0.01);
+  EXPECT_LE(t.fallback_fraction(), 0.02);
   EXPECT_EQ(t.mismatches_outside_band, 0u);
   EXPECT_EQ(t.mismatches, 0u);
   // Large structures: the tree stores 1/14 of them (measured 26.5 vs 362 bytes per region).
