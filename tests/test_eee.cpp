@@ -6,6 +6,7 @@
 
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
+#include "penumbra/renderer/random_crowd.hpp"
 
 #include <array>
 #include <cmath>
@@ -194,4 +195,35 @@ TEST(Eee, NarrowRunsBetweenUniformSamplesAreFound) {
     EXPECT_TRUE(cast.count(t)) << "EEE ⟨σ edge " << t[0] << ", E" << t[1] << ", E" << t[2] << "⟩ exists but was not cast";
   std::printf("  %zu light-edge EEE surfaces found by the dense scan (%d inside one uniform sample step), %zu cast\n",
               expected.size(), narrow_between_samples, cast.size());
+}
+
+// Two boxes of a random crowd sharing a whole face (80 boxes, seed 6: faces 406 and 407 are
+// one quad, back to back, inside the union; its edge E823 lies in the union's side face 401,
+// which the boxes' coplanar sides merged into). The critical lines of ⟨LE0, E805, E837⟩ near
+// where the surface passes on to ⟨LE0, E808, E837⟩ run in face 401's plane (E805 is one of
+// its edges) through E823. Taken for a reflex edge (its two faces' normals are opposite, its
+// convexity a rounding), E823 blocked them: the first curve ended 8.7e-8 short of the
+// second's start, a hole in the floor's arrangement that merged two regions (crowd 80
+// seed 6, 1 point wrong by 5.5e-6). Such an edge decides no blocking; the two curves meet.
+TEST(Eee, DoubleWallEdgeDoesNotBlockALineAlongTheUnionsFace) {
+  const Scene scene = random_crowd(80, 6);
+  const Polyhedra& mesh = scene.mesh;
+  ASSERT_GT(mesh.edges.size(), 837u);
+  const Edge& wall = mesh.edges[823];
+  ASSERT_EQ(wall.faces.size(), 2u);
+  ASSERT_LT(dot(mesh.faces[wall.faces[0]].normal, mesh.faces[wall.faces[1]].normal), -1 + 1e-12);
+  const auto curves = cast_eee_surfaces_listed(mesh, scene.lights.at(0).polygon, {}, {{0, 805, 837}, {0, 808, 837}}, {});
+  std::vector<Vec3> ends805, ends808;
+  for (const Curve& c : curves) {
+    if (c.face != 0) continue;
+    auto& ends = c.generators[1].id == 805 ? ends805 : ends808;
+    ends.push_back(c.a);
+    ends.push_back(c.b);
+  }
+  ASSERT_FALSE(ends805.empty());
+  ASSERT_FALSE(ends808.empty());
+  double gap = INFINITY;
+  for (Vec3 p : ends805)
+    for (Vec3 q : ends808) gap = std::min(gap, length(p - q));
+  EXPECT_LE(gap, 1e-9 * mesh.diagonal()) << "the curves of <LE0, E805, E837> and <LE0, E808, E837> do not meet";
 }
