@@ -1,8 +1,8 @@
 // A bounding-volume hierarchy over the face pieces' boxes (front_pieces.hpp), for the two
 // questions the casters ask of every piece: which pieces a fan's plane crosses (the EV
 // caster's traces) and which pieces a critical line may land on (the EEE caster's
-// landing). Both casters used to test every piece for every fan and every sample, O(F)
-// each, and so their time per output feature grew with the scene.
+// landing). Without it both casters test every piece for every fan and every sample, O(F)
+// each, so their time per output feature grows with the scene.
 //
 // The tree only narrows the loop: a query returns, in ascending index order, a superset of
 // the pieces the caster's own test can accept, and the caster runs that same test on them.
