@@ -3,10 +3,12 @@
 // region, checked against the brute-force oracle on every committed scene.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "penumbra/aspect/structure.hpp"
 #include "penumbra/radiosity/lambert.hpp"
+#include "penumbra/renderer/box_stack.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 #include "penumbra/renderer/monte_carlo.hpp"
 #include "penumbra/renderer/surface_points.hpp"
@@ -93,6 +95,69 @@ TEST(Structure, HandDerivedUmbraPenumbraAndFullLight) {
   int scene_edges = 0;
   for (const Generator& g : part[0]) scene_edges += g.kind == Generator::Kind::scene_edge;
   EXPECT_EQ(scene_edges, 1) << to_string(part);
+}
+
+// Edges of several solids standing in a row lie on one line, and so do their images from
+// every point: the oracle labels a ring edge along that line by the lowest edge whose
+// segment holds it (backprojection.cpp, canonical_label), not by the first segment on the
+// line in its own list. At 3000 random points each of a 6 × 6 × 2 box stack, of three
+// boxes whose edges share lines (diagonal_box_corners) and of two boxes sharing part of an
+// edge (hard/partly_shared_edge, where two edges hold the overlap): every ring edge
+// labelled by a scene edge has both ends on that edge's segment seen from the point, and
+// no lower edge on the same line holds it too. With the first-on-the-line label 32 of the
+// stack's 3,141 labelled ring edges and 18 of diagonal_box_corners' 432 lay off their
+// label's segment.
+TEST(Structure, CollinearEdgesLabelledByTheEdgeHoldingThem) {
+  const std::vector<std::pair<std::string, Scene>> scenes = {
+      {"box stack 6x6x2", box_stack(6, 2)},
+      {"diagonal_box_corners", load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/open/diagonal_box_corners.gltf")},
+      {"partly_shared_edge", load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/partly_shared_edge.gltf")}};
+  for (const auto& [name, scene] : scenes) {
+    const Polyhedra& mesh = scene.mesh;
+    const OccluderSet occ(mesh, scene.lights[0].polygon);
+    const double tol = 1e-9;
+    // Whether the line from p through x (on σ's plane) meets edge e's segment (as the
+    // traversal's validator asks, candidate_validator.hpp on_feature).
+    auto on_segment = [&](int e, Vec3 p, Vec3 x) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], w = mesh.vertices[mesh.edges[e].v1] - a, d = x - p;
+      const Vec3 cw = cross(d, w);
+      const double den = dot(cw, cw);
+      if (!(den > 0)) return false;
+      const double s = -dot(cross(d, a - p), cw) / den;
+      return s >= -tol && s <= 1 + tol;
+    };
+    auto same_line = [&](int e, int h) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], d = mesh.vertices[mesh.edges[e].v1] - a;
+      for (int v : {mesh.edges[h].v0, mesh.edges[h].v1})
+        if (length(cross(d, mesh.vertices[v] - a)) > 1e-9 * length(d) * mesh.diagonal()) return false;
+      return true;
+    };
+    size_t labelled = 0, off_segment = 0, not_lowest = 0;
+    for (const SurfacePoint& sp : random_surface_points(scene, 3000, 3, {.skip_lights = true, .back_sides = false, .margin = 1e-3})) {
+      const Backprojection bp = occ.backprojection(sp.p, sp.n, sp.face);
+      for (size_t r = 0; r < bp.rings.size(); ++r)
+        for (size_t i = 0; i < bp.rings[r].size(); ++i) {
+          const Generator g = bp.generators[r][i];
+          if (g.kind != Generator::Kind::scene_edge) continue;
+          const Vec3 x0 = bp.rings[r][i], x1 = bp.rings[r][(i + 1) % bp.rings[r].size()];
+          ++labelled;
+          if (!on_segment(g.id, sp.p, x0) || !on_segment(g.id, sp.p, x1)) {
+            if (off_segment++ < 3) ADD_FAILURE() << name << ": S" << g.id << " labels a ring edge off its segment";
+            continue;
+          }
+          for (int h = 0; h < g.id; ++h)
+            if (same_line(g.id, h) && on_segment(h, sp.p, x0) && on_segment(h, sp.p, x1)) {
+              if (not_lowest++ < 3) ADD_FAILURE() << name << ": S" << g.id << " labels a ring edge S" << h << " holds";
+              break;
+            }
+        }
+    }
+    std::printf("%s: %zu ring edges labelled by scene edges, %zu off their segment, %zu not the lowest\n", name.c_str(),
+                labelled, off_segment, not_lowest);
+    EXPECT_GT(labelled, 100u) << name;
+    EXPECT_EQ(off_segment, 0u) << name;
+    EXPECT_EQ(not_lowest, 0u) << name;
+  }
 }
 
 TEST(Structure, MinRotationIsTheFirstSmallestRotation) {

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <list>
+#include <tuple>
 #include <unordered_map>
 
 namespace penumbra {
@@ -26,6 +27,46 @@ struct LabelledSegment {
   Point2 a, b;
   Generator generator;
 };
+
+// The order in which labels are preferred: σ's edges, then the horizon (as the oracle lists
+// them), then scene edges and faces by (kind, id).
+std::tuple<int, Generator> label_rank(Generator g) {
+  return {g.kind == Generator::Kind::light_edge ? 0 : g.kind == Generator::Kind::horizon ? 1 : 2, g};
+}
+
+// The canonical label of the visible part's edge a → b (docs/maths.md, "Canonical labels of
+// collinear edges"). Every edge of the visible part lies on the line of an input segment;
+// exact collinearity finds the segments on it. Several can be: the edges of several solids
+// standing in a row lie on one line, and so do their images from every point. The label is
+//   1. the lowest (label_rank) segment that holds the edge: both ends on the closed
+//      segment — so it is a property of the edge and the scene, not of the list's order,
+//      and the traversal's validator checks the same (candidate_validator.hpp);
+//   2. if no single segment holds it, the edge spans collinear segments meeting end to end
+//      (two solids' edges touching, whose junction a blocker's hull dropped): the lowest
+//      of those that overlap it over more than a point;
+//   3. failing both (an edge along a line only to rounding), the lowest on its line.
+Generator canonical_label(const std::vector<LabelledSegment>& segments, const Point2& a, const Point2& b) {
+  const bool a_first = CGAL::compare_xy(a, b) != CGAL::LARGER;
+  const Point2& lo = a_first ? a : b;  // along the line, xy order is the order of points
+  const Point2& hi = a_first ? b : a;
+  const LabelledSegment* best[3] = {nullptr, nullptr, nullptr};
+  auto better = [](const LabelledSegment* x, const LabelledSegment& s) {
+    return !x || label_rank(s.generator) < label_rank(x->generator);
+  };
+  for (const LabelledSegment& s : segments) {
+    if (!CGAL::collinear(s.a, s.b, a) || !CGAL::collinear(s.a, s.b, b)) continue;
+    const bool s_first = CGAL::compare_xy(s.a, s.b) != CGAL::LARGER;
+    const Point2& slo = s_first ? s.a : s.b;
+    const Point2& shi = s_first ? s.b : s.a;
+    int k = 2;
+    if (CGAL::compare_xy(slo, lo) != CGAL::LARGER && CGAL::compare_xy(hi, shi) != CGAL::LARGER) k = 0;
+    else if (CGAL::compare_xy(std::max(slo, lo), std::min(shi, hi)) == CGAL::SMALLER) k = 1;
+    if (better(best[k], s)) best[k] = &s;
+  }
+  for (const LabelledSegment* s : best)
+    if (s) return s->generator;
+  return Generator{};
+}
 
 // A convex polygon resting on the plane height(x) = 0 with an edge (a run of vertices
 // within `touch` of it; the others above): the run is replaced by one edge `depth` below
@@ -294,12 +335,7 @@ Backprojection OccluderSet::backprojection(Vec3 p, Vec3 n, int receiver, Backpro
   } else {
     std::list<PolygonWithHoles2> parts;
     work.visible.polygons_with_holes(std::back_inserter(parts));
-    // Every output edge lies on the line of an input segment; exact collinearity finds it.
-    auto generator_of = [&](const Point2& a, const Point2& b) {
-      for (const LabelledSegment& s : work.segments)
-        if (CGAL::collinear(s.a, s.b, a) && CGAL::collinear(s.a, s.b, b)) return s.generator;
-      return Generator{};
-    };
+    auto generator_of = [&](const Point2& a, const Point2& b) { return canonical_label(work.segments, a, b); };
     auto add = [&](const Polygon2& poly) {
       Ring ring;
       std::vector<Generator> gens;

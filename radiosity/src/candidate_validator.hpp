@@ -372,6 +372,20 @@ class Validator {
     return true;
   }
 
+  // Whether the ring edge x0 → x1 labelled g has another canonical label: a collinear
+  // partner of g with a lower id holding it too (both ends on its segment). The oracle
+  // labels such an edge by the lower id (backprojection.cpp, canonical_label); g's own
+  // segment holds the edge once both vertices pass on_feature(g).
+  bool lower_partner_holds(Generator g, Vec2 x0, Vec2 x1) const {
+    if (g.kind != Kind::scene_edge) return false;
+    for (int h : C_.collinear_partners[g.id]) {
+      if (h >= g.id) break;
+      const Generator p{Kind::scene_edge, h};
+      if (on_feature(p, x0, C_.L.to_3d(x0)) && on_feature(p, x1, C_.L.to_3d(x1))) return true;
+    }
+    return false;
+  }
+
   bool vertex_checks(Generator g0, Generator g1, Vec2 x) {
     const Vec3 x3 = C_.L.to_3d(x);
     if (!on_feature(g0, x, x3) || !on_feature(g1, x, x3)) return false;
@@ -475,6 +489,8 @@ class Validator {
         for (size_t i = 0; i < m; ++i)
           if (ok[i] && !vertex(c[(i + m - 1) % m], c[i], pts[i])) ++d;
         for (size_t i = 0; i < m; ++i)
+          if (ok[i] && ok[(i + 1) % m] && lower_partner_holds(c[i], pts[i], pts[(i + 1) % m])) ++d;
+        for (size_t i = 0; i < m; ++i)
           for (size_t j = i + 2; j < m; ++j) {
             if (i == 0 && j == m - 1) continue;
             if (ok[i] && ok[(i + 1) % m] && ok[j] && ok[(j + 1) % m] &&
@@ -522,6 +538,8 @@ class Validator {
       }
     for (size_t i = 0; i < m; ++i)
       if (!vertex(c[(i + m - 1) % m], c[i], r->pts[i])) return fail;
+    for (size_t i = 0; i < m; ++i)
+      if (lower_partner_holds(c[i], r->pts[i], r->pts[(i + 1) % m])) return fail;
     double a2 = 0;
     for (size_t i = 0; i < m; ++i) {
       const Vec2 a = r->pts[i], b = r->pts[(i + 1) % m];

@@ -39,6 +39,13 @@ struct Context {
   /// inside another box's edge, as where two solids share part of an edge). An event at the
   /// vertex is equally an event of those edges: the critical line through the vertex meets them.
   std::vector<std::vector<int>> edges_through;
+  /// Per scene edge: the other edges on its line whose segments overlap it over more than a
+  /// point (two solids sharing part of an edge). Seen from any point their images overlap
+  /// too, and a ring edge along the overlap is held by both; its canonical label is the
+  /// lower id (docs/maths.md, "Canonical labels of collinear edges"). Edges of a row of
+  /// solids on one line with gaps between them are not partners: a ring edge lies along
+  /// one of them only, and that one is its label. Usually empty, so that G stays small.
+  std::vector<std::vector<int>> collinear_partners;
 
   Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
     scale = std::sqrt(std::max(L.area, 1e-300));
@@ -98,6 +105,7 @@ struct Context {
       several_fans[v] = fans > 1;
     }
     edges_through = edges_through_vertices(mesh, eps);
+    collinear_partners = overlapping_collinear_edges(mesh, eps);
     int base = 0;
     for (const auto& loop : L.loops_2d) {
       const int m = int(loop.size());
@@ -172,6 +180,50 @@ struct Context {
                                if (length(a + t * d - p) <= band) out[v].push_back(e);
                              });
     for (auto& es : out) std::sort(es.begin(), es.end());
+    return out;
+  }
+
+  /// Per edge, the other edges within `band` of its line whose segments overlap it over
+  /// more than `band`: pairs of edge boxes (grown by the band) from CGAL's box
+  /// intersection, O(E log E + pairs), each pair measured. A band, not an exact test: the
+  /// edges of rotated solids lie on one line only to rounding.
+  static std::vector<std::vector<int>> overlapping_collinear_edges(const Polyhedra& mesh, double band) {
+    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
+    std::vector<Box> boxes;
+    boxes.reserve(mesh.edges.size());
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], b = mesh.vertices[mesh.edges[e].v1];
+      double lo[3] = {std::min(a.x, b.x) - band, std::min(a.y, b.y) - band, std::min(a.z, b.z) - band};
+      double hi[3] = {std::max(a.x, b.x) + band, std::max(a.y, b.y) + band, std::max(a.z, b.z) + band};
+      boxes.emplace_back(lo, hi, e);
+    }
+    std::vector<std::vector<int>> out(mesh.edges.size());
+    // Whether h lies within the band of e's line and overlaps e's segment by more than it.
+    auto along = [&](int e, int h) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], d = mesh.vertices[mesh.edges[e].v1] - a;
+      const double l = length(d);
+      if (!(l > band)) return false;
+      const Vec3 u = d / l;
+      double t[2];
+      int k = 0;
+      for (int v : {mesh.edges[h].v0, mesh.edges[h].v1}) {
+        const Vec3 w = mesh.vertices[v] - a;
+        if (length(cross(u, w)) > band) return false;
+        t[k++] = dot(u, w);
+      }
+      return std::min(std::max(t[0], t[1]), l) - std::max(std::min(t[0], t[1]), 0.0) > band;
+    };
+    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+      const int e = x.info(), h = y.info();
+      if (e != h && along(e, h) && along(h, e)) {
+        out[e].push_back(h);
+        out[h].push_back(e);
+      }
+    });
+    for (auto& es : out) {
+      std::sort(es.begin(), es.end());
+      es.erase(std::unique(es.begin(), es.end()), es.end());
+    }
     return out;
   }
 
@@ -306,6 +358,17 @@ struct Context {
 
   /// The generators a curve's features can bring into or take out of a structure.
   void generators_of(const Curve& c, std::vector<Generator>& out) const {
+    const size_t first = out.size();
+    add_generators(c, out);
+    // A scene edge's collinear partners: a ring edge along their overlap has the lower
+    // id's label whichever of the two the curve names.
+    for (size_t i = first, n = out.size(); i < n; ++i)
+      if (out[i].kind == Kind::scene_edge)
+        for (int h : collinear_partners[out[i].id]) out.push_back({Kind::scene_edge, h});
+  }
+
+  /// The generators of c's own features (and of the edges passing through its vertices).
+  void add_generators(const Curve& c, std::vector<Generator>& out) const {
     auto faces_of_edge = [&](int e) {
       for (int f : mesh.edges[e].faces)
         if (face_crosses[f]) out.push_back({Kind::face_in_light_plane, f});
