@@ -45,7 +45,7 @@ TEST_P(ExactClass, GraphEqualsBruteForceAtEveryPoint) {
 
 INSTANTIATE_TEST_SUITE_P(Issue11, ExactClass,
                          ::testing::Values("hard/tilted_light.gltf", "hard/partly_shared_edge.gltf", "open/flap_on_light.gltf",
-                                           "open/shared_edge_boxes.gltf"),
+                                           "hard/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string n = info.param;
                            n = n.substr(0, n.find('.'));

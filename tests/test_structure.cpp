@@ -110,7 +110,7 @@ TEST(Structure, HandDerivedUmbraPenumbraAndFullLight) {
 TEST(Structure, CollinearEdgesLabelledByTheEdgeHoldingThem) {
   const std::vector<std::pair<std::string, Scene>> scenes = {
       {"box stack 6x6x2", box_stack(6, 2)},
-      {"diagonal_box_corners", load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/open/diagonal_box_corners.gltf")},
+      {"diagonal_box_corners", load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/diagonal_box_corners.gltf")},
       {"partly_shared_edge", load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/partly_shared_edge.gltf")}};
   for (const auto& [name, scene] : scenes) {
     const Polyhedra& mesh = scene.mesh;

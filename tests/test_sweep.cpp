@@ -126,7 +126,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                                            "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf",
                                            "hard/face_edge_on_corner.gltf", "hard/face_edge_on_hole.gltf",
                                            "hard/partly_shared_edge.gltf",
-                                           "open/flap_on_light.gltf", "open/shared_edge_boxes.gltf"),
+                                           "open/flap_on_light.gltf", "hard/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string s = info.param;
                            for (char& ch : s)
@@ -189,7 +189,7 @@ INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
 // it still misses is ⟨LE1, E10, E40⟩, a 1e-8-long reference curve where B is the same
 // 1e-10 × the diagonal away on either side (the brute force shows no change across it).
 TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
-  const Scene scene = committed("open/diagonal_box_corners.gltf");
+  const Scene scene = committed("hard/diagonal_box_corners.gltf");
   const auto& light = scene.lights[0].polygon;
   const auto ref = surfaces_of(reference_curves(scene.mesh, light));
   const auto swept = surfaces_of(cast_swept_surfaces(scene.mesh, light, {}));

@@ -878,7 +878,11 @@ def scene_shared_edge_boxes():
     [-0.5, -0.25], y in [0, 0.25] (part of a face shared with A); box D:
     x in [0.375, 0.625], z in [-0.25, 0], y in [0.5, 0.75] (its corner on
     B's top corner).  Lights: 0.5 m square at (-0.5, 2, 0.5) and 0.375 m
-    square at (0.75, 1.75, -0.75).  All coordinates dyadic.
+    square at (0.75, 1.75, -0.75).  All coordinates dyadic.  A's and B's
+    shared vertical edges overlap, so a ring edge along them is held by both:
+    its label is the lower id (backprojection.cpp, canonical_label; with the
+    first edge on the line instead, the traversal gave 4 regions the other
+    one).
     """
     s = Scene("shared_edge_boxes")
     white = s.material("white", WHITE)
@@ -1124,9 +1128,15 @@ def scene_diagonal_box_corners():
     [-2.375, -2.125]; the upper boxes [-1.75, -1.5] and [-1.25, -1] in x,
     [-1.75, -1.5] in z, [1, 1.3125] in y (the 10 x 10 x 2 box stack's
     corner, heights rounded to sixteenths, every coordinate exact in
-    float32).  Light: 1 m square at y = 3; floor 6 m square.  In open/: the
-    traversal labels 25 of its 125 regions with one collinear generator for
-    another (S38 for S26, edges of two solids on one line).
+    float32).  Light: 1 m square at y = 3; floor 6 m square.  The boxes'
+    edges along x lie on shared lines (y = 1 or 1.3125, z = -1.75 or -1.5),
+    so the oracle's label of a ring edge along such a line must be the edge
+    whose segment holds it (backprojection.cpp, canonical_label): with the
+    first edge on the line instead, the traversal labelled 23 of its 126
+    regions with the other solid's edge (S38 for S26).  And two coincident
+    curves, <LE0, E9 || E39> and <E30, E9, E39>, give birth to the
+    quadrilateral L0 S39 S30 S9 (candidate_catalogue.hpp, quadrilaterals),
+    which the probes miss: 2 regions lost it before.
     """
     s = Scene("diagonal_box_corners")
     white = s.material("white", WHITE)
@@ -1536,9 +1546,9 @@ SCENES = [
     ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
     ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
     ("hard/contact_sliver.gltf", scene_contact_sliver, "gltf"),
+    ("hard/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
+    ("hard/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
-    ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
-    ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).
@@ -1565,9 +1575,9 @@ def write_readme(out_dir):
         "camera is used).  Scenes under `open/` are degenerate configurations too",
         "(no camera) where the σ-aspect graph's direct light equals the brute",
         "force at random points (`penumbra irradiance SCENE --check --random N`)",
-        "but the traversal still labels some regions' structures differently",
-        "from the brute force (collinear generators of two solids, an occluder",
-        "edge on a light edge), so the tests that iterate `scenes/` and",
+        "but the traversal still derives some regions' structures differently",
+        "from the brute force (an occluder edge on a light edge), so the tests",
+        "that iterate `scenes/` and",
         "`scenes/hard/` leave them out; tests/test_exact_classes.cpp checks them.",
         "",
     ]

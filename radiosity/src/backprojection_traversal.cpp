@@ -242,10 +242,14 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         } else if (!unknown) {
           Validator V(C, memo, R.sample, mesh.faces[R.face].normal, R.face, std::move(faces));
           cands.clear();
-          for (const auto& [nb, k] : sources)
+          for (const auto& [nb, k] : sources) {
             for (const auto& G : crossing_generators[k])
               candidates(view_of(materialized_[nb], parent_view), G, nb, cands,
                          [&](const Cycle& tri) { return V.cycle_ok(tri); }, [&](Generator g) { return V.line_ok(g); });
+            if (crossing_generators[k].size() > 1)
+              quadrilaterals(view_of(materialized_[nb], parent_view), crossing_union[k], crossing_generators[k], nb, cands,
+                             [&](const Cycle& q) { return V.cycle_ok(q); }, [&](Generator g) { return V.line_ok(g); });
+          }
           std::vector<Structure> valid;
           std::vector<int> valid_source;
           accepted = accept(V, cands, nullptr, valid, valid_source, winner, winner_source);

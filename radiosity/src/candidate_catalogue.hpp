@@ -4,6 +4,7 @@
 // radiosity/src.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -291,6 +292,62 @@ void candidates(View s, const std::vector<Generator>& G, int source, CandidateSe
       }
     }
   }
+}
+
+// Quadrilaterals born or dying across a crossing of several coincident curves: where two
+// curves meet at a scene vertex (a σ corner passing a box's corner: ⟨σ vertex, e⟩ and
+// ⟨σ vertex, f⟩ for two edges e, f of that corner, or a D1 fan ⟨σ edge, e ∥ f⟩ along
+// ⟨g, e ∥ f⟩), a piece of σ with four sides, two from each curve, opens or closes at once.
+// No single curve's generators hold all four sides, so `candidates` cannot build it: the
+// four come from U, the union of the crossing's curves' generators, and must not all be
+// one curve's (Gs: each curve's generators, sorted; those quadrilaterals `candidates`
+// builds as two steps). Born: s plus a cycle through four generators of U, in each of the
+// three cyclic orders of four and both orientations; dying: s without a cycle of four of
+// U that is no longer valid. `ok` and `usable` as for `candidates`.
+template <class CycleOk, class Usable>
+void quadrilaterals(View s, const std::vector<Generator>& U, const std::vector<std::vector<Generator>>& Gs, int source,
+                    CandidateSet& out, CycleOk&& ok, Usable&& usable) {
+  auto in = [](const std::vector<Generator>& G, Generator g) { return std::binary_search(G.begin(), G.end(), g); };
+  auto one_curves = [&](const Cycle& c) {
+    for (const auto& G : Gs) {
+      bool all = true;
+      for (const Generator& g : c) all &= in(G, g);
+      if (all) return true;
+    }
+    return false;
+  };
+  const size_t nc = s.size();
+  std::vector<uint64_t> hs(nc);
+  uint64_t total = 0;
+  for (size_t k = 0; k < nc; ++k) total += hs[k] = hash_of(*s[k]);
+  const size_t none = size_t(-1);
+  for (size_t ci = 0; ci < nc; ++ci) {
+    const Cycle& c = *s[ci];
+    if (c.size() != 4 || one_curves(c)) continue;
+    bool all = true;
+    for (const Generator& g : c) all &= in(U, g);
+    if (all && !ok(c)) out.add(s, hs, total, ci, none, nullptr, nullptr, source);
+  }
+  std::vector<Generator> V;
+  for (const Generator& g : U)
+    if (usable(g)) V.push_back(g);
+  Cycle x;
+  const size_t n = V.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      for (size_t k = j + 1; k < n; ++k)
+        for (size_t l = k + 1; l < n; ++l) {
+          x.assign({V[i], V[j], V[k], V[l]});
+          if (one_curves(x)) continue;
+          const Generator a = V[i], b = V[j], c = V[k], d = V[l];
+          for (const auto& order : {std::array{a, b, c, d}, std::array{a, b, d, c}, std::array{a, c, b, d}})
+            for (const bool reverse : {false, true}) {
+              x.assign(order.begin(), order.end());
+              if (reverse) std::reverse(x.begin(), x.end());
+              min_rotation(x);
+              if (ok(x)) out.add(s, hs, total, none, none, &x, nullptr, source);
+            }
+        }
 }
 
 }  // namespace penumbra::traversal
