@@ -146,6 +146,20 @@ struct Context {
     }
   }
 
+  using EdgeBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
+  /// Every edge's bounding box grown by `band`, with the edge's id.
+  static std::vector<EdgeBox> edge_boxes_of(const Polyhedra& mesh, double band) {
+    std::vector<EdgeBox> boxes;
+    boxes.reserve(mesh.edges.size());
+    for (int e = 0; e < int(mesh.edges.size()); ++e) {
+      const Vec3 a = mesh.vertices[mesh.edges[e].v0], b = mesh.vertices[mesh.edges[e].v1];
+      double lo[3] = {std::min(a.x, b.x) - band, std::min(a.y, b.y) - band, std::min(a.z, b.z) - band};
+      double hi[3] = {std::max(a.x, b.x) + band, std::max(a.y, b.y) + band, std::max(a.z, b.z) + band};
+      boxes.emplace_back(lo, hi, e);
+    }
+    return boxes;
+  }
+
   /// Per vertex, the edges not ending at it whose segment passes within `band` of it. Edge
   /// boxes and vertex boxes (both grown by the band) are paired by CGAL's box intersection,
   /// O((V + E) log(V + E) + pairs), and each pair's distance measured. Only candidates are
@@ -153,16 +167,9 @@ struct Context {
   /// edge costs time, not exactness: a band, not an exact incidence test, since the
   /// vertices of rotated solids lie on each other's edges only to rounding.
   static std::vector<std::vector<int>> edges_through_vertices(const Polyhedra& mesh, double band) {
-    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
-    std::vector<Box> edge_boxes, vertex_boxes;
-    edge_boxes.reserve(mesh.edges.size());
+    using Box = EdgeBox;
+    std::vector<Box> edge_boxes = edge_boxes_of(mesh, band), vertex_boxes;
     vertex_boxes.reserve(mesh.vertices.size());
-    for (int e = 0; e < int(mesh.edges.size()); ++e) {
-      const Vec3 a = mesh.vertices[mesh.edges[e].v0], b = mesh.vertices[mesh.edges[e].v1];
-      double lo[3] = {std::min(a.x, b.x) - band, std::min(a.y, b.y) - band, std::min(a.z, b.z) - band};
-      double hi[3] = {std::max(a.x, b.x) + band, std::max(a.y, b.y) + band, std::max(a.z, b.z) + band};
-      edge_boxes.emplace_back(lo, hi, e);
-    }
     for (int v = 0; v < int(mesh.vertices.size()); ++v) {
       const Vec3 p = mesh.vertices[v];
       double lo[3] = {p.x - band, p.y - band, p.z - band}, hi[3] = {p.x + band, p.y + band, p.z + band};
@@ -188,15 +195,8 @@ struct Context {
   /// intersection, O(E log E + pairs), each pair measured. A band, not an exact test: the
   /// edges of rotated solids lie on one line only to rounding.
   static std::vector<std::vector<int>> overlapping_collinear_edges(const Polyhedra& mesh, double band) {
-    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int>;
-    std::vector<Box> boxes;
-    boxes.reserve(mesh.edges.size());
-    for (int e = 0; e < int(mesh.edges.size()); ++e) {
-      const Vec3 a = mesh.vertices[mesh.edges[e].v0], b = mesh.vertices[mesh.edges[e].v1];
-      double lo[3] = {std::min(a.x, b.x) - band, std::min(a.y, b.y) - band, std::min(a.z, b.z) - band};
-      double hi[3] = {std::max(a.x, b.x) + band, std::max(a.y, b.y) + band, std::max(a.z, b.z) + band};
-      boxes.emplace_back(lo, hi, e);
-    }
+    using Box = EdgeBox;
+    std::vector<Box> boxes = edge_boxes_of(mesh, band);
     std::vector<std::vector<int>> out(mesh.edges.size());
     // Whether h lies within the band of e's line and overlaps e's segment by more than it.
     auto along = [&](int e, int h) {
