@@ -202,6 +202,19 @@ TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
   for (const std::string& m : missing) EXPECT_EQ(m, "EEE light-edge LE1 E10 E40") << "missed";
 }
 
+// A walk's sample exactly on an event (sweep_edge_walk.cpp): three boxes of the 10 × 10 × 2
+// box stack, where the lower box's top edge E13 has its midpoint — the walk's first sample
+// — exactly on ⟨LV3, E40⟩ (σ's corner behind the upper box's vertical edge E40): there the
+// triangle of σ seen past E40 between σ's edges 2 and 3 has shrunk to the corner, and B is
+// empty with no events. The next round's cut at that point must not let the sample stand
+// for the half where the triangle is: without that ⟨LE2, E13, E40⟩ (the triangle's vertex
+// on σ's edge 2) is never named, a real surface (B changes across its curve, 2–4e-7 × the
+// diagonal off its chords at every probe; sweep_diff --probe --scan). On the whole stack
+// it was ⟨LE2, E718, E1912⟩.
+TEST(SweepEdgeWalk, SampleOnAnEventStandsForNeitherSide) {
+  expect_identical(committed("open/stack_edge_midpoint.gltf"), "open/stack_edge_midpoint");
+}
+
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
 TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {

@@ -1139,6 +1139,39 @@ def scene_diagonal_box_corners():
     return s
 
 
+def scene_stack_edge_midpoint():
+    """Three boxes of the 10 x 10 x 2 box stack (one lower, two upper) under its square light: where a lower box's top edge is seen from its midpoint, the light's corner lies exactly behind an upper box's vertical edge.
+
+    Tests: a walk's sample that lies exactly on an event
+    (sweep_edge_walk.cpp).  The lower box's top edge x = 0.375, z in
+    [2.125, 2.375] (y = 0.6875) sees, past the upper box's vertical edge
+    x = 0.25, z = 2, a triangle of the light between its edges z = 0.5 and
+    x = -0.5 that shrinks to the light's corner (-0.5, 3, 0.5) at the top
+    edge's midpoint z = 2.25 (the corner, the vertical edge and the
+    midpoint are collinear in x and z whatever the heights) and is gone
+    beyond it.  The walk's first sample is that midpoint: the light
+    is hidden there, with no events.  The cast corner-edge surface cuts
+    the edge at the same point in the next round, and the sample must not
+    stand for the half where the triangle is, or the EEE surface of the
+    light's edge z = 0.5, the top edge and the vertical edge (whose vertex
+    the triangle's corner is) is never named.  Boxes [0.125, 0.375] x
+    [0.375, 0.6875] x [2.125, 2.375] and [0.25, 0.5] x [1, 1.3125] x
+    [1.25, 1.5] and [1.75, 2] (the stack's boxes (5, 8) of the lower and
+    (5, 7), (5, 8) of the upper layer, the only ones between that edge and
+    the light; heights in sixteenths, exact in float32); light 1 m square at
+    y = 3; floor 6 m square.
+    """
+    s = Scene("stack_edge_midpoint")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s.obj("lower", box(0.125, 0.375, 0.375, 0.6875, 2.125, 2.375), white)
+    s.obj("upper_near", box(0.25, 0.5, 1.0, 1.3125, 1.25, 1.5), white)
+    s.obj("upper_far", box(0.25, 0.5, 1.0, 1.3125, 1.75, 2.0), white)
+    return s
+
+
 def scene_face_edge_on_chain():
     """Four rotated boxes of a random crowd; one box's face turns edge-on where the light falls on another box, and its silhouette passes from one edge to a chain of two, one generator replaced by two at once.
 
@@ -1539,6 +1572,7 @@ SCENES = [
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
+    ("open/stack_edge_midpoint.gltf", scene_stack_edge_midpoint, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).

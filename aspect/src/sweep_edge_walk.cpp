@@ -328,6 +328,15 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, Su
   auto any_in = [](const std::vector<double>& ts, double from, double to) {
     return std::any_of(ts.begin(), ts.end(), [&](double t) { return t > from && t < to; });
   };
+  // A sample stands for the segment only if no event lies between the opening and it, nor
+  // at it (within gap): B(x) at an event is the degenerate one between the two sides. (Box
+  // stack 10 × 10 × 2: the first sample of E718, its midpoint, lies exactly where
+  // ⟨LV3, E1912⟩ crosses it — the regular grid's coordinates — and there the triangle of σ
+  // seen past E1912, between σ's edges 2 and 3, has shrunk to σ's corner: B(x) was empty
+  // with no events. In the next round the cut at that very point did not disqualify the
+  // sample, which stood for the half where the triangle is, and ⟨LE2, E718, E1912⟩, whose
+  // vertex it is, was never named.)
+  auto clear_upto = [&](const std::vector<double>& times, double at) { return !any_in(times, opening + gap, at + gap); };
   for (int segment = 0; segment < 100000; ++segment) {
     // A sample of an earlier round inside this segment, with nothing between the opening
     // and it, has this segment's backprojection: reuse its events (its surfaces are known).
@@ -335,8 +344,8 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, Su
     std::vector<double> ev;
     bool reused = false;
     for (auto it = memo.upper_bound(opening + gap); it != memo.end() && it->first < closing; ++it)
-      if (it->second.lo <= opening + gap && !any_in(it->second.own_events, opening + gap, it->first) &&
-          !any_in(forced, opening + gap, it->first)) {
+      if (it->second.lo <= opening + gap && clear_upto(it->second.own_events, it->first) &&
+          clear_upto(forced, it->first)) {
         ts = it->first;
         ev = it->second.own_events;
         reused = true;
@@ -353,12 +362,13 @@ void SweepEnumerator::Impl::walk_edge(int e, const std::vector<double>& cuts, Su
       for (int k = 0; k < 60; ++k) {
         cycles = backprojection_at(P + ts * (Q - P), cand, st);
         own = events(P, Q, cycles, shaft, opening + gap, t_hi, st);
-        if (!any_in(own, opening + gap, ts) && !any_in(forced, opening + gap, ts)) { isolated = true; break; }
+        if (clear_upto(own, ts) && clear_upto(forced, ts)) { isolated = true; break; }
         ev = own;
         for (double t : forced)
           if (t > opening + gap && t <= t_hi) ev.push_back(t);
         std::sort(ev.begin(), ev.end());
-        const auto before = std::find_if(ev.begin(), ev.end(), [&](double t) { return t > opening + gap && t < ts; });
+        const auto before =
+            std::find_if(ev.begin(), ev.end(), [&](double t) { return t > opening + gap && t < ts + gap; });
         ++st.refinements;
         ts = 0.5 * (opening + *before);
       }
