@@ -215,6 +215,36 @@ TEST(SweepEdgeWalk, SampleOnAnEventStandsForNeitherSide) {
   expect_identical(committed("open/stack_edge_midpoint.gltf"), "open/stack_edge_midpoint");
 }
 
+// A solid's corner on another solid's edge (hard/corner_on_edge_coplanar: box 16's corner V20
+// on box 15's edge): from points of the lower boxes' edges, B has a vertex where box 15's
+// edge and one of box 16's edges at V20 meet — V20's image — but the two generators share
+// no vertex, so the walk named only the triple, not ⟨e, V20⟩. Without the rule the sweep
+// misses the EV scene surfaces ⟨E35, V20⟩, ⟨E46, V20⟩, ⟨E48, V20⟩, ⟨E49, V20⟩, ⟨E52, V20⟩
+// (floor curves 0.006–0.58 m long). What it still misses are five EEE light-edge surfaces
+// whose only reference curves are 1.2–4.1e-8 long, at those EV curves' ends (the junction
+// at V20's image; the same kind as open/diagonal_box_corners' ⟨LE1, E10, E40⟩,
+// docs/sweep.md): checked here as no EV surface missed and nothing longer than 1e-7.
+TEST(SweepEdgeWalk, CornerOnAnotherSolidsEdgeNamesItsFans) {
+  const Scene scene = committed("hard/corner_on_edge_coplanar.gltf");
+  const auto& light = scene.lights[0].polygon;
+  const auto ref_curves = reference_curves(scene.mesh, light);
+  const auto swept = surfaces_of(cast_swept_surfaces(scene.mesh, light, {}));
+  std::map<SurfaceKey, double> longest;
+  for (const Curve& c : ref_curves) {
+    double& l = longest[{c.kind, c.generators, c.generator_count}];
+    l = std::max(l, length(c.b - c.a));
+  }
+  int missing = 0;
+  for (const auto& [k, l] : longest) {
+    if (swept.count(k)) continue;
+    ++missing;
+    EXPECT_EQ(std::get<0>(k), SurfaceKind::eee_light_edge) << "missed " << describe(k);
+    EXPECT_LT(l, 1e-7) << "missed " << describe(k);
+  }
+  EXPECT_LE(missing, 5);
+  for (const auto& k : swept) EXPECT_TRUE(longest.count(k)) << "extra " << describe(k);
+}
+
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
 TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {

@@ -157,6 +157,12 @@ void SweepEnumerator::Impl::record(int e, const std::vector<Cycle>& cycles, Surf
             std::array<int, 3> t{e, a, b};
             std::sort(t.begin(), t.end());
             found.scene_triples.push_back(t);
+            // A corner of one solid on the other's edge (hard/corner_on_edge_coplanar: box
+            // 16's V20 on box 15's edge): the B vertex where the two images meet is that
+            // corner's image, and the surface is ⟨e, w⟩ (Lemma 2 with a vertex), which the
+            // triple does not name.
+            const int u = end_on_edge(a, b);
+            if (u >= 0 && u != E.v0 && u != E.v1) found.scene_edge_vertex.push_back({e, u});
           }
         }
     }

@@ -197,6 +197,21 @@ class SweepEnumerator::Impl {
     const Edge &Ea = mesh_.edges[a], &Eb = mesh_.edges[b];
     return Ea.v0 == Eb.v0 || Ea.v0 == Eb.v1 ? Ea.v0 : Ea.v1 == Eb.v0 || Ea.v1 == Eb.v1 ? Ea.v1 : -1;
   }
+  // An end of a or b lying on the other edge, within eps_ (a solid's corner on another
+  // solid's edge): the two images meet at that vertex's image, as at a shared vertex; or -1.
+  int end_on_edge(int a, int b) const {
+    for (auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+      const Vec3 p = mesh_.vertices[mesh_.edges[y].v0], d = mesh_.vertices[mesh_.edges[y].v1] - p;
+      const double dd = dot(d, d);
+      if (!(dd > 0)) continue;
+      for (int w : {mesh_.edges[x].v0, mesh_.edges[x].v1}) {
+        const Vec3 r = mesh_.vertices[w] - p;
+        const double t = dot(r, d) / dd;
+        if (t >= 0 && t <= 1 && length(r - t * d) <= eps_) return w;
+      }
+    }
+    return -1;
+  }
 
   const Polyhedra& mesh_;
   const LightPolygon& L_;
