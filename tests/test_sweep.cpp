@@ -245,6 +245,63 @@ TEST(SweepEdgeWalk, CornerOnAnotherSolidsEdgeNamesItsFans) {
   for (const auto& k : swept) EXPECT_TRUE(longest.count(k)) << "extra " << describe(k);
 }
 
+// The lemma behind naming only opposite-side D1 pairs in a plane holding three or more
+// parallel grazed edges (sweep_degenerate_planes.cpp, parallel_edge_plane_fans): seen from
+// just off the plane, σ's part next to the plane's trace is bounded by at most one edge of
+// each side. open/same_side_parallel_edges: bars whose corner edges lie in x = 0, two with
+// their solids on −x (y = 2.25 and 1.75) and one on +x (y = 1, nearest the floor); every
+// line of the plane from the floor to σ crosses all three. By the lemma the sliver opens
+// on one side only, between the −x edge at y = 1.75 (the nearer −x edge) and the +x edge,
+// and the −x edge at y = 2.25 bounds nothing there. Checked with the brute force at
+// floor points 1e-6 × the diagonal either side of the plane; and the sweep names every
+// surface of the reference there but two EEE curves 2.5e-8 long at the bars' ends (the
+// tolerance kind of docs/sweep.md).
+TEST(SweepDegeneratePlanes, SameSidePairBoundsNothingNextToThePlane) {
+  const Scene scene = committed("open/same_side_parallel_edges.gltf");
+  const Polyhedra& mesh = scene.mesh;
+  const auto& light = scene.lights[0].polygon;
+  // The plane's edges: along z, both ends at x = 0; by height.
+  std::map<double, int> plane_edge;
+  for (int e = 0; e < int(mesh.edges.size()); ++e) {
+    const Vec3 p = mesh.vertices[mesh.edges[e].v0], q = mesh.vertices[mesh.edges[e].v1];
+    if (p.x == 0 && q.x == 0 && p.y == q.y && std::fabs(p.z - q.z) > 3) plane_edge[p.y] = e;
+  }
+  ASSERT_EQ(plane_edge.size(), 3u);
+  const int far_minus = plane_edge.at(2.25), near_minus = plane_edge.at(1.75), plus = plane_edge.at(1.0);
+  const OccluderSet occ(mesh, light);
+  const double delta = 1e-6 * mesh.diagonal();
+  int sliver_sides[2] = {0, 0};
+  for (double z : {-1.5, -0.75, 0.0, 0.75, 1.5})
+    for (int side : {0, 1}) {
+      const Vec3 w{side ? delta : -delta, 0, z};
+      const Backprojection b = occ.backprojection(w, {0, 1, 0}, -1);
+      for (const auto& ring : b.generators) {
+        bool has_near = false, has_plus = false;
+        for (const Generator& g : ring) {
+          if (g.kind != Generator::Kind::scene_edge) continue;
+          EXPECT_NE(g.id, far_minus) << "the farther -x edge bounds B at z = " << z << ", side " << side;
+          has_near |= g.id == near_minus;
+          has_plus |= g.id == plus;
+        }
+        if (has_near && has_plus) ++sliver_sides[side];
+      }
+    }
+  // The sliver between the nearer −x edge and the +x edge opens on exactly one side.
+  EXPECT_TRUE((sliver_sides[0] == 5 && sliver_sides[1] == 0) || (sliver_sides[0] == 0 && sliver_sides[1] == 5))
+      << sliver_sides[0] << " " << sliver_sides[1];
+  // The sweep against the reference there.
+  const auto ref = surfaces_of(reference_curves(mesh, light));
+  const auto swept = surfaces_of(cast_swept_surfaces(mesh, light, {}));
+  int missing = 0;
+  for (const auto& k : ref)
+    if (!swept.count(k)) {
+      ++missing;
+      EXPECT_EQ(std::get<0>(k), SurfaceKind::eee_light_edge) << "missed " << describe(k);
+    }
+  EXPECT_LE(missing, 2);
+  for (const auto& k : swept) EXPECT_TRUE(ref.count(k)) << "extra " << describe(k);
+}
+
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every
 // vertex) on a floor, 82 and 322 faces: the same surfaces and curves bit for bit.
 TEST(SweepSmoothModel, GeodesicSpheresSameAsReference) {

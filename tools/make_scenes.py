@@ -1172,6 +1172,45 @@ def scene_stack_edge_midpoint():
     return s
 
 
+def bar_z(corners_xy, z0, z1):
+    """Closed bar along Z over the convex polygon `corners_xy` [(x, y), ...]
+    from z0 to z1: two end caps and one quad per side, outward normals."""
+    near = [(x, y, z0) for x, y in corners_xy]
+    far = [(x, y, z1) for x, y in corners_xy]
+    sides = []
+    n = len(corners_xy)
+    for i in range(n):
+        j = (i + 1) % n
+        sides.append([near[i], near[j], far[j], far[i]])
+    return convex_solid([near, far] + sides)
+
+
+def scene_same_side_parallel_edges():
+    """Three long bars along Z of diamond cross-section whose corner edges lie in the plane x = 0, two with their solids on the -x side and one, nearest the floor, on the +x side, under a square light.
+
+    Tests: the lemma behind the opposite-side-only D1 pairs of planes holding
+    three or more parallel grazed edges (sweep_degenerate_planes.cpp,
+    parallel_edge_plane_fans).  Every line in x = 0 from the floor to the
+    light crosses all three corner edges (y = 2.25 and 1.75 on the -x side,
+    y = 1 on the +x side, the bars z in [-2, 2]).  Seen from just off the
+    plane, the light's part next to the plane's trace is bounded only by one
+    -x edge and one +x edge (the nearest -x edge, y = 1.75, and the +x edge,
+    on the side where it opens), never by the two -x edges together, so their
+    D1 plane bounds nothing.  Diamond half-diagonal 1/8; light 1 m square at
+    y = 3; floor 6 m square.
+    """
+    s = Scene("same_side_parallel_edges")
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    r = 0.125
+    for name, side, yc in (("far_left", -1, 2.25), ("near_left", -1, 1.75), ("right", 1, 1.0)):
+        corners = [(0.0, yc), (side * r, yc + r), (side * 2 * r, yc), (side * r, yc - r)]
+        s.obj(name, bar_z(corners, -2.0, 2.0), white)
+    return s
+
+
 def scene_face_edge_on_chain():
     """Four rotated boxes of a random crowd; one box's face turns edge-on where the light falls on another box, and its silhouette passes from one edge to a chain of two, one generator replaced by two at once.
 
@@ -1573,6 +1612,7 @@ SCENES = [
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
     ("open/stack_edge_midpoint.gltf", scene_stack_edge_midpoint, "gltf"),
+    ("open/same_side_parallel_edges.gltf", scene_same_side_parallel_edges, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).

@@ -345,10 +345,28 @@ void SweepEnumerator::Impl::parallel_edge_plane_fans(const std::vector<int>& edg
   if (!plane_chord(m, dot(m, P), y0, y1)) return;
   // Each edge's side: where its solid lies (both inward directions, or the one not in the
   // plane). ⟨e, v⟩ for every edge and end in the plane (cheap: one fan each); D1 planes
-  // only for pairs on opposite sides, between whose images the hidden sliver opens (each
-  // D1 plane is fanned from every scene edge piercing it, so naming every pair would cost
-  // several times the rest of the enumeration: on the 10 × 10 × 2 box stack, the hidden
-  // D1 planes are all of opposite pairs, the same-side ones are found by the walks).
+  // only for pairs on opposite sides, by this lemma:
+  //   Let ℓ be a line of the plane Π (unit normal m) from a receiver point w to a point s
+  //   inside σ, crossing the lines of the plane's edges at distances d_k from w (σ's plane
+  //   at D along ℓ), each edge's solid on side σ_k = ± of Π. Move w to w + δm. To first
+  //   order, edge k's line is seen at s offset across Π's trace by −δ c_k, c_k = D/d_k − 1
+  //   > 0 (c grows towards w), and its solid covers the side σ_k of that image (a central
+  //   projection from w keeps sides). So the + edges cover θ > −δ·max c₊ for δ > 0
+  //   (−δ·min c₊ for δ < 0) and the − edges θ < −δ·min c₋ (−δ·max c₋). If both sides have
+  //   edges on ℓ, σ is seen next to the trace only in the sliver between them: for δ > 0
+  //   iff every − edge is nearer w than every + edge, bounded by the nearest + edge and
+  //   the farthest − edge; for δ < 0 iff every − edge is farther, bounded by the farthest
+  //   + edge and the nearest − edge. Either way one edge of each side: two edges of one
+  //   side never bound σ's visible part together there, so their D1 plane is no
+  //   discontinuity along such lines (what changes across Π is the opposite pair's
+  //   sliver). Where only one side has edges on ℓ, B has area on both sides of Π next to
+  //   the trace, bounded by the nearest edge on one side and the farthest on the other:
+  //   the ordinary D1 plane of that pair, whose images the walks see (the parallel-line
+  //   planes in sweep_edge_walk.cpp), not a hidden one.
+  // Naming the same-side pairs too took the 10 × 10 × 2 box stack's casts from 149,654 to
+  // 788k (each D1 plane is fanned from every scene edge piercing it) and found nothing more.
+  // SweepDegeneratePlanes.SameSidePairBoundsNothingNextToThePlane checks the lemma against
+  // the brute force on open/same_side_parallel_edges.
   std::vector<int> side(edges.size());
   for (size_t k = 0; k < edges.size(); ++k) {
     const auto& in = edge_inward_[edges[k]];
