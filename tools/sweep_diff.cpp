@@ -17,6 +17,8 @@
 // either side, R × the diagonal away; a surface that exists changes B across its curve
 // (the structures differ), one that does not leaves B the same. The unoccluded-relative
 // difference of the form factors on the two sides is printed with it.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -291,8 +293,28 @@ int main(int argc, char** argv) {
         if (g.type == Feature::Type::scene_edge) {
           const Edge& E = scene.mesh.edges[size_t(g.id)];
           const Vec3 p = scene.mesh.vertices[size_t(E.v0)], q = scene.mesh.vertices[size_t(E.v1)];
-          std::printf("    %s: V%d (%.9g %.9g %.9g) - V%d (%.9g %.9g %.9g)\n", to_string(g).c_str(), E.v0, p.x, p.y, p.z,
-                      E.v1, q.x, q.y, q.z);
+          std::printf("    %s: V%d (%.9g %.9g %.9g) - V%d (%.9g %.9g %.9g), faces", to_string(g).c_str(), E.v0, p.x, p.y,
+                      p.z, E.v1, q.x, q.y, q.z);
+          for (int f : E.faces) std::printf(" %d", f);
+          // Other faces whose plane holds the edge and whose interior holds its midpoint
+          // (a partner box's face the edge lies in: the edge is no silhouette of the union).
+          const double tol = 1e-9 * scene.mesh.diagonal();
+          const Vec3 mid = 0.5 * (p + q);
+          for (int f = 0; f < int(scene.mesh.faces.size()); ++f) {
+            const Face& F = scene.mesh.faces[size_t(f)];
+            if (std::find(E.faces.begin(), E.faces.end(), f) != E.faces.end()) continue;
+            if (std::fabs(dot(F.normal, p) - F.offset) > tol || std::fabs(dot(F.normal, q) - F.offset) > tol) continue;
+            bool inside = false;
+            for (const auto& tri : F.triangles) {
+              const Vec3 a = scene.mesh.vertices[size_t(tri[0])], b = scene.mesh.vertices[size_t(tri[1])],
+                         c = scene.mesh.vertices[size_t(tri[2])];
+              const Vec3 n = cross(b - a, c - a);
+              const double u = dot(cross(c - b, mid - b), n) / dot(n, n), v = dot(cross(a - c, mid - c), n) / dot(n, n);
+              inside = inside || (u >= -1e-9 && v >= -1e-9 && u + v <= 1 + 1e-9);
+            }
+            std::printf("; in the plane of face %d%s", f, inside ? " (midpoint inside it)" : "");
+          }
+          std::printf("\n");
         } else if (g.type == Feature::Type::scene_vertex) {
           const Vec3 p = scene.mesh.vertices[size_t(g.id)];
           std::printf("    %s: (%.9g %.9g %.9g)\n", to_string(g).c_str(), p.x, p.y, p.z);
