@@ -125,7 +125,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                                            "hard/t_junctions.gltf", "hard/tilted_light.gltf",
                                            "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf",
                                            "hard/face_edge_on_corner.gltf", "hard/face_edge_on_hole.gltf",
-                                           "hard/partly_shared_edge.gltf",
+                                           "hard/partly_shared_edge.gltf", "hard/contact_sliver.gltf",
+                                           "hard/eee_across_merged_face.gltf", "hard/face_edge_on_chain.gltf",
                                            "open/flap_on_light.gltf", "open/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string s = info.param;
