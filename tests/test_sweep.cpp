@@ -187,8 +187,11 @@ INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
 // (sweep_degenerate_planes.cpp): the corner of the 10 × 10 × 2 box stack, three boxes whose
 // vertical edges lie in the plane x − z = 1/4. Without the rule the sweep misses the D1
 // plane ⟨LE1, E18 ∥ E40⟩ and the EV fans ⟨E18, V28⟩ and ⟨E40, V9⟩ in it. The one surface
-// it still misses is ⟨LE1, E10, E40⟩, a 1e-8-long reference curve where B is the same
-// 1e-10 × the diagonal away on either side (the brute force shows no change across it).
+// it still misses is ⟨LE1, E10, E40⟩, the reference's 1.37e-8-long floor curve of a surface
+// that is empty in exact arithmetic: from a point of E10 at ε from its end V10 the critical
+// line pierces the upper-left box's bottom face 0.76 ε inside its edge x = −1.5 (rational
+// arithmetic, docs/sweep.md), and the caster's graze tolerance (1e-9 × the diagonal) lets
+// the lines within it through; B is the same 1e-10 × the diagonal away on either side.
 TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
   const Scene scene = committed("open/diagonal_box_corners.gltf");
   const auto& light = scene.lights[0].polygon;
