@@ -256,17 +256,21 @@ def centred_box(sx, sy, sz):
     return box(-sx / 2, sx / 2, -sy / 2, sy / 2, -sz / 2, sz / 2)
 
 
-def prism(base_xz, y0, y1):
-    """Closed vertical prism over the convex polygon `base_xz` [(x, z), ...]
-    from y0 to y1: bottom, top and one quad per side, outward normals."""
-    bottom = [(x, y0, z) for x, z in base_xz]
-    top = [(x, y1, z) for x, z in base_xz]
+def extrusion(bottom, top):
+    """Closed convex solid between two translated copies of a convex polygon
+    (corresponding corners): both caps and one quad per side, outward normals."""
     sides = []
-    n = len(base_xz)
+    n = len(bottom)
     for i in range(n):
         j = (i + 1) % n
         sides.append([bottom[i], bottom[j], top[j], top[i]])
     return convex_solid([bottom, top] + sides)
+
+
+def prism(base_xz, y0, y1):
+    """Closed vertical prism over the convex polygon `base_xz` [(x, z), ...]
+    from y0 to y1: bottom, top and one quad per side, outward normals."""
+    return extrusion([(x, y0, z) for x, z in base_xz], [(x, y1, z) for x, z in base_xz])
 
 
 def tetrahedron(a, b, c, d):
@@ -1109,6 +1113,17 @@ def scene_contact_sliver():
     return crowd_boxes_scene("contact_sliver", frames)
 
 
+def floor_under_square_light(name):
+    """A scene with the box stack's 6 m square floor and 1 m square light at
+    y = 3 (radiance 10), and its white material."""
+    s = Scene(name)
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    return s, white
+
+
 def scene_diagonal_box_corners():
     """Three boxes from a box stack's corner whose vertical edges lie in one vertical plane along the grid's diagonal (x - z = 1/4), their solids on both sides of it, under a square light.
 
@@ -1128,11 +1143,7 @@ def scene_diagonal_box_corners():
     traversal labels 25 of its 125 regions with one collinear generator for
     another (S38 for S26, edges of two solids on one line).
     """
-    s = Scene("diagonal_box_corners")
-    white = s.material("white", WHITE)
-    s.obj("floor", floor_quad(3.0), white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s, white = floor_under_square_light("diagonal_box_corners")
     s.obj("lower", box(-2.375, -2.125, 0.375, 0.6875, -2.375, -2.125), white)
     s.obj("upper_left", box(-1.75, -1.5, 1.0, 1.3125, -1.75, -1.5), white)
     s.obj("upper_right", box(-1.25, -1.0, 1.0, 1.3125, -1.75, -1.5), white)
@@ -1161,11 +1172,7 @@ def scene_stack_edge_midpoint():
     the light; heights in sixteenths, exact in float32); light 1 m square at
     y = 3; floor 6 m square.
     """
-    s = Scene("stack_edge_midpoint")
-    white = s.material("white", WHITE)
-    s.obj("floor", floor_quad(3.0), white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s, white = floor_under_square_light("stack_edge_midpoint")
     s.obj("lower", box(0.125, 0.375, 0.375, 0.6875, 2.125, 2.375), white)
     s.obj("upper_near", box(0.25, 0.5, 1.0, 1.3125, 1.25, 1.5), white)
     s.obj("upper_far", box(0.25, 0.5, 1.0, 1.3125, 1.75, 2.0), white)
@@ -1175,14 +1182,7 @@ def scene_stack_edge_midpoint():
 def bar_z(corners_xy, z0, z1):
     """Closed bar along Z over the convex polygon `corners_xy` [(x, y), ...]
     from z0 to z1: two end caps and one quad per side, outward normals."""
-    near = [(x, y, z0) for x, y in corners_xy]
-    far = [(x, y, z1) for x, y in corners_xy]
-    sides = []
-    n = len(corners_xy)
-    for i in range(n):
-        j = (i + 1) % n
-        sides.append([near[i], near[j], far[j], far[i]])
-    return convex_solid([near, far] + sides)
+    return extrusion([(x, y, z0) for x, y in corners_xy], [(x, y, z1) for x, y in corners_xy])
 
 
 def scene_same_side_parallel_edges():
@@ -1199,11 +1199,7 @@ def scene_same_side_parallel_edges():
     D1 plane bounds nothing.  Diamond half-diagonal 1/8; light 1 m square at
     y = 3; floor 6 m square.
     """
-    s = Scene("same_side_parallel_edges")
-    white = s.material("white", WHITE)
-    s.obj("floor", floor_quad(3.0), white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s, white = floor_under_square_light("same_side_parallel_edges")
     r = 0.125
     for name, side, yc in (("far_left", -1, 2.25), ("near_left", -1, 1.75), ("right", 1, 1.0)):
         corners = [(0.0, yc), (side * r, yc + r), (side * 2 * r, yc), (side * r, yc - r)]
