@@ -17,6 +17,7 @@
 #include "penumbra/renderer/box_stack.hpp"
 #include "penumbra/renderer/geodesic_sphere.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
+#include "penumbra/renderer/random_crowd.hpp"
 #include "../tools/lit_points.hpp"
 
 using namespace penumbra;
@@ -163,6 +164,22 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                                            std::tuple{20, 1, 0}, std::tuple{20, 2, 0}, std::tuple{20, 3, 0},
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 0}, std::tuple{40, 3, 0},
                                            std::tuple{80, 1, 0}, std::tuple{80, 2, 0}));
+
+// Random crowds (renderer/random_crowd.hpp: boxes turned about random axes, touching and
+// cutting through each other, partners sharing an edge, a face or a corner): identical to the
+// reference, curves bit for bit, at 10 boxes (seeds 1–3) and 20 (seeds 1–4). Larger crowds
+// are not identical (docs/sweep.md: the reference casts surfaces of edges two boxes share,
+// which bound nothing, and keeps 1e-8-long EEE curves its graze tolerance lets through).
+class SweepRandomCrowd : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+TEST_P(SweepRandomCrowd, SameSurfacesAndCurvesAsReference) {
+  const auto [n, seed] = GetParam();
+  expect_identical(random_crowd(n, uint64_t(seed)), "random crowd " + std::to_string(n) + " seed " + std::to_string(seed));
+}
+
+INSTANTIATE_TEST_SUITE_P(Crowds, SweepRandomCrowd,
+                         ::testing::Values(std::tuple{10, 1}, std::tuple{10, 2}, std::tuple{10, 3}, std::tuple{20, 1},
+                                           std::tuple{20, 2}, std::tuple{20, 3}, std::tuple{20, 4}));
 
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).
