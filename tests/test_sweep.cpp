@@ -17,6 +17,7 @@
 #include "penumbra/renderer/box_stack.hpp"
 #include "penumbra/renderer/geodesic_sphere.hpp"
 #include "penumbra/renderer/random_boxes.hpp"
+#include "penumbra/renderer/random_crowd.hpp"
 #include "../tools/lit_points.hpp"
 
 using namespace penumbra;
@@ -125,7 +126,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SweepCommitted,
                                            "hard/t_junctions.gltf", "hard/tilted_light.gltf",
                                            "hard/touching_light_plane.gltf", "hard/vertex_on_ev_plane.gltf",
                                            "hard/face_edge_on_corner.gltf", "hard/face_edge_on_hole.gltf",
-                                           "hard/partly_shared_edge.gltf",
+                                           "hard/partly_shared_edge.gltf", "hard/contact_sliver.gltf",
+                                           "hard/eee_across_merged_face.gltf", "hard/face_edge_on_chain.gltf",
                                            "open/flap_on_light.gltf", "hard/shared_edge_boxes.gltf"),
                          [](const auto& info) {
                            std::string s = info.param;
@@ -163,6 +165,22 @@ INSTANTIATE_TEST_SUITE_P(Boxes, SweepRandomBoxes,
                                            std::tuple{40, 1, 0}, std::tuple{40, 2, 0}, std::tuple{40, 3, 0},
                                            std::tuple{80, 1, 0}, std::tuple{80, 2, 0}));
 
+// Random crowds (renderer/random_crowd.hpp: boxes turned about random axes, touching and
+// cutting through each other, partners sharing an edge, a face or a corner): identical to the
+// reference, curves bit for bit, at 10 boxes (seeds 1–3) and 20 (seeds 1–4). Larger crowds
+// are not identical (docs/sweep.md: the reference casts surfaces of edges two boxes share,
+// which bound nothing, and keeps 1e-8-long EEE curves its graze tolerance lets through).
+class SweepRandomCrowd : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+TEST_P(SweepRandomCrowd, SameSurfacesAndCurvesAsReference) {
+  const auto [n, seed] = GetParam();
+  expect_identical(random_crowd(n, uint64_t(seed)), "random crowd " + std::to_string(n) + " seed " + std::to_string(seed));
+}
+
+INSTANTIATE_TEST_SUITE_P(Crowds, SweepRandomCrowd,
+                         ::testing::Values(std::tuple{10, 1}, std::tuple{10, 2}, std::tuple{10, 3}, std::tuple{20, 1},
+                                           std::tuple{20, 2}, std::tuple{20, 3}, std::tuple{20, 4}));
+
 // Box stacks (the benchmark's scene, small): layers of axis-aligned boxes, whose faces
 // share planes across boxes. (k, layers, surfaces the sweep is known to miss).
 class SweepBoxStack : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
@@ -186,8 +204,11 @@ INSTANTIATE_TEST_SUITE_P(Stacks, SweepBoxStack,
 // (sweep_degenerate_planes.cpp): the corner of the 10 × 10 × 2 box stack, three boxes whose
 // vertical edges lie in the plane x − z = 1/4. Without the rule the sweep misses the D1
 // plane ⟨LE1, E18 ∥ E40⟩ and the EV fans ⟨E18, V28⟩ and ⟨E40, V9⟩ in it. The one surface
-// it still misses is ⟨LE1, E10, E40⟩, a 1e-8-long reference curve where B is the same
-// 1e-10 × the diagonal away on either side (the brute force shows no change across it).
+// it still misses is ⟨LE1, E10, E40⟩, the reference's 1.37e-8-long floor curve of a surface
+// that is empty in exact arithmetic: from a point of E10 at ε from its end V10 the critical
+// line pierces the upper-left box's bottom face 0.76 ε inside its edge x = −1.5 (rational
+// arithmetic, docs/sweep.md), and the caster's graze tolerance (1e-9 × the diagonal) lets
+// the lines within it through; B is the same 1e-10 × the diagonal away on either side.
 TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
   const Scene scene = committed("hard/diagonal_box_corners.gltf");
   const auto& light = scene.lights[0].polygon;
@@ -200,6 +221,106 @@ TEST(SweepDegeneratePlanes, DiagonalBoxCorners) {
     if (!ref.count(k)) extra.push_back(describe(k));
   EXPECT_TRUE(extra.empty()) << extra.front();
   for (const std::string& m : missing) EXPECT_EQ(m, "EEE light-edge LE1 E10 E40") << "missed";
+}
+
+// A walk's sample exactly on an event (sweep_edge_walk.cpp): three boxes of the 10 × 10 × 2
+// box stack, where the lower box's top edge E13 has its midpoint — the walk's first sample
+// — exactly on ⟨LV3, E40⟩ (σ's corner behind the upper box's vertical edge E40): there the
+// triangle of σ seen past E40 between σ's edges 2 and 3 has shrunk to the corner, and B is
+// empty with no events. The next round's cut at that point must not let the sample stand
+// for the half where the triangle is: without that ⟨LE2, E13, E40⟩ (the triangle's vertex
+// on σ's edge 2) is never named, a real surface (B changes across its curve, 2–4e-7 × the
+// diagonal off its chords at every probe; sweep_diff --probe --scan). On the whole stack
+// it was ⟨LE2, E718, E1912⟩.
+TEST(SweepEdgeWalk, SampleOnAnEventStandsForNeitherSide) {
+  expect_identical(committed("open/stack_edge_midpoint.gltf"), "open/stack_edge_midpoint");
+}
+
+// A solid's corner on another solid's edge (hard/corner_on_edge_coplanar: box 16's corner V20
+// on box 15's edge): from points of the lower boxes' edges, B has a vertex where box 15's
+// edge and one of box 16's edges at V20 meet — V20's image — but the two generators share
+// no vertex, so the walk named only the triple, not ⟨e, V20⟩. Without the rule the sweep
+// misses the EV scene surfaces ⟨E35, V20⟩, ⟨E46, V20⟩, ⟨E48, V20⟩, ⟨E49, V20⟩, ⟨E52, V20⟩
+// (floor curves 0.006–0.58 m long). What it still misses are five EEE light-edge surfaces
+// whose only reference curves are 1.2–4.1e-8 long, at those EV curves' ends (the junction
+// at V20's image; the same kind as hard/diagonal_box_corners' ⟨LE1, E10, E40⟩,
+// docs/sweep.md): checked here as no EV surface missed and nothing longer than 1e-7.
+TEST(SweepEdgeWalk, CornerOnAnotherSolidsEdgeNamesItsFans) {
+  const Scene scene = committed("hard/corner_on_edge_coplanar.gltf");
+  const auto& light = scene.lights[0].polygon;
+  const auto ref_curves = reference_curves(scene.mesh, light);
+  const auto swept = surfaces_of(cast_swept_surfaces(scene.mesh, light, {}));
+  std::map<SurfaceKey, double> longest;
+  for (const Curve& c : ref_curves) {
+    double& l = longest[{c.kind, c.generators, c.generator_count}];
+    l = std::max(l, length(c.b - c.a));
+  }
+  int missing = 0;
+  for (const auto& [k, l] : longest) {
+    if (swept.count(k)) continue;
+    ++missing;
+    EXPECT_EQ(std::get<0>(k), SurfaceKind::eee_light_edge) << "missed " << describe(k);
+    EXPECT_LT(l, 1e-7) << "missed " << describe(k);
+  }
+  EXPECT_LE(missing, 5);
+  for (const auto& k : swept) EXPECT_TRUE(longest.count(k)) << "extra " << describe(k);
+}
+
+// The lemma behind naming only opposite-side D1 pairs in a plane holding three or more
+// parallel grazed edges (sweep_degenerate_planes.cpp, parallel_edge_plane_fans): seen from
+// just off the plane, σ's part next to the plane's trace is bounded by at most one edge of
+// each side. open/same_side_parallel_edges: bars whose corner edges lie in x = 0, two with
+// their solids on −x (y = 2.25 and 1.75) and one on +x (y = 1, nearest the floor); every
+// line of the plane from the floor to σ crosses all three. By the lemma the sliver opens
+// on one side only, between the −x edge at y = 1.75 (the nearer −x edge) and the +x edge,
+// and the −x edge at y = 2.25 bounds nothing there. Checked with the brute force at
+// floor points 1e-6 × the diagonal either side of the plane; and the sweep names every
+// surface of the reference there but two EEE curves 2.5e-8 long at the bars' ends (the
+// tolerance kind of docs/sweep.md).
+TEST(SweepDegeneratePlanes, SameSidePairBoundsNothingNextToThePlane) {
+  const Scene scene = committed("open/same_side_parallel_edges.gltf");
+  const Polyhedra& mesh = scene.mesh;
+  const auto& light = scene.lights[0].polygon;
+  // The plane's edges: along z, both ends at x = 0; by height.
+  std::map<double, int> plane_edge;
+  for (int e = 0; e < int(mesh.edges.size()); ++e) {
+    const Vec3 p = mesh.vertices[mesh.edges[e].v0], q = mesh.vertices[mesh.edges[e].v1];
+    if (p.x == 0 && q.x == 0 && p.y == q.y && std::fabs(p.z - q.z) > 3) plane_edge[p.y] = e;
+  }
+  ASSERT_EQ(plane_edge.size(), 3u);
+  const int far_minus = plane_edge.at(2.25), near_minus = plane_edge.at(1.75), plus = plane_edge.at(1.0);
+  const OccluderSet occ(mesh, light);
+  const double delta = 1e-6 * mesh.diagonal();
+  int sliver_sides[2] = {0, 0};
+  for (double z : {-1.5, -0.75, 0.0, 0.75, 1.5})
+    for (int side : {0, 1}) {
+      const Vec3 w{side ? delta : -delta, 0, z};
+      const Backprojection b = occ.backprojection(w, {0, 1, 0}, -1);
+      for (const auto& ring : b.generators) {
+        bool has_near = false, has_plus = false;
+        for (const Generator& g : ring) {
+          if (g.kind != Generator::Kind::scene_edge) continue;
+          EXPECT_NE(g.id, far_minus) << "the farther -x edge bounds B at z = " << z << ", side " << side;
+          has_near |= g.id == near_minus;
+          has_plus |= g.id == plus;
+        }
+        if (has_near && has_plus) ++sliver_sides[side];
+      }
+    }
+  // The sliver between the nearer −x edge and the +x edge opens on exactly one side.
+  EXPECT_TRUE((sliver_sides[0] == 5 && sliver_sides[1] == 0) || (sliver_sides[0] == 0 && sliver_sides[1] == 5))
+      << sliver_sides[0] << " " << sliver_sides[1];
+  // The sweep against the reference there.
+  const auto ref = surfaces_of(reference_curves(mesh, light));
+  const auto swept = surfaces_of(cast_swept_surfaces(mesh, light, {}));
+  int missing = 0;
+  for (const auto& k : ref)
+    if (!swept.count(k)) {
+      ++missing;
+      EXPECT_EQ(std::get<0>(k), SurfaceKind::eee_light_edge) << "missed " << describe(k);
+    }
+  EXPECT_LE(missing, 2);
+  for (const auto& k : swept) EXPECT_TRUE(ref.count(k)) << "extra " << describe(k);
 }
 
 // A smooth model: a geodesic sphere (every edge convex, silhouettes that move at every

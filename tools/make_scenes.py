@@ -256,17 +256,21 @@ def centred_box(sx, sy, sz):
     return box(-sx / 2, sx / 2, -sy / 2, sy / 2, -sz / 2, sz / 2)
 
 
-def prism(base_xz, y0, y1):
-    """Closed vertical prism over the convex polygon `base_xz` [(x, z), ...]
-    from y0 to y1: bottom, top and one quad per side, outward normals."""
-    bottom = [(x, y0, z) for x, z in base_xz]
-    top = [(x, y1, z) for x, z in base_xz]
+def extrusion(bottom, top):
+    """Closed convex solid between two translated copies of a convex polygon
+    (corresponding corners): both caps and one quad per side, outward normals."""
     sides = []
-    n = len(base_xz)
+    n = len(bottom)
     for i in range(n):
         j = (i + 1) % n
         sides.append([bottom[i], bottom[j], top[j], top[i]])
     return convex_solid([bottom, top] + sides)
+
+
+def prism(base_xz, y0, y1):
+    """Closed vertical prism over the convex polygon `base_xz` [(x, z), ...]
+    from y0 to y1: bottom, top and one quad per side, outward normals."""
+    return extrusion([(x, y0, z) for x, z in base_xz], [(x, y1, z) for x, z in base_xz])
 
 
 def tetrahedron(a, b, c, d):
@@ -1113,6 +1117,17 @@ def scene_contact_sliver():
     return crowd_boxes_scene("contact_sliver", frames)
 
 
+def floor_under_square_light(name):
+    """A scene with the box stack's 6 m square floor and 1 m square light at
+    y = 3 (radiance 10), and its white material."""
+    s = Scene(name)
+    white = s.material("white", WHITE)
+    s.obj("floor", floor_quad(3.0), white)
+    light = s.light_material("light", (10.0, 10.0, 10.0))
+    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    return s, white
+
+
 def scene_diagonal_box_corners():
     """Three boxes from a box stack's corner whose vertical edges lie in one vertical plane along the grid's diagonal (x - z = 1/4), their solids on both sides of it, under a square light.
 
@@ -1138,14 +1153,67 @@ def scene_diagonal_box_corners():
     quadrilateral L0 S39 S30 S9 (candidate_catalogue.hpp, quadrilaterals),
     which the probes miss: 2 regions lost it before.
     """
-    s = Scene("diagonal_box_corners")
-    white = s.material("white", WHITE)
-    s.obj("floor", floor_quad(3.0), white)
-    light = s.light_material("light", (10.0, 10.0, 10.0))
-    s.obj("light", ceiling_light(0.0, 0.0, 1.0, 1.0, 3.0), light)
+    s, white = floor_under_square_light("diagonal_box_corners")
     s.obj("lower", box(-2.375, -2.125, 0.375, 0.6875, -2.375, -2.125), white)
     s.obj("upper_left", box(-1.75, -1.5, 1.0, 1.3125, -1.75, -1.5), white)
     s.obj("upper_right", box(-1.25, -1.0, 1.0, 1.3125, -1.75, -1.5), white)
+    return s
+
+
+def scene_stack_edge_midpoint():
+    """Three boxes of the 10 x 10 x 2 box stack (one lower, two upper) under its square light: where a lower box's top edge is seen from its midpoint, the light's corner lies exactly behind an upper box's vertical edge.
+
+    Tests: a walk's sample that lies exactly on an event
+    (sweep_edge_walk.cpp).  The lower box's top edge x = 0.375, z in
+    [2.125, 2.375] (y = 0.6875) sees, past the upper box's vertical edge
+    x = 0.25, z = 2, a triangle of the light between its edges z = 0.5 and
+    x = -0.5 that shrinks to the light's corner (-0.5, 3, 0.5) at the top
+    edge's midpoint z = 2.25 (the corner, the vertical edge and the
+    midpoint are collinear in x and z whatever the heights) and is gone
+    beyond it.  The walk's first sample is that midpoint: the light
+    is hidden there, with no events.  The cast corner-edge surface cuts
+    the edge at the same point in the next round, and the sample must not
+    stand for the half where the triangle is, or the EEE surface of the
+    light's edge z = 0.5, the top edge and the vertical edge (whose vertex
+    the triangle's corner is) is never named.  Boxes [0.125, 0.375] x
+    [0.375, 0.6875] x [2.125, 2.375] and [0.25, 0.5] x [1, 1.3125] x
+    [1.25, 1.5] and [1.75, 2] (the stack's boxes (5, 8) of the lower and
+    (5, 7), (5, 8) of the upper layer, the only ones between that edge and
+    the light; heights in sixteenths, exact in float32); light 1 m square at
+    y = 3; floor 6 m square.
+    """
+    s, white = floor_under_square_light("stack_edge_midpoint")
+    s.obj("lower", box(0.125, 0.375, 0.375, 0.6875, 2.125, 2.375), white)
+    s.obj("upper_near", box(0.25, 0.5, 1.0, 1.3125, 1.25, 1.5), white)
+    s.obj("upper_far", box(0.25, 0.5, 1.0, 1.3125, 1.75, 2.0), white)
+    return s
+
+
+def bar_z(corners_xy, z0, z1):
+    """Closed bar along Z over the convex polygon `corners_xy` [(x, y), ...]
+    from z0 to z1: two end caps and one quad per side, outward normals."""
+    return extrusion([(x, y, z0) for x, y in corners_xy], [(x, y, z1) for x, y in corners_xy])
+
+
+def scene_same_side_parallel_edges():
+    """Three long bars along Z of diamond cross-section whose corner edges lie in the plane x = 0, two with their solids on the -x side and one, nearest the floor, on the +x side, under a square light.
+
+    Tests: the lemma behind the opposite-side-only D1 pairs of planes holding
+    three or more parallel grazed edges (sweep_degenerate_planes.cpp,
+    parallel_edge_plane_fans).  Every line in x = 0 from the floor to the
+    light crosses all three corner edges (y = 2.25 and 1.75 on the -x side,
+    y = 1 on the +x side, the bars z in [-2, 2]).  Seen from just off the
+    plane, the light's part next to the plane's trace is bounded only by one
+    -x edge and one +x edge (the nearest -x edge, y = 1.75, and the +x edge,
+    on the side where it opens), never by the two -x edges together, so their
+    D1 plane bounds nothing.  Diamond half-diagonal 1/8; light 1 m square at
+    y = 3; floor 6 m square.
+    """
+    s, white = floor_under_square_light("same_side_parallel_edges")
+    r = 0.125
+    for name, side, yc in (("far_left", -1, 2.25), ("near_left", -1, 1.75), ("right", 1, 1.0)):
+        corners = [(0.0, yc), (side * r, yc + r), (side * 2 * r, yc), (side * r, yc - r)]
+        s.obj(name, bar_z(corners, -2.0, 2.0), white)
     return s
 
 
@@ -1549,6 +1617,8 @@ SCENES = [
     ("hard/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
     ("hard/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
+    ("open/stack_edge_midpoint.gltf", scene_stack_edge_midpoint, "gltf"),
+    ("open/same_side_parallel_edges.gltf", scene_same_side_parallel_edges, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).
