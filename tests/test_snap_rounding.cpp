@@ -208,3 +208,57 @@ TEST(SnapRounding, EqualsCgalSnapRounding) {
     EXPECT_EQ(equal, ours.size()) << "seed " << seed;
   }
 }
+
+// The index of the pixel holding an exact coordinate, by exact comparisons (to_double can
+// round a coordinate a rounding off a pixel boundary onto it).
+long long exact_index_of(const K::FT& x) {
+  long long i = index_of(CGAL::to_double(x));
+  while (x < K::FT((i - 0.5) * kPixel)) --i;
+  while (!(x < K::FT((i + 0.5) * kPixel))) ++i;
+  return i;
+}
+
+// The crossings' hot pixels where a crossing lies exactly on a pixel boundary, or a
+// rounding off one: the pixel from the interval enclosure of the crossing cannot decide
+// there, and the exact point must (the half-open pixel above the boundary, or the one the
+// rounding puts it in). Every hot pixel is a vertex of the output (a crossing's pixel is
+// met by both segments) and every vertex is hot, so the output's vertices must be the hot
+// pixels, here found exactly from every pair's exact intersection.
+TEST(SnapRounding, CrossingsOnPixelBoundariesFindTheirPixels) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> cell(-200, 200), step(1, 64);
+  const double p = kPixel;
+  for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE(trial);
+    std::vector<SnapSegment> segs;
+    for (int k = 0; k < 12; ++k) {
+      // (X, Y) on a pixel boundary in x, in y or both; two segments symmetric about it
+      // (so they cross exactly there) with end points off it by multiples of p / 64
+      // (exact), and a third segment a rounding to the right of the first, crossing the
+      // second a rounding off the boundary.
+      const double X = (cell(rng) + 0.5) * p, Y = (k % 2 ? cell(rng) + 0.5 : double(cell(rng))) * p;
+      const double u1 = step(rng) * p / 64 * 37, v1 = step(rng) * p / 64 * 11;
+      const double u2 = step(rng) * p / 64 * 5, v2 = -step(rng) * p / 64 * 29;
+      segs.push_back({{X - u1, Y - v1}, {X + u1, Y + v1}});
+      segs.push_back({{X - u2, Y - v2}, {X + u2, Y + v2}});
+      const double e = std::nextafter(X, INFINITY) - X;
+      segs.push_back({{X - u1 + e, Y - v1}, {X + u1 + e, Y + v1}});
+    }
+    std::set<std::pair<long long, long long>> hot;
+    std::vector<K::Segment_2> ks;
+    for (const auto& s : segs) {
+      hot.insert({index_of(s.a.x), index_of(s.a.y)});
+      hot.insert({index_of(s.b.x), index_of(s.b.y)});
+      ks.emplace_back(K::Point_2(s.a.x, s.a.y), K::Point_2(s.b.x, s.b.y));
+    }
+    for (size_t i = 0; i < ks.size(); ++i)
+      for (size_t j = i + 1; j < ks.size(); ++j)
+        if (auto r = CGAL::intersection(ks[i], ks[j]))
+          if (const auto* q = boost::get<K::Point_2>(&*r)) hot.insert({exact_index_of(q->x()), exact_index_of(q->y())});
+    const auto out = snap_round(segs, kPixel);
+    std::set<std::pair<long long, long long>> vertices;
+    for (const auto& pl : out)
+      for (const Vec2& q : pl) vertices.insert({index_of(q.x), index_of(q.y)});
+    EXPECT_EQ(vertices, hot);
+  }
+}

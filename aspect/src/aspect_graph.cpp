@@ -7,6 +7,7 @@
 #include <CGAL/Arrangement_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <atomic>
@@ -90,6 +91,12 @@ struct FastLocator {
       const Poly& p = polys[k];
       grid.insert(k, p.x0 - tol, p.y0 - tol, p.x1 + tol, p.y1 + tol);
     }
+  }
+
+  // Region ids are given per face while the faces are arranged in parallel, and made
+  // global afterwards.
+  void offset_regions(int first) {
+    for (Poly& p : polys) p.region += first;
   }
 
   // The region holding q, or -2 when the floating-point test cannot decide.
@@ -216,7 +223,15 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
   auto ns_since = [](double t) { return (long long)(1e9 * (thread_cpu_seconds() - t)); };
   const double pixel = snap_pixel(1.0);  // plane coordinates are in units of the diagonal
   snap_band_ = 2 * pixel * mesh.diagonal();
-  tbb::parallel_for(0, int(mesh.faces.size()), [&](int f) {
+  // Faces in decreasing order of their segments, one task each: a floor under many
+  // occluders holds most of the curves, and started last it would leave the other core
+  // idle (a range partitioner hands out faces in index order).
+  std::vector<int> order(mesh.faces.size());
+  for (int f = 0; f < int(order.size()); ++f) order[f] = f;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return segments[a].size() > segments[b].size(); });
+  std::atomic<long long> n_vertices{0}, n_edges{0}, n_dangling{0};
+  tbb::parallel_for(size_t(0), order.size(), [&](size_t k) {
+    const int f = order[k];
     struct Done {  // counts every face, whichever way the body returns
       std::atomic<long long>& n; const decltype(report)& r; long long total;
       ~Done() { r("arrangements", ++n, total); }
@@ -339,7 +354,15 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
       face_regions[f].push_back(std::move(r));
     }
     ns_samples += ns_since(t_part);
-  });
+    t_part = thread_cpu_seconds();
+    fa.fast.build(fa.arr, 1e-10);  // in units of the diagonal; local region ids for now
+    ns_locators += ns_since(t_part);
+    n_vertices += (long long)fa.arr.number_of_vertices();
+    n_edges += (long long)fa.arr.number_of_edges();
+    long long ends = 0;
+    for (auto v = fa.arr.vertices_begin(); v != fa.arr.vertices_end(); ++v) ends += v->degree() == 1;
+    n_dangling += ends;
+  }, tbb::simple_partitioner());
   // Global ids in face order.
   std::vector<int> first(mesh.faces.size(), 0);
   for (int f = 0; f < int(mesh.faces.size()); ++f) {
@@ -351,14 +374,11 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     if (!faces_[f]) continue;
     for (auto fit = faces_[f]->arr.faces_begin(); fit != faces_[f]->arr.faces_end(); ++fit)
       if (fit->data() >= 0) fit->set_data(fit->data() + first[f]);
-    const double t_fast = thread_cpu_seconds();
-    faces_[f]->fast.build(faces_[f]->arr, 1e-10);  // in units of the diagonal
-    ns_locators += ns_since(t_fast);
-    stats_.arrangement_vertices += faces_[f]->arr.number_of_vertices();
-    stats_.arrangement_edges += faces_[f]->arr.number_of_edges();
-    for (auto v = faces_[f]->arr.vertices_begin(); v != faces_[f]->arr.vertices_end(); ++v)
-      stats_.dangling_ends += v->degree() == 1;
+    faces_[f]->fast.offset_regions(first[f]);
   }
+  stats_.arrangement_vertices += size_t(n_vertices.load());
+  stats_.arrangement_edges += size_t(n_edges.load());
+  stats_.dangling_ends += size_t(n_dangling.load());
   stats_.regions = regions_.size();
   stats_.seconds_arrange = seconds_since(t0);
   stats_.cpu_seconds_arrange = process_cpu_seconds() - cpu0;

@@ -2,11 +2,13 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Sweep_line_2_algorithms.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 
 namespace penumbra {
@@ -34,6 +36,51 @@ int64_t exact_pixel_index(const EK::FT& x, double pixel) {
   while (x < EK::FT((double(i) - 0.5) * pixel)) --i;
   while (!(x < EK::FT((double(i) + 0.5) * pixel))) ++i;
   return i;
+}
+
+// Whether the segments cross at one point interior to both (exact: CGAL's filtered
+// orientation on the doubles).
+bool properly_cross(const SnapSegment& s, const SnapSegment& t) {
+  const IK::Point_2 a(s.a.x, s.a.y), b(s.b.x, s.b.y), c(t.a.x, t.a.y), d(t.b.x, t.b.y);
+  const CGAL::Orientation oc = CGAL::orientation(a, b, c), od = CGAL::orientation(a, b, d);
+  if (oc == CGAL::COLLINEAR || od == CGAL::COLLINEAR || oc == od) return false;
+  const CGAL::Orientation oa = CGAL::orientation(c, d, a), ob = CGAL::orientation(c, d, b);
+  return oa != CGAL::COLLINEAR && ob != CGAL::COLLINEAR && oa != ob;
+}
+
+// The pixel index of one coordinate known to lie in [lo, hi], or nothing when the interval
+// reaches over a pixel boundary. Exact: x / pixel is exact (a power of two) and adding 1/2
+// is for |x| < 2^51 pixels, so the floor is the index of the double itself.
+std::optional<int64_t> pixel_of_interval(double lo, double hi, double pixel) {
+  const int64_t i = int64_t(std::floor(lo / pixel + 0.5)), j = int64_t(std::floor(hi / pixel + 0.5));
+  if (i != j) return std::nullopt;
+  return i;
+}
+
+// The pixel of the crossing point of two properly crossing segments: s.a + t (s.b - s.a),
+// t = cross(c - a, d - c) / cross(b - a, d - c), in interval arithmetic (a box certainly
+// holding the exact point); where the box reaches over a pixel boundary, the exact point
+// (CGAL, Epeck) with exact comparisons.
+Pixel crossing_pixel(const SnapSegment& s, const SnapSegment& t, double pixel) {
+  {
+    using I = CGAL::Interval_nt<false>;
+    CGAL::Protect_FPU_rounding<true> rounding;
+    const I ax(s.a.x), ay(s.a.y), bx(s.b.x), by(s.b.y), cx(t.a.x), cy(t.a.y), dx(t.b.x), dy(t.b.y);
+    const I ex = bx - ax, ey = by - ay, fx = dx - cx, fy = dy - cy;
+    const I den = ex * fy - ey * fx;
+    if (!CGAL::possibly(den == I(0))) {
+      const I u = ((cx - ax) * fy - (cy - ay) * fx) / den;
+      const I x = ax + u * ex, y = ay + u * ey;
+      const auto i = pixel_of_interval(x.inf(), x.sup(), pixel);
+      const auto j = pixel_of_interval(y.inf(), y.sup(), pixel);
+      if (i && j) return {*i, *j};
+    }
+  }
+  const EK::Segment_2 es(EK::Point_2(s.a.x, s.a.y), EK::Point_2(s.b.x, s.b.y));
+  const EK::Segment_2 et(EK::Point_2(t.a.x, t.a.y), EK::Point_2(t.b.x, t.b.y));
+  const auto hit = CGAL::intersection(es, et);
+  const EK::Point_2& q = *boost::get<EK::Point_2>(&*hit);  // a proper crossing is one point
+  return {exact_pixel_index(q.x(), pixel), exact_pixel_index(q.y(), pixel)};
 }
 
 class HotPixels {
@@ -199,17 +246,35 @@ std::vector<std::vector<Vec2>> snap_round(const std::vector<SnapSegment>& segmen
                                           SnapRoundingStats* stats_out) {
   SnapRoundingStats stats;
   HotPixels hot(pixel);
-  std::vector<EK::Segment_2> exact;
-  exact.reserve(segments.size());
-  for (const SnapSegment& s : segments) {
+  // Hot pixels of crossings. Only a proper crossing (each segment strictly on both sides
+  // of the other's line) can make a pixel hot that no end point already makes hot: where
+  // two segments touch, one's end point lies on the other, and where collinear segments
+  // overlap the overlap's ends are end points. Candidate pairs are those whose closed
+  // bounding boxes meet (CGAL's box intersection, O(n log n + pairs)); the sides are CGAL's
+  // filtered orientation on the doubles (exact).
+  // (Boxes keep a pointer to their segment: the self-intersection copies the boxes, and
+  // the pointer is the identity that tells a pair from a box and its copy.)
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, const SnapSegment*>;
+  std::vector<Box> boxes;
+  boxes.reserve(segments.size());
+  for (size_t k = 0; k < segments.size(); ++k) {
+    const SnapSegment& s = segments[k];
     hot.add(s.a);
     hot.add(s.b);
-    if (s.a.x != s.b.x || s.a.y != s.b.y) exact.emplace_back(EK::Point_2(s.a.x, s.a.y), EK::Point_2(s.b.x, s.b.y));
+    if (s.a.x == s.b.x && s.a.y == s.b.y) continue;
+    boxes.emplace_back(CGAL::Bbox_2(std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x),
+                                    std::max(s.a.y, s.b.y)),
+                       &s);
   }
-  std::vector<EK::Point_2> crossings;
-  CGAL::compute_intersection_points(exact.begin(), exact.end(), std::back_inserter(crossings), false);
-  for (const EK::Point_2& q : crossings) hot.add(Pixel{exact_pixel_index(q.x(), pixel), exact_pixel_index(q.y(), pixel)});
-  stats.intersections = (long long)crossings.size();
+  long long crossings = 0;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& p, const Box& q) {
+    const SnapSegment& s = *p.handle();
+    const SnapSegment& t = *q.handle();
+    if (!properly_cross(s, t)) return;
+    ++crossings;
+    hot.add(crossing_pixel(s, t, pixel));
+  });
+  stats.intersections = crossings;
   stats.hot_pixels = (long long)hot.size();
   hot.build_buckets();
 

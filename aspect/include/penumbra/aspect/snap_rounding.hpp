@@ -13,8 +13,11 @@
 // the 8,400 segments of skew_bars' floor (2.3 s with a power-of-two pixel), and its pixels
 // start at the origin, where a face's exact coordinates lie on pixel boundaries. This
 // version buckets the hot pixels in a uniform grid and tests them with exact predicates on
-// doubles: 0.13 s there. Decisions are exact: intersections are exact
-// (CGAL, Epeck), pixels of exact points are found with exact comparisons, and a segment
+// doubles: 0.13 s there. Decisions are exact: the crossings are the pairs whose boxes meet
+// (CGAL's box intersection) and whose end points lie strictly on both sides of the other's
+// line (filtered orientation on the doubles); a crossing's pixel comes from an interval
+// enclosure of the point, or, where that reaches over a pixel boundary, from the exact
+// point (Epeck) by exact comparisons; and a segment
 // meets a pixel by CGAL's filtered orientation predicate against the pixel's corners (all
 // doubles, because the pixel is a power of two and centres are representable).
 #pragma once
@@ -30,7 +33,7 @@ struct SnapSegment {
 
 struct SnapRoundingStats {
   long long hot_pixels = 0;
-  long long intersections = 0;  ///< distinct intersection points (end points included)
+  long long intersections = 0;  ///< pairs of segments crossing at a point inside both
   long long links = 0;          ///< output polyline links
   long long reroutes = 0;       ///< links re-routed again by the iteration
 };
