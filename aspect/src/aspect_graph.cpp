@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "penumbra/aspect/eee_caster.hpp"
 #include "penumbra/aspect/face_crossings.hpp"
@@ -246,12 +247,36 @@ AspectGraph::AspectGraph(const Polyhedra& mesh, const LightPolygon& light, const
     const auto polylines = snap_round(segments[f], pixel);
     ns_snap += ns_since(t_part);
     t_part = thread_cpu_seconds();
-    std::vector<Traits::Curve_2> snapped;
+    // Links that several curves share (collinear pieces of one line from different
+    // surfaces, rows of coincident curves on a box stack's floor) go in once, with every
+    // curve on them: CGAL would otherwise find each pair's overlap in its sweep and merge
+    // their curve lists one by one. Links are kept in the order of their first occurrence.
+    struct Link { Vec2 a, b; int curve, first; };
+    std::vector<Link> links;
     for (size_t s = 0; s < polylines.size(); ++s)
       for (size_t k = 0; k + 1 < polylines[s].size(); ++k) {
-        const Vec2 a = polylines[s][k], b = polylines[s][k + 1];
-        if (a.x != b.x || a.y != b.y) snapped.emplace_back(Segment2(Point2(a.x, a.y), Point2(b.x, b.y)), segment_curve[f][s]);
+        Vec2 a = polylines[s][k], b = polylines[s][k + 1];
+        if (a.x == b.x && a.y == b.y) continue;
+        if (std::pair(b.x, b.y) < std::pair(a.x, a.y)) std::swap(a, b);
+        links.push_back({a, b, segment_curve[f][s], int(links.size())});
       }
+    auto key = [](const Link& l) { return std::tuple(l.a.x, l.a.y, l.b.x, l.b.y); };
+    std::sort(links.begin(), links.end(), [&](const Link& x, const Link& y) {
+      return key(x) != key(y) ? key(x) < key(y) : x.first < y.first;
+    });
+    std::vector<std::pair<int, Traits::X_monotone_curve_2>> unique;
+    for (size_t i = 0; i < links.size();) {
+      Traits::Data_container curves;
+      size_t j = i;
+      for (; j < links.size() && key(links[j]) == key(links[i]); ++j) curves.insert(links[j].curve);
+      unique.push_back({links[i].first, Traits::X_monotone_curve_2(
+                                            Segment2(Point2(links[i].a.x, links[i].a.y), Point2(links[i].b.x, links[i].b.y)), curves)});
+      i = j;
+    }
+    std::sort(unique.begin(), unique.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<Traits::X_monotone_curve_2> snapped;
+    snapped.reserve(unique.size());
+    for (auto& [first, c] : unique) snapped.push_back(std::move(c));
     CGAL::insert(fa.arr, snapped.begin(), snapped.end());
     ns_insert += ns_since(t_part);
     t_part = thread_cpu_seconds();
