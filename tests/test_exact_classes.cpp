@@ -6,6 +6,7 @@
 // of the unoccluded form factor outside the chord band (renderer/irradiance_check.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -213,4 +214,33 @@ TEST(ExactClass, CornerOnEdgeCoplanar) {
 TEST(ExactClass, ContactSliver) {
   expect_exact_on_segment("hard/contact_sliver.gltf", {2.7780182361602783, 0, -0.39225304126739502},
                          {2.986608624458313, 0, -0.50256764888763428}, 0);
+}
+
+// hard/shared_face_boxes.gltf: two rotated boxes of a random crowd (40 boxes, seed 4) sharing
+// a whole face. The union's faces merge across the shared face's four edges, which keep only
+// the two coincident faces back to back: they lie inside the union's faces and are flat
+// (polyhedra.cpp), so no curve names them. Their convexity had been the sign of a rounding;
+// taken as convex, here, they generated 16 EV curves along the union's faces' planes that
+// coincide with the union's real curves. Checked on the curves and at 4000 random points.
+TEST(ExactClass, SharedFaceEdgesCastNothing) {
+  const Scene scene = load_gltf(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/hard/shared_face_boxes.gltf");
+  const Polyhedra& m = scene.mesh;
+  std::vector<int> shared;  // edges of two faces back to back
+  for (int e = 0; e < int(m.edges.size()); ++e) {
+    const Edge& E = m.edges[e];
+    if (E.faces.size() == 2 && dot(m.faces[E.faces[0]].normal, m.faces[E.faces[1]].normal) < -0.999) {
+      shared.push_back(e);
+      EXPECT_TRUE(E.flat) << "E" << e;
+    }
+  }
+  EXPECT_EQ(shared.size(), 4u);
+  const AspectIrradiance graph(scene.mesh, scene.lights);
+  int naming = 0;
+  for (const Curve& c : graph.graph(0).curves())
+    for (int i = 0; i < c.generator_count; ++i)
+      naming += c.generators[i].type == Feature::Type::scene_edge &&
+                std::count(shared.begin(), shared.end(), c.generators[i].id) > 0;
+  std::printf("%zu curves, %d naming a shared-face edge\n", graph.graph(0).curves().size(), naming);
+  EXPECT_EQ(naming, 0);
+  expect_exact_across_and_random(scene, graph, {});
 }

@@ -163,3 +163,63 @@ TEST(Polyhedra, ACurvedStripIsNotMergedByDriftingPlanes) {
   const Polyhedra m = build_polyhedra(s);
   EXPECT_EQ(m.faces.size(), size_t(n));
 }
+
+// The box [x0, x1] × [y0, y1] × [z0, z1] of the frame c + x·ex + y·ey + z·ez, faces outward.
+static void frame_box(TriangleSoup& s, Vec3 c, Vec3 ex, Vec3 ey, Vec3 ez, double x0, double x1, double y0, double y1,
+                      double z0, double z1) {
+  auto P = [&](double x, double y, double z) { return c + x * ex + y * ey + z * ez; };
+  add_quad(s, P(x0, y1, z0), P(x0, y1, z1), P(x1, y1, z1), P(x1, y1, z0));  // top
+  add_quad(s, P(x0, y0, z0), P(x1, y0, z0), P(x1, y0, z1), P(x0, y0, z1));  // bottom
+  add_quad(s, P(x0, y0, z1), P(x1, y0, z1), P(x1, y1, z1), P(x0, y1, z1));  // +z
+  add_quad(s, P(x1, y0, z0), P(x0, y0, z0), P(x0, y1, z0), P(x1, y1, z0));  // -z
+  add_quad(s, P(x1, y0, z1), P(x1, y0, z0), P(x1, y1, z0), P(x1, y1, z1));  // +x
+  add_quad(s, P(x0, y0, z0), P(x0, y0, z1), P(x0, y1, z1), P(x0, y1, z0));  // -x
+}
+
+TEST(Polyhedra, TheEdgesOfAFaceTwoBoxesShareAreFlatAndConvex) {
+  // Two boxes sharing their whole face x = 0 (random crowds' partners), rotated about an
+  // oblique axis by 20 angles: their tops, bottoms and sides merge into the union's six faces
+  // across the shared face's four edges, which keep only the two coincident faces back to
+  // back. Those edges lie inside the union's faces: flat (they cast nothing). Their wedge
+  // is 0 or 2π, decided by a rounding before: convex_edges says convex (a line through them
+  // runs between the two faces), whatever the rounding, as for a two-sided sheet's border,
+  // which is not flat.
+  int shared = 0;
+  for (int i = 0; i < 20; ++i) {
+    const double a = 0.3 + 0.137 * i, c = std::cos(a), s = std::sin(a), t = 1 - c;
+    const Vec3 k = normalize(Vec3{0.48, 0.62, -0.37});
+    const Vec3 ex{t * k.x * k.x + c, t * k.x * k.y + s * k.z, t * k.x * k.z - s * k.y};
+    const Vec3 ey{t * k.x * k.y - s * k.z, t * k.y * k.y + c, t * k.y * k.z + s * k.x};
+    const Vec3 ez{t * k.x * k.z + s * k.y, t * k.y * k.z - s * k.x, t * k.z * k.z + c};
+    const Vec3 o{0.31, 0.87, -0.45};
+    TriangleSoup soup;
+    frame_box(soup, o, ex, ey, ez, 0, 0.2569, 0, 0.3806, 0, 0.4835);
+    frame_box(soup, o, ex, ey, ez, -0.4686, 0, 0, 0.3806, 0, 0.4835);
+    const Polyhedra m = build_polyhedra(soup);
+    ASSERT_EQ(m.faces.size(), 8u) << "angle " << a;  // the union's 6 and the shared face twice
+    const std::vector<char> convex = convex_edges(m);
+    int flat = 0;
+    for (size_t e = 0; e < m.edges.size(); ++e) {
+      const Edge& E = m.edges[e];
+      ASSERT_EQ(E.faces.size(), 2u);
+      const bool back_to_back = dot(m.faces[E.faces[0]].normal, m.faces[E.faces[1]].normal) < -0.999;
+      EXPECT_EQ(E.flat, back_to_back) << "angle " << a << " edge " << e;
+      EXPECT_TRUE(convex[e]) << "angle " << a << " edge " << e;  // the union is a box
+      flat += E.flat;
+    }
+    EXPECT_EQ(flat, 4) << "angle " << a;
+    shared += flat;
+  }
+  EXPECT_EQ(shared, 80);
+
+  TriangleSoup sheet;  // a two-sided sheet: its border is a real edge
+  add_quad(sheet, {0, 0, 0}, {0, 0.3, 1}, {1, 0.3, 1}, {1, 0, 0});
+  add_quad(sheet, {0, 0, 0}, {1, 0, 0}, {1, 0.3, 1}, {0, 0.3, 1});
+  const Polyhedra m = build_polyhedra(sheet);
+  const std::vector<char> convex = convex_edges(m);
+  ASSERT_EQ(m.edges.size(), 4u);
+  for (size_t e = 0; e < m.edges.size(); ++e) {
+    EXPECT_FALSE(m.edges[e].flat);
+    EXPECT_TRUE(convex[e]);
+  }
+}

@@ -1031,6 +1031,35 @@ def scene_eee_across_merged_face():
     return crowd_boxes_scene("eee_across_merged_face", frames)
 
 
+def scene_shared_face_boxes():
+    """Two rotated boxes of a random crowd sharing a whole face: their coplanar tops, bottoms and sides merge into one face each across the shared face's edges, and the shared face is two coincident faces back to back inside the union.
+
+    Tests: the shared face's four edges lie inside the union's faces
+    (polyhedra.cpp marks them flat) and cast nothing; their two faces alone
+    (coplanar, opposite normals) made them convex or reflex by the sign of a
+    rounding, and taken as convex here they generated 16 EV curves along
+    the union's faces' planes, each coinciding with a curve of the union's
+    real edges but naming a shared-face edge.  The boxes are boxes 15 and
+    16 of renderer/random_crowd.cpp's crowd of 40 (seed 4; 16 shares 15's
+    face x = 0 whole), each the local box [x0, x1] x [y0, y1] x [z0, z1]
+    placed by its frame as a node matrix (rotation columns, origin), over
+    the crowd's 6 x 6 m floor and 1.6 m square light at y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((0.25333094596862793, 0.73786888122558603, -0.27385544776916504),
+         (0.91553233346222584, 0.032223356383236236, 0.40095162013466235),
+         (-0.13457992169658062, 0.96387965212617288, 0.22983529079162351),
+         (-0.3790630436502006, -0.26438167773226429, 0.88679960386669054),
+         (0, 0.11910555362701417, 0, 0.46129195690155034, 0, 0.2402448892593384)),
+        ((0.25333094596862793, 0.73786888122558603, -0.27385544776916504),
+         (0.91553233346222584, 0.032223356383236236, 0.40095162013466235),
+         (-0.13457992169658062, 0.96387965212617288, 0.22983529079162351),
+         (-0.3790630436502006, -0.26438167773226429, 0.88679960386669054),
+         (-0.43858795166015629, 0, 0, 0.46129195690155034, 0, 0.2402448892593384)),
+    ]
+    return crowd_boxes_scene("shared_face_boxes", frames)
+
+
 def scene_corner_on_edge_coplanar():
     """Four rotated boxes of a random crowd; one box's corner lies on another's edge, two of their faces coplanar (the smaller shares part of the larger's face), and the EV surfaces of that corner with two other boxes' edges bound shadows on the floor.
 
@@ -1536,6 +1565,7 @@ SCENES = [
     ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
     ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
     ("hard/contact_sliver.gltf", scene_contact_sliver, "gltf"),
+    ("hard/shared_face_boxes.gltf", scene_shared_face_boxes, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),

@@ -25,25 +25,6 @@ class EeeCaster {
   EeeCaster(const Polyhedra& mesh, const LightPolygon& light, const EeeParams& params)
       : mesh_(mesh), L_(light), params_(params), eps_(1e-9 * std::max(mesh.diagonal(), 1e-300)),
         convex_(convex_edges(mesh)) {
-    // An edge of two faces in one plane with opposite normals (two boxes' coincident faces,
-    // each other's back, joined at their common edges: random crowds' face-sharing partners):
-    // its wedge has angle 0 or 2π, and the two faces alone do not say which, nor where the
-    // solid is (a zero-thickness fin has none; a wall inside a union of boxes has the union's
-    // other faces around it, which the piece tests see). convex_ is then the sign of a
-    // rounding. Within eps_ (1e-9 × the diagonal, the caster's on-plane tolerance) of the
-    // first face's plane, every vertex of the second: such an edge decides no blocking.
-    double_wall_.assign(mesh.edges.size(), 0);
-    for (size_t e = 0; e < mesh.edges.size(); ++e) {
-      const Edge& E = mesh.edges[e];
-      if (E.faces.size() != 2) continue;
-      const Face& f1 = mesh.faces[E.faces[0]];
-      const Face& f2 = mesh.faces[E.faces[1]];
-      if (dot(f1.normal, f2.normal) >= 0) continue;
-      bool coplanar = true;
-      for (const auto& loop : f2.loops)
-        for (int w : loop) coplanar = coplanar && std::fabs(dot(f1.normal, mesh.vertices[w]) - f1.offset) <= eps_;
-      double_wall_[e] = coplanar;
-    }
     pieces_ = front_pieces(mesh, light, eps_);
     tree_ = PieceTree(pieces_, eps_);
     // A piece edge inside its face: it generates nothing, or a mesh edge (other faces' edge:
@@ -195,9 +176,11 @@ class EeeCaster {
   // the surface passes from one generator to the next at their common vertex, lines
   // within eps_ of it pass that close to the next edge too (taken as crossings, they cut
   // the curves short of the vertex and left 1e-8 gaps between its pieces on cornell).
-  // Nor is an edge of two coplanar faces back to back (double_wall_): its two faces do not
-  // say where the solid is (crowd 80 seed 6: E823 of a face two boxes share, lying in the
-  // union's side face, along which the critical lines of ⟨LE0, E805, E837⟩ ran).
+  // An edge of two coplanar faces back to back (a face two boxes share) is convex
+  // (convex_edges): its normals are opposite, so every line runs between them and it blocks
+  // nothing; the union's face it lies in decides (crowd 80 seed 6: E823, in the union's side
+  // face, along which the critical lines of ⟨LE0, E805, E837⟩ ran; taken as reflex by its
+  // rounding, it cut their curve 8.7e-8 short).
   bool passes_into_solid(const Generator& side, Vec3 d, const Triple& T) const {
     if (side.kind != Generator::Kind::scene_edge) return false;
     const Edge& E = mesh_.edges[side.id];
@@ -207,7 +190,6 @@ class EeeCaster {
       const Edge& G = mesh_.edges[g];
       if (G.v0 == E.v0 || G.v0 == E.v1 || G.v1 == E.v0 || G.v1 == E.v1) return false;
     }
-    if (double_wall_[side.id]) return false;
     if (!convex_[side.id]) return true;
     // A face the line runs in (|n·d| ≤ 1e-9 |d|, e.g. a face seen edge-on) is grazed,
     // whatever the sign of its rounding.
@@ -674,7 +656,6 @@ class EeeCaster {
   EeeParams params_;
   double eps_;
   std::vector<char> convex_;
-  std::vector<char> double_wall_;  // two coplanar faces back to back (see the constructor)
   std::vector<FacePiece> pieces_;
   PieceTree tree_;  // over pieces_
   std::vector<std::vector<char>> inner_;  // per piece and edge: inside its face (not its border)

@@ -90,7 +90,14 @@ std::vector<char> convex_edges(const Polyhedra& mesh) {
         const double d = dot(f1.normal, mesh.vertices[w]) - f1.offset;
         if (std::fabs(d) > std::fabs(worst)) worst = d;
       }
-    convex[e] = worst < 0;
+    // Two faces in one plane with opposite normals (two solids' coincident faces back to
+    // back, or a two-sided sheet): the wedge has angle 0 or 2π and `worst` is a rounding.
+    // Their normals are opposite, so a line through the edge runs between them: convex (a
+    // sheet's border is a silhouette seen from anywhere). Where such an edge lies inside a
+    // face of the union around it, build_polyhedra marks it flat (it casts nothing).
+    // Within 1e-9 × the diagonal (the weld tolerance) of f1's plane counts as in it.
+    const bool coplanar_opposite = dot(f1.normal, f2.normal) < 0 && std::fabs(worst) <= 1e-9 * mesh.diagonal();
+    convex[e] = coplanar_opposite || worst < 0;
   }
   return convex;
 }
@@ -329,6 +336,25 @@ Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& param
              std::fabs(f0.offset - fk.offset) <= weld_tol;
     }
     e.flat = flat;
+  }
+  // An edge inside another face: two of that face's triangles meet along it, the face goes on
+  // across it. It is an edge only of faces hidden inside the surface: two solids sharing a
+  // whole face (random crowds' partners) have coincident faces back to back, joined to the
+  // coplanar faces around them along the shared face's edges, while those coplanar faces
+  // merge across it (their union's face). The surface is flat there: the edge casts nothing.
+  // Its own two faces alone say nothing (coplanar, opposite normals: convex_edges); kept as
+  // an edge, it generated EV curves along the union's faces' planes that coincide with the
+  // union's real curves but name it (crowd 16 seed 4: 12 of 4032 curves).
+  for (int fi = 0; fi < int(out.faces.size()); ++fi) {
+    std::unordered_map<uint64_t, int> sides;  // undirected triangle side -> count
+    for (const auto& t : out.faces[fi].triangles)
+      for (int k = 0; k < 3; ++k) ++sides[edge_key(t[k], t[(k + 1) % 3])];
+    for (const auto& [key, count] : sides) {
+      const auto it = edge_id.find(key);
+      if (count < 2 || it == edge_id.end()) continue;
+      Edge& e = out.edges[it->second];
+      if (std::find(e.faces.begin(), e.faces.end(), fi) == e.faces.end()) e.flat = true;
+    }
   }
   return out;
 }

@@ -57,7 +57,10 @@ struct Face {
 struct Edge {
   int v0 = 0, v1 = 0;
   std::vector<int> faces;
-  bool flat = false;   ///< all incident faces coplanar: not a real edge, casts nothing
+  /// Not a real edge, casts nothing: all incident faces coplanar, or the edge lies inside
+  /// another face (two of its triangles meet along it: the edge of two solids' coincident
+  /// faces back to back, under their union's face merged across it).
+  bool flat = false;
 };
 
 /// What planarity within export precision did (planar_patches.hpp).
@@ -87,8 +90,10 @@ struct Polyhedra {
 /// `dropped_triangles`), never an error: the caller decides whether to warn.
 Polyhedra build_polyhedra(const TriangleSoup& soup, const PolyhedraParams& params = {});
 
-/// Per edge: 1 when convex (each incident face lies below the other's plane) or on fewer or
-/// more than two faces; 0 when reflex. A line through a reflex edge always enters its solid.
+/// Per edge: 1 when convex (each incident face lies below the other's plane), when its two
+/// faces are coplanar with opposite normals (a line through it runs between them), or on
+/// fewer or more than two faces; 0 when reflex. A line through a reflex edge always enters
+/// its solid.
 std::vector<char> convex_edges(const Polyhedra& mesh);
 
 /// Signed area of a loop of 3D points about `normal` (positive: counter-clockwise).
