@@ -9,6 +9,7 @@ add_library(penumbra_radiosity
   src/curve_conditioning.cpp
   src/discontinuity_mesh.cpp
   src/node_splitting.cpp
+  src/concave_edges.cpp
   src/uniform_mesh.cpp
   src/mesh_locator.cpp
   src/radiosity_solver.cpp

@@ -15,9 +15,11 @@
 #include <tuple>
 
 #include "penumbra/radiosity/aspect_irradiance.hpp"
+#include "penumbra/radiosity/contact_curves.hpp"
 #include "penumbra/radiosity/direct_irradiance.hpp"
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
 #include "penumbra/aspect/winding.hpp"
+#include "penumbra/renderer/global_illumination.hpp"
 #include "penumbra/renderer/gltf_loader.hpp"
 
 using namespace penumbra;
@@ -525,6 +527,44 @@ TEST(DiscontinuityMesh, UniformMeshHasAboutTheTargetCount) {
     EXPECT_NEAR(double(dm.elements.size()), double(target), 0.15 * double(target));
     EXPECT_GT(double(within), 0.8 * double(dm.elements.size()));
   }
+}
+
+// (8) The solve mesh's grading toward the concave edges (MeshParams::grade_radius): on the
+// Cornell box's blocks' sides, whose only concave edge is the foot on the floor (their top
+// and vertical edges are convex), elements touching the foot's 1 cm band are smaller than
+// those above 6 cm, by about the floor's square (0.5² of the area) with the solve mesh's
+// default grading, and about equal without it. The mesh as the global illumination builds
+// it: the contact (D0) curves only, an even base mesh spent to the budget.
+TEST(DiscontinuityMesh, SolveMeshGradedTowardConcaveEdges) {
+  const Lit& l = lit(cornell());
+  const Polyhedra& mesh = l.scene.mesh;
+  const std::vector<Curve> d0 = contact_curves(mesh);
+  auto ratio = [&](double grade_radius) {
+    MeshParams mp;
+    mp.max_elements = 4000;
+    mp.base_budget = 1.0;
+    mp.base_edge = 1e-4;
+    mp.grade_radius = grade_radius;
+    mp.grade_floor = GlobalIlluminationParams{}.solve_grade_floor;
+    const DiscontinuityMesh dm = build_discontinuity_mesh(mesh, d0, {}, mp);
+    double near = 0, far = 0;
+    int n_near = 0, n_far = 0;
+    for (const MeshElement& e : dm.elements) {
+      const Face& f = mesh.faces[e.face];
+      if (std::fabs(f.normal.y) > 1e-6 || f.bounds.hi.y > 0.4) continue;  // the blocks' sides only
+      double lo = INFINITY;
+      for (int n : e.nodes) lo = std::min(lo, dm.nodes[n].position.y);
+      if (lo < 0.01) { near += e.area; ++n_near; }
+      if (lo > 0.06) { far += e.area; ++n_far; }
+    }
+    EXPECT_GT(n_near, 10);
+    EXPECT_GT(n_far, 10);
+    return (near / n_near) / (far / n_far);
+  };
+  const double graded = ratio(GlobalIlluminationParams{}.solve_grade_radius), even = ratio(0);
+  std::printf("blocks' sides: mean element area at the foot / above 6 cm: graded %.2f, even %.2f\n", graded, even);
+  EXPECT_LT(graded, 0.5);
+  EXPECT_GT(even, 0.7);
 }
 
 // Degenerate curves on a unit square (z = 0, normal +z), each line one case: the mesh must

@@ -262,8 +262,9 @@ TEST(IndirectReference, CornellHierarchicalTightTolerance) {
 // a share of the sky set by the angle to its faces alone): points 10% and 30% of the way from
 // each corner node to the centroids of its elements that open at least 20° there; points
 // under a block (nothing arrives) are left out. Every element has its own node at such a
-// corner (node_splitting.cpp). Measured (4,000 elements): 78 points, bias +0.28% ± 0.16%,
-// lowest −4.8%, none off by more than 10%. With one node per fan, its value taken along the
+// corner (node_splitting.cpp). Measured (4,000 elements, the solve mesh graded toward the
+// concave edges): 86 points, bias +0.43% ± 0.15%, lowest −5.1%, none off by more than 10%
+// (even mesh: 78 points, +0.28% ± 0.16%, lowest −4.8%, none off). With one node per fan, its value taken along the
 // mean direction to its elements' centroids: +2.69%, lowest −26.2%, 28 points off by more
 // than 10% (with the value just inside the node's first element, a sliver along the short
 // block's dark face: +3.30%, lowest −56.9%).
@@ -314,12 +315,13 @@ TEST(IndirectReference, CornellContactCorners) {
 // factor from a point at height h to a wedge of the floor at the face's foot does not depend
 // on h), so the floor's light in the wedges meeting at the foot's ends — lit beside a block,
 // shadowed in front of its dark side — decides the face's light there. A ratchet on a known
-// gap (radiosity/README, "The feet of faces"). Measured (4,000 elements): 110 points, bias
-// +3.71% ± 0.11%, the worst +221% (the short block's dark side 1 mm up, 1.6 cm from its lit
-// corner: 0.069 against 0.021), 14 off by more than 10%, every one of them at 1 mm or at a
-// dark side's corner. With the solve mesh also following the shadow curves that start on the
-// contacts: +2.82%, worst +70%, 19 off; with, in addition, the near elements' linear shape
-// in the gather: +0.07%, worst +59%, 15 off (both made the 256×256 image worse).
+// gap (radiosity/README, "The feet of faces"). Measured (4,000 elements, the solve mesh graded
+// toward the concave edges): 110 points, bias +2.66% ± 0.11%, the worst +81%, 15 off by more
+// than 10%; with an even solve mesh +3.71% ± 0.11%, the worst +221% (the short block's dark
+// side 1 mm up, 1.6 cm from its lit corner: 0.069 against 0.021), 14 off, every one of them at
+// 1 mm or at a dark side's corner. With the even mesh also following the shadow curves that
+// start on the contacts: +2.82%, worst +70%, 19 off; with, in addition, the near elements'
+// linear shape in the gather: +0.07%, worst +59%, 15 off (both made the 256×256 image worse).
 TEST(IndirectReference, CornellFeetOfFaces) {
   const CornellSolve cornell;
   const Scene& scene = cornell.scene;
@@ -343,7 +345,7 @@ TEST(IndirectReference, CornellFeetOfFaces) {
   std::printf("%d points at the feet of faces: bias %+.2f%% +- %.2f%%, worst point %+.1f%%, %d off by more than "
               "10%%\n", c.compared, 100 * c.bias, 100 * c.bias_sigma, 100 * c.worst, c.off);
   ASSERT_GE(c.compared, 80);
-  EXPECT_LT(std::fabs(c.bias), 0.05);
-  EXPECT_LT(std::fabs(c.worst), 2.5);
-  EXPECT_LE(c.off, 16);
+  EXPECT_LT(std::fabs(c.bias), 0.032);
+  EXPECT_LT(std::fabs(c.worst), 1.2);
+  EXPECT_LE(c.off, 17);
 }

@@ -95,11 +95,21 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
   // Base mesh: longest-edge bisection of elements longer than base_edge × diagonal.
   const double h = params.base_edge * r.diagonal;
   const size_t base_budget = size_t(params.base_budget * double(params.max_elements));
+  if (params.grade_radius > 0) {
+    const auto concave = concave_edges(mesh);
+    for (size_t k = 0; k < r.faces.size(); ++k)
+      for (const auto& [a, b] : concave[k]) r.faces[k].concave.push_back({r.faces[k].local(a), r.faces[k].local(b)});
+  }
+  const double grade = params.grade_radius * r.diagonal;
   r.rounds(base_budget, [&](FaceMesher& fm, FaceH f) {
     double l = 0;
     for (int i = 0; i < 3; ++i) l = std::max(l, dist2(fm.pt(f, CDTP::cw(i)), fm.pt(f, CDTP::ccw(i))));
     l = std::sqrt(l);
-    return l > min_edge ? l / h : 0.0;
+    // Graded: the size aimed at shrinks in proportion to the distance to a concave edge.
+    const double w = grade > 0 && !fm.concave.empty()
+                         ? std::clamp(fm.concave_distance(f) / grade, params.grade_floor, 1.0)
+                         : 1.0;
+    return l > min_edge ? l / (h * w) : 0.0;
   });
   // Refinement where the light varies: error / (tolerance × the largest light seen).
   double scale = 0, max_error = 0;

@@ -7,6 +7,7 @@
 //   curve_conditioning.cpp  the face's loops and curves as constraints (snapping, clustering);
 //   discontinuity_mesh.cpp  refinement: base size, light error, element shape;
 //   node_splitting.cpp      the mesh's nodes, split along D0 curves, and its elements;
+//   concave_edges.cpp       where two faces meet each in front of the other (grading);
 //   uniform_mesh.cpp        the uniform mesh of a budget, for comparison.
 #pragma once
 #include "penumbra/radiosity/discontinuity_mesh.hpp"
@@ -112,6 +113,15 @@ struct FaceMesher {
   size_t evaluations = 0, steps = 0;
   double max_value = 0;
   std::vector<FaceH> domain;   // in-domain finite faces, after mark()
+  std::vector<std::pair<P2, P2>> concave;  // the face's concave edges (concave_edges), in its frame
+
+  // The distance from the nearest vertex of f to the face's concave edges (INFINITY: none).
+  double concave_distance(FaceH f) const {
+    double d = INFINITY;
+    for (int i = 0; i < 3; ++i)
+      for (const auto& [a, b] : concave) d = std::min(d, seg_dist(pt(f, i), a, b));
+    return d;
+  }
 
   // Odd count of boundary constraints through the edge (overlapping loops cancel), and
   // whether a D0 curve runs along it.
@@ -212,6 +222,10 @@ struct Refiner {
     return steps;
   }
 };
+// The concave edges of the scene (concave_edges.cpp), per face: segments of a face's edge
+// along which another face meets it, each in front of the other, listed on both faces.
+std::vector<std::vector<std::pair<Vec3, Vec3>>> concave_edges(const Polyhedra& mesh);
+
 // Triangulates every face: loops, and (when given) its curves, snapped and as constraints.
 void triangulate(Refiner& r, const std::vector<Curve>& curves, const MeshParams& params);
 

@@ -36,6 +36,12 @@ struct MeshParams {
   /// base_budget × max_elements elements.
   double base_edge = 1.0 / 12;
   double base_budget = 0.25;
+  /// Grading of the base mesh toward the concave edges (two faces meeting each in front of the
+  /// other: a box standing on the floor, a room's corners; on both faces): an element whose
+  /// nearest vertex is at distance d from one aims at base_edge × clamp(d / grade_radius,
+  /// grade_floor, 1), distances × scene diagonal. 0: no grading.
+  double grade_radius = 0;
+  double grade_floor = 0.5;
   /// Never split an edge shorter than this × scene diagonal (the light jumps across D0 curves
   /// and, without curves, across every shadow boundary: refinement must stop somewhere).
   double min_edge = 1e-4;

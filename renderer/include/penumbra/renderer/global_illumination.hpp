@@ -26,6 +26,12 @@ namespace penumbra {
 struct GlobalIlluminationParams {
   MeshParams mesh;                ///< element budget (of the shading mesh) and refinement tolerance
   size_t solve_elements = 4000;   ///< element budget of the mesh the interreflection is solved on
+  /// The solve mesh's grading toward the concave edges (MeshParams::grade_radius, grade_floor):
+  /// elements within 5% of the diagonal of a box's foot or a room's corner aim at a size in
+  /// proportion to that distance, down to half (radiosity/README, "The feet of faces":
+  /// Cornell box 256², 4,000 elements, corrected relative RMS 0.948% → 0.750%).
+  double solve_grade_radius = 0.05;
+  double solve_grade_floor = 0.5;
   RadiosityParams solve;          ///< bounces, residual, visibility samples
   bool uniform_mesh = false;      ///< a uniform mesh of mesh.max_elements instead (for comparison)
   /// Hierarchical solve, one pass: an element whose interpolated indirect light misses a
