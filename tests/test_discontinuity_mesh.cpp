@@ -533,7 +533,7 @@ TEST(DiscontinuityMesh, UniformMeshHasAboutTheTargetCount) {
 // Cornell box's blocks' sides, whose only concave edge is the foot on the floor (their top
 // and vertical edges are convex), elements touching the foot's 1 cm band are smaller than
 // those above 6 cm, by about the floor's square (0.5² of the area) with the solve mesh's
-// default grading, and about equal without it. The mesh as the global illumination builds
+// grading (GlobalIlluminationParams::kGradeRadius), and about equal without it. The mesh as the global illumination builds
 // it: the contact (D0) curves only, an even base mesh spent to the budget.
 TEST(DiscontinuityMesh, SolveMeshGradedTowardConcaveEdges) {
   const Lit& l = lit(cornell());
@@ -561,7 +561,7 @@ TEST(DiscontinuityMesh, SolveMeshGradedTowardConcaveEdges) {
     EXPECT_GT(n_far, 10);
     return (near / n_near) / (far / n_far);
   };
-  const double graded = ratio(GlobalIlluminationParams{}.solve_grade_radius), even = ratio(0);
+  const double graded = ratio(GlobalIlluminationParams::kGradeRadius), even = ratio(0);
   std::printf("blocks' sides: mean element area at the foot / above 6 cm: graded %.2f, even %.2f\n", graded, even);
   EXPECT_LT(graded, 0.5);
   EXPECT_GT(even, 0.7);

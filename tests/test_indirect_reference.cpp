@@ -185,12 +185,13 @@ GlobalIlluminationParams cornell_params(RadiositySolver solver) {
   return p;
 }
 
-// The Cornell box solved all pairs at 4,000 elements (cornell_params), for the tests that place
-// their own points.
+// The Cornell box solved all pairs at 4,000 elements (cornell_params), the solve mesh graded
+// toward the concave edges, for the tests that place their own points.
 struct CornellSolve {
   static GlobalIlluminationParams params() {
     GlobalIlluminationParams p = cornell_params(RadiositySolver::all_pairs);
     p.progress = false;
+    p.solve_grade_radius = GlobalIlluminationParams::kGradeRadius;  // graded toward the concave edges
     return p;
   }
   const Scene scene = load_gltf(kScenes + "cornell.gltf");
@@ -263,7 +264,7 @@ TEST(IndirectReference, CornellHierarchicalTightTolerance) {
 // each corner node to the centroids of its elements that open at least 20° there; points
 // under a block (nothing arrives) are left out. Every element has its own node at such a
 // corner (node_splitting.cpp). Measured (4,000 elements, the solve mesh graded toward the
-// concave edges): 86 points, bias +0.43% ± 0.15%, lowest −5.1%, none off by more than 10%
+// concave edges): 84 points, bias +0.52% ± 0.15%, lowest −5.1%, none off by more than 10%
 // (even mesh: 78 points, +0.28% ± 0.16%, lowest −4.8%, none off). With one node per fan, its value taken along the
 // mean direction to its elements' centroids: +2.69%, lowest −26.2%, 28 points off by more
 // than 10% (with the value just inside the node's first element, a sliver along the short
@@ -316,7 +317,7 @@ TEST(IndirectReference, CornellContactCorners) {
 // on h), so the floor's light in the wedges meeting at the foot's ends — lit beside a block,
 // shadowed in front of its dark side — decides the face's light there. A ratchet on a known
 // gap (radiosity/README, "The feet of faces"). Measured (4,000 elements, the solve mesh graded
-// toward the concave edges): 110 points, bias +2.66% ± 0.11%, the worst +81%, 15 off by more
+// toward the concave edges): 110 points, bias +2.50% ± 0.11%, the worst +81%, 14 off by more
 // than 10%; with an even solve mesh +3.71% ± 0.11%, the worst +221% (the short block's dark
 // side 1 mm up, 1.6 cm from its lit corner: 0.069 against 0.021), 14 off, every one of them at
 // 1 mm or at a dark side's corner. With the even mesh also following the shadow curves that

@@ -100,7 +100,12 @@ DiscontinuityMesh build_discontinuity_mesh(const Polyhedra& mesh, const std::vec
     for (size_t k = 0; k < r.faces.size(); ++k)
       for (const auto& [a, b] : concave[k]) r.faces[k].concave.push_back({r.faces[k].local(a), r.faces[k].local(b)});
   }
-  const double grade = params.grade_radius * r.diagonal;
+  // The grading's radius in units of √(total face area), not of the diagonal: the bounding
+  // box of a turned scene is another box (the Cornell box turned about an oblique axis: diagonal
+  // 1.45 against 0.96), and so would the mesh be.
+  double total_area = 0;
+  for (const Face& face : mesh.faces) total_area += face.area;
+  const double grade = params.grade_radius * std::sqrt(total_area) / r.unit;
   r.rounds(base_budget, [&](FaceMesher& fm, FaceH f) {
     double l = 0;
     for (int i = 0; i < 3; ++i) l = std::max(l, dist2(fm.pt(f, CDTP::cw(i)), fm.pt(f, CDTP::ccw(i))));

@@ -51,8 +51,8 @@ GlobalIllumination::GlobalIllumination(const Scene& scene, const RayTracer& trac
   // the D0 curves only and spreads its budget evenly — longest elements split first — rather
   // than into the direct light's penumbrae, which the shading takes exactly anyway
   // (Cornell box, 4,000 elements, RMS image error against the path tracer: 4.4% with the
-  // direct light's refinement, 1.7% this way; the reference's own noise is 1.4%). It is graded
-  // toward the concave edges (solve_grade_radius), where the indirect light varies fastest.
+  // direct light's refinement, 1.7% this way; the reference's own noise is 1.4%). It can be
+  // graded toward the concave edges (solve_grade_radius), where the indirect light varies fastest.
   std::vector<Curve> d0;
   for (const Curve& c : curves)
     if (c.order == Order::d0) d0.push_back(c);

@@ -39,7 +39,8 @@ struct MeshParams {
   /// Grading of the base mesh toward the concave edges (two faces meeting each in front of the
   /// other: a box standing on the floor, a room's corners; on both faces): an element whose
   /// nearest vertex is at distance d from one aims at base_edge × clamp(d / grade_radius,
-  /// grade_floor, 1), distances × scene diagonal. 0: no grading.
+  /// grade_floor, 1), base_edge × scene diagonal, grade_radius × √(the scene's total face
+  /// area) (a turned scene has another bounding box, the same areas). 0: no grading.
   double grade_radius = 0;
   double grade_floor = 0.5;
   /// Never split an edge shorter than this × scene diagonal (the light jumps across D0 curves

@@ -26,11 +26,16 @@ namespace penumbra {
 struct GlobalIlluminationParams {
   MeshParams mesh;                ///< element budget (of the shading mesh) and refinement tolerance
   size_t solve_elements = 4000;   ///< element budget of the mesh the interreflection is solved on
-  /// The solve mesh's grading toward the concave edges (MeshParams::grade_radius, grade_floor):
-  /// elements within 5% of the diagonal of a box's foot or a room's corner aim at a size in
-  /// proportion to that distance, down to half (radiosity/README, "The feet of faces":
-  /// Cornell box 256², 4,000 elements, corrected relative RMS 0.948% → 0.750%).
-  double solve_grade_radius = 0.05;
+  /// The solve mesh's grading toward the concave edges (MeshParams::grade_radius, grade_floor).
+  /// kGradeRadius: elements within 0.034 × √(total face area) (4.8 cm on the Cornell box, 5%
+  /// of its diagonal) of a box's foot or a room's corner aim at a size in proportion to that
+  /// distance, down to half (radiosity/README, "The feet of faces": Cornell box 256², 4,000
+  /// elements, `exact`, corrected relative RMS 0.948% → 0.747%). Off by default: with it the
+  /// Cornell box turned about an oblique axis renders `--method radiosity` (1,500 elements)
+  /// with 6.0% of its pixels beyond 2e-3 of the original (ScaleInvariance.cornell, bound 5%;
+  /// 2.2% even; `exact` 0.6% against 1.1%), not yet traced.
+  static constexpr double kGradeRadius = 0.034;
+  double solve_grade_radius = 0;
   double solve_grade_floor = 0.5;
   RadiosityParams solve;          ///< bounces, residual, visibility samples
   bool uniform_mesh = false;      ///< a uniform mesh of mesh.max_elements instead (for comparison)
