@@ -636,13 +636,13 @@ TEST_F(Cli, HelpExitsZero) {
 // an unknown command) exits 2 naming what was wrong, and reads no scene.
 TEST_F(Cli, EveryCommandHasHelpAndUsageErrorsExitTwo) {
   const std::vector<std::pair<std::string, std::vector<std::string>>> options = {
-      {"render", {"--output", "--width", "--height", "--spp", "--method", "--bounces", "--elements", "--solve-elements",
+      {"render", {"--output", "--width", "--height", "--spp", "--method", "--bounces", "--elements", "--solve-elements", "--solve-grade",
                   "--mesh-tolerance", "--uniform-mesh", "--visibility-samples", "--light-samples", "--seed", "--png",
                   "--quiet"}},
       {"irradiance", {"--points", "--output", "--method", "--light-samples", "--seed", "--quiet"}},
       {"info", {}},
       {"mesh", {"--output", "--obj", "--light", "--stats", "--quiet"}},
-      {"bake", {"--output", "--bounces", "--elements", "--solve-elements", "--mesh-tolerance", "--uniform-mesh",
+      {"bake", {"--output", "--bounces", "--elements", "--solve-elements", "--solve-grade", "--mesh-tolerance", "--uniform-mesh",
                 "--visibility-samples", "--quiet"}},
       {"view", {"--max-edge", "--tolerance", "--no-curves", "--bounces", "--gi-elements", "--lit", "--cache", "--size",
                 "--shading", "--exposure", "--overlay", "--screenshot", "--frames", "--quiet"}}};

@@ -42,6 +42,12 @@ void add_gi_options(CLI::App& cmd, GlobalIlluminationParams& g, const std::strin
                  "gets one final gather")
       ->type_name("N")
       ->check(CLI::Range(size_t(10), size_t(10000000)));
+  cmd.add_option("--solve-grade", g.solve_grade_radius,
+                 "grade the solve mesh toward concave edges (a box's foot, a room's\ncorner): elements within R x "
+                 "sqrt(total face area) of one aim at a\nsize in proportion to that distance, down to half; "
+                 "0: off\n(default); 0.034 measured best on the Cornell box")
+      ->type_name("R")
+      ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--mesh-tolerance", g.mesh.tolerance,
                  "refine the mesh until linear interpolation of the direct light\nis within T of its maximum "
                  "(default 0.005)")

@@ -46,7 +46,7 @@ Scene load_scene(const std::string& path, bool quiet);
 int cores();
 
 /// The interreflection options `render` and `bake` share: registers --bounces, --elements,
-/// --solve-elements, --mesh-tolerance, --uniform-mesh, --visibility-samples, --solver,
+/// --solve-elements, --solve-grade, --mesh-tolerance, --uniform-mesh, --visibility-samples, --solver,
 /// --link-tolerance and --point-gather on `cmd`, bound to `g` (whose values are the
 /// defaults); `elements_help` says what --elements
 /// defaults to for this command.
