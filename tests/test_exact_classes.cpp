@@ -214,3 +214,18 @@ TEST(ExactClass, ContactSliver) {
   expect_exact_on_segment("hard/contact_sliver.gltf", {2.7780182361602783, 0, -0.39225304126739502},
                          {2.986608624458313, 0, -0.50256764888763428}, 0);
 }
+
+// hard/contact_plane_hole.gltf: four rotated boxes of a random crowd (80 boxes, seed 4), two of
+// which share exactly one corner. Across the plane of their coplanar faces a hole of light
+// opens between their edges in that plane, closed by the edges of the other two boxes; the
+// floor regions beyond are reached across the plane's curves that do not pass through the
+// corner (one face's edge-on fan at its other corner, the fans where the other boxes' edges
+// pierce the plane, their EV curves with the edges in it), and the hole comes with a
+// silhouette edge passing to the face's other side: three changes at once. Every curve in a
+// contact plane counts as opening a sliver (Context::opens_contact_sliver), so the oracle
+// gives those regions. With only the edge-on fan at the corner counted, the floor beyond
+// lacked the hole: 173 of the 201 points of this segment across the plane wrong (up to
+// 2.2e-3), 44 of the scene's 1469 regions.
+TEST(ExactClass, ContactPlaneHole) {
+  expect_exact_on_segment("hard/contact_plane_hole.gltf", {-0.762, 0, 1.07}, {-0.742, 0, 1.07}, 0);
+}

@@ -1109,6 +1109,51 @@ def scene_contact_sliver():
     return crowd_boxes_scene("contact_sliver", frames)
 
 
+def scene_contact_plane_hole():
+    """Four rotated boxes of a random crowd; two share exactly one corner, and across the plane of their coplanar faces a small hole of light opens between the two boxes' edges in that plane, closed at its ends by the edges of two other boxes.
+
+    Tests: the traversal across any curve lying in the plane of two solids'
+    faces that touch at a shared corner only (Context::opens_contact_sliver,
+    backprojection_traversal.cpp), not only the face's edge-on fan at that
+    corner: here the floor regions beyond are reached across the plane's
+    other curves (the face's edge-on fan at another of its corners, the
+    fans through where the other boxes' edges pierce the plane, EV curves
+    of those edges with edges in the plane), none through the corner, and
+    the hole (its four sides: one edge of each box) appears together with
+    a silhouette edge passing to the face's other side: three changes at
+    once, which no candidate makes.  Derived instead, the floor regions
+    beyond miss the hole.  The boxes are boxes 1, 19, 20 and 58 of
+    renderer/random_crowd.cpp's crowd of 80 (seed 4; 20 is 19's partner
+    sharing its corner 0), each the local box [x0, x1] x [y0, y1] x
+    [z0, z1] placed by its frame as a node matrix (rotation columns,
+    origin), over the crowd's 6 x 6 m floor and 1.6 m square light at
+    y = 2.6.
+    """
+    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
+        ((-0.46045446395874023, 1.3159323692321778, 0.58500146865844727),
+         (-0.73490240389621964, -0.46118638712889926, 0.49721783261921609),
+         (-0.62780065879319524, 0.18535773023491131, -0.75598203990636692),
+         (0.2564854568321327, -0.86772670131162533, -0.42575295919636003),
+         (0, 0.23635005950927734, 0, 0.21826303005218506, 0, 0.24132499694824219)),
+        ((-0.77628755569458008, 0.62628812789916999, 0.56910991668701172),
+         (0.96045914382108766, -0.15752155644926225, -0.22957611440275133),
+         (-0.14138877013436674, 0.43438067661230195, -0.88956317564618759),
+         (0.23984880389602631, 0.88684857052353683, 0.39493311361546385),
+         (0, 0.44467878341674805, 0, 0.13930823802948, 0, 0.2264709234237671)),
+        ((-0.77628755569458008, 0.62628812789916999, 0.56910991668701172),
+         (0.96045914382108766, -0.15752155644926225, -0.22957611440275133),
+         (-0.14138877013436674, 0.43438067661230195, -0.88956317564618759),
+         (0.23984880389602631, 0.88684857052353683, 0.39493311361546385),
+         (-0.28069262504577641, 0, -0.27760426998138432, 0, -0.39560413360595703, 0)),
+        ((-0.8157808780670166, 0.47938852310180669, 0.23290252685546875),
+         (0.99781847168131577, 0.061302487722649894, 0.02450107284544048),
+         (-0.059323318955405303, 0.99544299644435796, -0.074659123072757502),
+         (-0.028966211344918259, 0.073042767122366473, 0.9969080763899093),
+         (0, 0.37535953521728516, 0, 0.45031085014343264, 0, 0.26967802047729494)),
+    ]
+    return crowd_boxes_scene("contact_plane_hole", frames)
+
+
 def scene_diagonal_box_corners():
     """Three boxes from a box stack's corner whose vertical edges lie in one vertical plane along the grid's diagonal (x - z = 1/4), their solids on both sides of it, under a square light.
 
@@ -1536,6 +1581,7 @@ SCENES = [
     ("hard/eee_across_merged_face.gltf", scene_eee_across_merged_face, "gltf"),
     ("hard/corner_on_edge_coplanar.gltf", scene_corner_on_edge_coplanar, "gltf"),
     ("hard/contact_sliver.gltf", scene_contact_sliver, "gltf"),
+    ("hard/contact_plane_hole.gltf", scene_contact_plane_hole, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("open/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),

@@ -229,7 +229,7 @@ BackprojectionTraversal::BackprojectionTraversal(const AspectGraph& graph, const
         int winner_source = -1;
         Structure winner;
         // Across the plane of two solids' faces touching at a shared corner a sliver of σ
-        // can open whose closing edge no crossed curve involves (Context::opens_contact_sliver):
+        // can open whose closing edges no one crossed curve involves (Context::opens_contact_sliver):
         // no candidate can hold it, and it may miss every probe, so the oracle decides.
         bool sliver = false;
         for (const auto& [nb, k] : sources)

@@ -39,6 +39,16 @@ struct Context {
   /// inside another box's edge, as where two solids share part of an edge). An event at the
   /// vertex is equally an event of those edges: the critical line through the vertex meets them.
   std::vector<std::vector<int>> edges_through;
+  /// The planes in which two solids' faces touch at a shared corner only (a face at a vertex
+  /// of several fans with another face at that vertex in its plane): crossing one, both
+  /// solids' edges in it project onto one line and a sliver of σ can open between them
+  /// (opens_contact_sliver). Each with a face lying in it; a handful per crowd of boxes.
+  struct ContactPlane {
+    Vec3 normal;
+    double offset;
+    int face;
+  };
+  std::vector<ContactPlane> contact_planes;
 
   Context(const Polyhedra& m, const LightPolygon& l) : mesh(m), L(l) {
     scale = std::sqrt(std::max(L.area, 1e-300));
@@ -98,6 +108,17 @@ struct Context {
       several_fans[v] = fans > 1;
     }
     edges_through = edges_through_vertices(mesh, eps);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      if (!several_fans[v]) continue;
+      std::vector<int> at;
+      for (int e : vertex_edges[v]) at.insert(at.end(), mesh.edges[e].faces.begin(), mesh.edges[e].faces.end());
+      std::sort(at.begin(), at.end());
+      at.erase(std::unique(at.begin(), at.end()), at.end());
+      for (int f : at)
+        for (int g : at)
+          if (g != f && in_plane_of(f, g) && !in_contact_plane(f))
+            contact_planes.push_back({mesh.faces[f].normal, mesh.faces[f].offset, f});
+    }
     int base = 0;
     for (const auto& loop : L.loops_2d) {
       const int m = int(loop.size());
@@ -275,32 +296,40 @@ struct Context {
     return false;
   }
 
-  /// Whether curve c is where face F turns edge-on at a vertex V that F shares with a face
-  /// of another fan lying in F's plane (two solids touching face to face, meeting at V).
-  /// Crossing it, both solids' edges in that plane project onto one line and a sliver of σ
-  /// can open between them, closed by any other occluder's edge: a piece whose generators
-  /// are not all the curve's, so no candidate can build it.
+  /// Whether face g lies in face f's plane: parallel normals (either orientation) and g's
+  /// vertices at f's offset, to the rounding of the scene's size.
+  bool in_plane_of(int f, int g) const {
+    const Face &F = mesh.faces[f], &G = mesh.faces[g];
+    if (std::fabs(std::fabs(dot(F.normal, G.normal)) - 1) > 1e-12) return false;
+    for (const auto& loop : G.loops)
+      for (int w : loop)
+        if (std::fabs(dot(F.normal, mesh.vertices[w]) - F.offset) > 1e-9 * diag) return false;
+    return true;
+  }
+  /// Whether face f lies in one of the contact planes.
+  bool in_contact_plane(int f) const {
+    for (const ContactPlane& p : contact_planes)
+      if (in_plane_of(p.face, f)) return true;
+    return false;
+  }
+
+  /// Whether crossing curve c can open a sliver of σ between two solids touching at a
+  /// corner: c lies in one of their contact planes (both its ends within 1e-9 × diagonal of
+  /// it), on a receiver outside that plane, so a point crossing c crosses the plane. There
+  /// both solids' edges in the plane project onto one line, and a sliver of σ can open
+  /// between them, closed by any other occluder's edge: a piece whose generators need not
+  /// be those of any one crossed curve (crowd 80 seed 4: a hole of two such edges and two
+  /// other boxes' edges, born across the plane's curves of those edges, none through the
+  /// shared corner), so no candidate can build it. Which curve of the plane is crossed does
+  /// not matter (the face's edge-on fan at the corner, at another of its vertices, through
+  /// where another edge pierces it, or an EEE of two edges in it): the event is the plane.
   bool opens_contact_sliver(const Curve& c) const {
-    if (c.kind != SurfaceKind::ev_scene) return false;
-    int f = -1, v = -1;
-    for (int i = 0; i < c.generator_count; ++i) {
-      const Feature& ft = c.generators[i];
-      if (ft.type == Feature::Type::scene_face) f = ft.id;
-      if (ft.type == Feature::Type::scene_vertex) v = ft.id;
+    const double tol = 1e-9 * diag;
+    for (const ContactPlane& p : contact_planes) {
+      if (std::fabs(dot(p.normal, c.a) - p.offset) > tol || std::fabs(dot(p.normal, c.b) - p.offset) > tol) continue;
+      if (c.face >= 0 && in_plane_of(p.face, c.face)) continue;  // a receiver in the plane does not cross it
+      return true;
     }
-    if (f < 0 || v < 0 || !several_fans[v]) return false;
-    const Face& F = mesh.faces[f];
-    for (int e : vertex_edges[v])
-      for (int g : mesh.edges[e].faces) {
-        if (g == f) continue;
-        const Face& G = mesh.faces[g];
-        if (std::fabs(std::fabs(dot(F.normal, G.normal)) - 1) > 1e-12) continue;
-        // In F's plane: G's vertices at F's offset, to the rounding of the scene's size.
-        bool in_plane = true;
-        for (const auto& loop : G.loops)
-          for (int w : loop) in_plane &= std::fabs(dot(F.normal, mesh.vertices[w]) - F.offset) <= 1e-9 * diag;
-        if (in_plane) return true;
-      }
     return false;
   }
 
