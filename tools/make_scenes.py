@@ -1157,6 +1157,63 @@ def floor_under_square_light(name):
     return s, white
 
 
+# Frames of some boxes of renderer/random_crowd.cpp's crowd of 80 (seed 4), by box:
+# origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1).
+CROWD_80_SEED_4 = {
+    1: ((-0.46045446395874023, 1.3159323692321778, 0.58500146865844727),
+        (-0.73490240389621964, -0.46118638712889926, 0.49721783261921609),
+        (-0.62780065879319524, 0.18535773023491131, -0.75598203990636692),
+        (0.2564854568321327, -0.86772670131162533, -0.42575295919636003),
+        (0, 0.23635005950927734, 0, 0.21826303005218506, 0, 0.24132499694824219)),
+    19: ((-0.77628755569458008, 0.62628812789916999, 0.56910991668701172),
+         (0.96045914382108766, -0.15752155644926225, -0.22957611440275133),
+         (-0.14138877013436674, 0.43438067661230195, -0.88956317564618759),
+         (0.23984880389602631, 0.88684857052353683, 0.39493311361546385),
+         (0, 0.44467878341674805, 0, 0.13930823802948, 0, 0.2264709234237671)),
+    20: ((-0.77628755569458008, 0.62628812789916999, 0.56910991668701172),
+         (0.96045914382108766, -0.15752155644926225, -0.22957611440275133),
+         (-0.14138877013436674, 0.43438067661230195, -0.88956317564618759),
+         (0.23984880389602631, 0.88684857052353683, 0.39493311361546385),
+         (-0.28069262504577641, 0, -0.27760426998138432, 0, -0.39560413360595703, 0)),
+    32: ((-0.27088236808776855, 0.92089939117431641, 0.73852062225341797),
+         (0.15739958006346877, -0.39484695850296386, 0.90516366009512472),
+         (0.52988820476008347, 0.80723353156294719, 0.25998560724883985),
+         (-0.83333298425778124, 0.43871392145835869, 0.33628296487727349),
+         (-0.42339065074920657, 0, 0, 0.46517531871795659, 0, 0.11304628849029541)),
+    37: ((-0.46881961822509766, 1.1371886253356933, -0.17939281463623047),
+         (0.69610955242273165, 0.64785393277025705, -0.30938127419082034),
+         (-0.42978834552022566, 0.72122644923010515, 0.54324431611009216),
+         (0.57507692448994274, -0.24518909177417733, 0.78049269067310467),
+         (0, 0.15791487693786621, 0, 0.32815866470336919, 0, 0.2613495349884033)),
+    58: ((-0.8157808780670166, 0.47938852310180669, 0.23290252685546875),
+         (0.99781847168131577, 0.061302487722649894, 0.02450107284544048),
+         (-0.059323318955405303, 0.99544299644435796, -0.074659123072757502),
+         (-0.028966211344918259, 0.073042767122366473, 0.9969080763899093),
+         (0, 0.37535953521728516, 0, 0.45031085014343264, 0, 0.26967802047729494)),
+}
+
+
+def scene_contact_plane_hole():
+    """Four rotated boxes of a random crowd; two share exactly one corner, and across the plane of their coplanar faces a small hole of light opens between the two boxes' edges in that plane, closed at its ends by the edges of two other boxes.
+
+    Tests: the traversal across any curve lying in the plane of two solids'
+    faces that touch at a shared corner only (Context::opens_contact_sliver,
+    backprojection_traversal.cpp), not only the face's edge-on fan at that
+    corner: here the floor regions beyond are reached across the plane's
+    other curves (the face's edge-on fan at another of its corners, the
+    fans through where the other boxes' edges pierce the plane, EV curves
+    of those edges with edges in the plane), none through the corner, and
+    the hole (its four sides: one edge of each box) appears together with
+    a silhouette edge passing to the face's other side: three changes at
+    once, which no candidate makes.  Derived instead, the floor regions
+    beyond miss the hole.  Boxes 1, 19, 20 and 58 of the crowd of 80
+    (seed 4; 20 is 19's partner sharing its corner 0), as
+    crowd_boxes_scene places them.
+    """
+    frames = [CROWD_80_SEED_4[b] for b in (1, 19, 20, 58)]
+    return crowd_boxes_scene("contact_plane_hole", frames)
+
+
 def scene_diagonal_box_corners():
     """Three boxes from a box stack's corner whose vertical edges lie in one vertical plane along the grid's diagonal (x - z = 1/4), their solids on both sides of it, under a square light.
 
@@ -1264,28 +1321,7 @@ def scene_face_edge_on_chain():
     checks the rule on the region's curves, RandomCrowd.Crowd80Seed4 the
     walk in the whole crowd.
     """
-    frames = [  # origin, rotation columns x, y, z, box extents (x0, x1, y0, y1, z0, z1)
-        ((-0.46045446395874023, 1.3159323692321778, 0.58500146865844727),
-         (-0.73490240389621964, -0.46118638712889926, 0.49721783261921609),
-         (-0.62780065879319524, 0.18535773023491131, -0.75598203990636692),
-         (0.2564854568321327, -0.86772670131162533, -0.42575295919636003),
-         (0, 0.23635005950927734, 0, 0.21826303005218506, 0, 0.24132499694824219)),
-        ((-0.27088236808776855, 0.92089939117431641, 0.73852062225341797),
-         (0.15739958006346877, -0.39484695850296386, 0.90516366009512472),
-         (0.52988820476008347, 0.80723353156294719, 0.25998560724883985),
-         (-0.83333298425778124, 0.43871392145835869, 0.33628296487727349),
-         (-0.42339065074920657, 0, 0, 0.46517531871795659, 0, 0.11304628849029541)),
-        ((-0.46881961822509766, 1.1371886253356933, -0.17939281463623047),
-         (0.69610955242273165, 0.64785393277025705, -0.30938127419082034),
-         (-0.42978834552022566, 0.72122644923010515, 0.54324431611009216),
-         (0.57507692448994274, -0.24518909177417733, 0.78049269067310467),
-         (0, 0.15791487693786621, 0, 0.32815866470336919, 0, 0.2613495349884033)),
-        ((-0.8157808780670166, 0.47938852310180669, 0.23290252685546875),
-         (0.99781847168131577, 0.061302487722649894, 0.02450107284544048),
-         (-0.059323318955405303, 0.99544299644435796, -0.074659123072757502),
-         (-0.028966211344918259, 0.073042767122366473, 0.9969080763899093),
-         (0, 0.37535953521728516, 0, 0.45031085014343264, 0, 0.26967802047729494)),
-    ]
+    frames = [CROWD_80_SEED_4[b] for b in (1, 32, 37, 58)]
     return crowd_boxes_scene("face_edge_on_chain", frames)
 
 
@@ -1646,6 +1682,7 @@ SCENES = [
     ("hard/diagonal_box_corners.gltf", scene_diagonal_box_corners, "gltf"),
     ("hard/shared_edge_boxes.gltf", scene_shared_edge_boxes, "gltf"),
     ("hard/shared_face_boxes.gltf", scene_shared_face_boxes, "gltf"),
+    ("hard/contact_plane_hole.gltf", scene_contact_plane_hole, "gltf"),
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/stack_edge_midpoint.gltf", scene_stack_edge_midpoint, "gltf"),
     ("open/same_side_parallel_edges.gltf", scene_same_side_parallel_edges, "gltf"),
