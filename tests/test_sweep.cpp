@@ -236,6 +236,39 @@ TEST(SweepEdgeWalk, SampleOnAnEventStandsForNeitherSide) {
   expect_identical(committed("open/stack_edge_midpoint.gltf"), "open/stack_edge_midpoint");
 }
 
+// A collinear image that only touches a ring edge of B(x) at its end (sweep_backprojection.cpp):
+// thirteen boxes of the 10 × 10 × 2 box stack's corner whose vertical edges lie in the planes
+// x − z = ±1/4. On the whole stack, from a point of E1206 the ring edge along the plane's
+// trace is labelled E1192 (the lowest segment holding it) and E2142's image ends at the vertex
+// where σ's edge LE0 meets it; unless E2142 is attached to that ring edge the D1 plane ⟨LE0,
+// E1206 ∥ E2142⟩ (and its mirror ⟨LE3, E1204 ∥ E2140⟩) is never named, a real surface (B
+// changes across its curve). Here they are ⟨LE0, E54 ∥ E66⟩ and ⟨LE3, E52 ∥ E64⟩ (0.157 long
+// on the floor). The misses left are five EEE light-edge surfaces whose reference curves are
+// 1.0–1.4e-8 long (under 1e-8 × the diagonal), the reference's graze-tolerance curves
+// (docs/sweep.md), like the stack's ⟨LE0, E1066, E1192⟩.
+TEST(SweepBackprojection, TouchingCollinearImageNamesItsSurface) {
+  const Scene scene = committed("open/stack_diagonal_touching_images.gltf");
+  const auto& light = scene.lights[0].polygon;
+  const auto ref_curves = reference_curves(scene.mesh, light);
+  const auto ref = surfaces_of(ref_curves);
+  const auto swept = surfaces_of(cast_swept_surfaces(scene.mesh, light, {}));
+  const double diagonal = length(scene.mesh.bounds.diagonal());
+  std::map<SurfaceKey, double> longest;
+  for (const Curve& c : ref_curves) {
+    double& l = longest[{c.kind, c.generators, c.generator_count}];
+    l = std::max(l, length(c.b - c.a));
+  }
+  for (const auto& k : swept) EXPECT_TRUE(ref.count(k)) << "extra " << describe(k);
+  int missing = 0;
+  for (const auto& k : ref)
+    if (!swept.count(k)) {
+      ++missing;
+      EXPECT_EQ(std::get<0>(k), SurfaceKind::eee_light_edge) << "missed " << describe(k);
+      EXPECT_LT(longest[k], 1e-8 * diagonal) << "missed " << describe(k);
+    }
+  EXPECT_LE(missing, 5);
+}
+
 // A solid's corner on another solid's edge (hard/corner_on_edge_coplanar: box 16's corner V20
 // on box 15's edge): from points of the lower boxes' edges, B has a vertex where box 15's
 // edge and one of box 16's edges at V20 meet — V20's image — but the two generators share

@@ -1189,6 +1189,35 @@ def scene_stack_edge_midpoint():
     return s
 
 
+def scene_stack_diagonal_touching_images():
+    """Thirteen boxes of the 10 x 10 x 2 box stack's corner near the diagonal x = z, under its square light, whose vertical edges lie in the planes x - z = +-1/4.
+
+    Tests: collinear scene edges attached to a ring edge of the
+    backprojection by the sweep's enumerator (sweep_backprojection.cpp).
+    From a point of the lower box (2.25, 2.25)'s edge x = 2.375, z = 2.125
+    the vertical edges in the plane x - z = 1/4 all project onto the plane's
+    trace on the light; the ring edge there is labelled by the lowest segment
+    holding it (backprojection.cpp, canonical_label), and the image of the
+    upper box (1.375, 1.375)'s edge x = 1.5, z = 1.25 only touches that ring
+    edge at its end, the vertex where the light's edge meets it.  The two
+    vertical edges and the light's edge generate a D1 plane, which the sweep
+    names only if the touching image is attached to the ring edge (and its
+    mirror in the plane x = z likewise).  Lower boxes: centres (x, z) in
+    {1.75, 2.25}^2, y in [0.375, 0.6875]; upper boxes: centres in {1.375,
+    1.875, 2.375}^2, y in [1, 1.3125] (the stack's 0.25 m boxes, heights
+    rounded to sixteenths, every coordinate exact in float32).  Light: 1 m
+    square at y = 3; floor 6 m square.
+    """
+    s, white = floor_under_square_light("stack_diagonal_touching_images")
+    for cx in (1.75, 2.25):
+        for cz in (1.75, 2.25):
+            s.obj("lower_%g_%g" % (cx, cz), box(cx - 0.125, cx + 0.125, 0.375, 0.6875, cz - 0.125, cz + 0.125), white)
+    for cx in (1.375, 1.875, 2.375):
+        for cz in (1.375, 1.875, 2.375):
+            s.obj("upper_%g_%g" % (cx, cz), box(cx - 0.125, cx + 0.125, 1.0, 1.3125, cz - 0.125, cz + 0.125), white)
+    return s
+
+
 def bar_z(corners_xy, z0, z1):
     """Closed bar along Z over the convex polygon `corners_xy` [(x, y), ...]
     from z0 to z1: two end caps and one quad per side, outward normals."""
@@ -1619,6 +1648,7 @@ SCENES = [
     ("open/flap_on_light.gltf", scene_flap_on_light, "gltf"),
     ("open/stack_edge_midpoint.gltf", scene_stack_edge_midpoint, "gltf"),
     ("open/same_side_parallel_edges.gltf", scene_same_side_parallel_edges, "gltf"),
+    ("open/stack_diagonal_touching_images.gltf", scene_stack_diagonal_touching_images, "gltf"),
 ]
 
 # Scenes too large to commit: written by tools/setup.sh (`make_scenes.py --large`).
