@@ -27,6 +27,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "penumbra/aspect/light_chord.hpp"
 #include "sweep_enumerator.hpp"
 
 namespace penumbra {
@@ -202,36 +203,10 @@ std::vector<std::vector<int>> SweepEnumerator::Impl::shared_face_planes() const 
   return out;
 }
 
-bool SweepEnumerator::Impl::plane_chord(Vec3 normal, double offset, Vec3& y0, Vec3& y1) const {
-  // Only a plane that reaches σ has fans (as face_plane_fans requires).
-  bool pos = false, neg = false;
-  for (const Vec3& h : L_.hull) {
-    const double d = dot(normal, h) - offset;
-    pos |= d >= -eps_;
-    neg |= d <= eps_;
-  }
-  if (!(pos && neg)) return false;
-  bool any = false;
-  const Vec3 trace = cross(normal, L_.normal);
-  auto take = [&](Vec3 y) {
-    if (!any) { y0 = y1 = y; any = true; return; }
-    if (dot(y - y0, trace) < 0) y0 = y;
-    if (dot(y - y1, trace) > 0) y1 = y;
-  };
-  const size_t nh = L_.hull.size();
-  for (size_t k = 0; k < nh; ++k) {
-    const Vec3 h0 = L_.hull[k], h1 = L_.hull[(k + 1) % nh];
-    const double d0 = dot(normal, h0) - offset, d1 = dot(normal, h1) - offset;
-    if (std::fabs(d0) <= eps_) take(h0);
-    else if (std::fabs(d1) > eps_ && (d0 < 0) != (d1 < 0)) take(h0 + (d0 / (d0 - d1)) * (h1 - h0));
-  }
-  return any;
-}
-
 void SweepEnumerator::Impl::shared_plane_fans(const std::vector<int>& faces, SurfaceEnumeration& found) const {
   const Face& F = mesh_.faces[faces[0]];
   Vec3 y0, y1;  // the chord of σ's hull in the plane: where its lines can land
-  if (!plane_chord(F.normal, F.offset, y0, y1)) return;
+  if (!light_chord(L_, F.normal, F.offset, eps_, y0, y1)) return;
   std::vector<int> verts, edges;
   for (int f : faces)
     for (const auto& loop : mesh_.faces[f].loops)
@@ -342,7 +317,7 @@ void SweepEnumerator::Impl::parallel_edge_plane_fans(const std::vector<int>& edg
   for (size_t k = 1; k < edges.size() && !(length(m) > 0); ++k) m = cross(u, mesh_.vertices[mesh_.edges[edges[k]].v0] - P);
   m = normalize(m);
   Vec3 y0, y1;
-  if (!plane_chord(m, dot(m, P), y0, y1)) return;
+  if (!light_chord(L_, m, dot(m, P), eps_, y0, y1)) return;
   // Each edge's side: where its solid lies (both inward directions, or the one not in the
   // plane). ⟨e, v⟩ for every edge and end in the plane (cheap: one fan each); D1 planes
   // only for pairs on opposite sides, by this lemma:

@@ -114,9 +114,6 @@ class SweepEnumerator::Impl {
   // solids lie on the other side, landing on its chord of σ's hull (fan_lands_on), and
   // its pairs of edges on opposite sides as D1 planes, where their lines can land there.
   void parallel_edge_plane_fans(const std::vector<int>& edges, SurfaceEnumeration& found) const;
-  // The chord of σ's hull in the plane {x : normal·x = offset}, its ends by the plane's
-  // trace direction; false where the plane does not reach σ (σ's hull wholly on one side).
-  bool plane_chord(Vec3 normal, double offset, Vec3& y0, Vec3& y1) const;
   // ⟨e, v⟩ for e in `edges` and v in `verts` (not e's ends) whose lines can land on the
   // segment y0 y1 of σ's plane (σ's edge, or the plane's chord of σ's hull), and every
   // parallel pair of `edges` with no common vertex, as D1 planes: the fans of one plane

@@ -13,6 +13,7 @@
 #include <CGAL/box_intersection_d.h>
 
 #include "penumbra/aspect/aspect_graph.hpp"
+#include "penumbra/aspect/light_chord.hpp"
 #include "penumbra/aspect/light_polygon.hpp"
 #include "penumbra/aspect/plane_frame.hpp"
 #include "penumbra/aspect/winding.hpp"
@@ -299,19 +300,12 @@ struct Context {
     const std::vector<int>& loop = F.loops[0];
     const PlaneFrame fr = PlaneFrame::through(mesh.vertices[loop[0]], F.normal,
                                               mesh.vertices[loop[1]] - mesh.vertices[loop[0]]);
-    // σ's chord in f's plane (of its hull: a convex σ's chord, a superset otherwise).
-    std::vector<Vec2> chord;
-    for (size_t i = 0; i < L.hull.size(); ++i) {
-      const Vec3 p = L.hull[i], q = L.hull[(i + 1) % L.hull.size()];
-      const double sp = dot(F.normal, p) - F.offset, sq = dot(F.normal, q) - F.offset;
-      if (sp == 0) chord.push_back(fr.to2(p));
-      else if ((sp > 0 && sq < 0) || (sp < 0 && sq > 0)) chord.push_back(fr.to2(p + (sp / (sp - sq)) * (q - p)));
-    }
-    if (chord.size() < 2) return false;  // no line of f's plane reaches σ: no event of f
-    Vec2 c0 = chord[0], c1 = chord[1];
-    for (const Vec2& x : chord)  // the farthest pair (repeats where a hull vertex is in the plane)
-      for (const Vec2& y : chord)
-        if (dot(x - y, x - y) > dot(c0 - c1, c0 - c1)) c0 = x, c1 = y;
+    // σ's chord in f's plane (of its hull: a convex σ's chord, a superset otherwise). Where
+    // no line of f's plane reaches σ there is no event of f; where the plane only touches a
+    // hull vertex the chord is a point and no cone below is open.
+    Vec3 y0, y1;
+    if (!light_chord(L, F.normal, F.offset, 0, y0, y1)) return false;
+    const Vec2 c0 = fr.to2(y0), c1 = fr.to2(y1);
     const Vec2 a = fr.to2(c.a), ab = fr.to2(c.b) - a;
     const double slack = 1e-9 * diag;
     // Clips t ∈ [lo, hi] of a + t·ab to the open cone at w between directions p and q
